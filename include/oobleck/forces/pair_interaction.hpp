@@ -1,0 +1,54 @@
+// Everything one pair contributes, composed from the laws (lubrication or dashpot,
+// contact springs, repulsion): resistance coefficients, forces, torques, stretch rate.
+// Not assembly into the global system (problem/force_balance.hpp).
+#pragma once
+
+#include "oobleck/contacts/contact_law.hpp"
+#include "oobleck/forces/repulsion.hpp"
+#include "oobleck/hydrodynamics/lubrication.hpp"
+
+namespace oobleck {
+
+struct ModelParameters {
+  LubricationParameters lubrication;
+  bool stokes_drag = true;
+  ContactParameters contact;
+  RepulsionParameters repulsion;
+};
+
+template <class T>
+struct PairTermsT {
+  PairGeometryT<T> geometry;
+  PairResistanceT<T> resistance;
+  ContactForceT<T> contact;
+  T repulsion = T(0);  // magnitude; force on i is −repulsion·n
+  bool touching = false;
+  bool interacting = false;  // within the interaction range or touching
+
+  // Non-hydrodynamic force and torque on i and j (springs and repulsion): (F_i, T_i, F_j, T_j).
+  Vec12T<T> conservative_force() const {
+    Vec12T<T> f;
+    const Vec3T<T> fi = contact.force_i - repulsion * geometry.normal;
+    f << fi, contact.torque_i, -fi, contact.torque_j;
+    return f;
+  }
+};
+
+template <class T>
+PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const Vec3T<T>& stretch, double ai, double aj,
+                            const ModelParameters& m, ContactMode mode) {
+  PairTermsT<T> t;
+  t.geometry = make_pair_geometry<T>(r, ai, aj);
+  const double gap = value_of(t.geometry.gap);
+  t.touching = touching(mode, gap);
+  t.interacting = t.touching || value_of(t.geometry.reduced_gap) < m.lubrication.max_gap;
+  if (!t.interacting) return t;
+  t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(t.geometry.mean_radius()), t.touching);
+  t.contact = contact_force(t.geometry, stretch, m.contact, mode);
+  t.repulsion = repulsion_magnitude(t.geometry, m.repulsion);
+  return t;
+}
+
+using PairTerms = PairTermsT<double>;
+
+}  // namespace oobleck

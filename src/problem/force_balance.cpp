@@ -1,0 +1,163 @@
+#include "oobleck/problem/force_balance.hpp"
+
+#include <algorithm>
+
+#include "oobleck/hydrodynamics/stokes_drag.hpp"
+
+namespace oobleck {
+
+Mat3 unit_rate_of_strain() {
+  Mat3 e = Mat3::Zero();
+  e(0, 2) = e(2, 0) = 0.5;
+  return e;
+}
+
+Vec3 unit_vorticity_rotation() { return {0.0, 0.5, 0.0}; }
+
+ForceBalance::ForceBalance(const ModelParameters& model, std::vector<double> radii, const Box& box,
+                           SolverBackend backend)
+    : model_(model), radii_(std::move(radii)), box_(box), solver_(make_sparse_solver(backend, true)) {
+  const std::size_t n = radii_.size();
+  strain_forcing_ = Eigen::VectorXd::Zero(6 * n);
+  conservative_ = Eigen::VectorXd::Zero(6 * n);
+}
+
+void ForceBalance::set_pairs(const PairList& pairs) {
+  pairs_ = pairs;
+  std::vector<std::pair<int, int>> p;
+  p.reserve(pairs.size());
+  for (const auto& s : pairs.slots()) p.emplace_back(s.i, s.j);
+  matrix_ = BlockSparseMatrix(radii_.size(), p);
+  pair_blocks_.resize(pairs.size());
+  for (std::size_t s = 0; s < pairs.size(); ++s)
+    pair_blocks_[s] = {matrix_.block_handle(pairs[s].i, pairs[s].j), matrix_.block_handle(pairs[s].j, pairs[s].i)};
+  terms_.assign(pairs.size(), PairTerms{});
+  stretch_.assign(pairs.size(), Vec3::Zero());
+  ScopedTimer t(costs_.factorization);
+  solver_->analyze(matrix_);
+}
+
+Vec3 ForceBalance::separation(std::size_t s, const double* x, double strain) const {
+  const PairSlot& slot = pairs_[s];
+  const Eigen::Map<const Vec3> xi(x + 3 * slot.i), xj(x + 3 * slot.j);
+  return xj - xi + box_.image_offset(slot.image, strain);
+}
+
+void ForceBalance::assemble(const double* x, double strain, const double* stretches, const ContactMode* modes) {
+  ScopedTimer t(costs_.assembly);
+  matrix_.set_zero();
+  strain_forcing_.setZero();
+  conservative_.setZero();
+  const std::size_t n = radii_.size();
+  // One-body Stokes drag; without it (stokes_drag = false) R can be singular for isolated particles.
+  if (model_.stokes_drag)
+    for (std::size_t p = 0; p < n; ++p)
+      for (int k = 0; k < 3; ++k) {
+        matrix_.add_diagonal(static_cast<int>(p), k, translational_drag(radii_[p]));
+        matrix_.add_diagonal(static_cast<int>(p), 3 + k, rotational_drag(radii_[p]));
+      }
+  const Mat3 e = unit_rate_of_strain();
+  Mat6T<double> ii, ij, jj;
+  for (std::size_t s = 0; s < pairs_.size(); ++s) {
+    const PairSlot& slot = pairs_[s];
+    const Vec3 r = separation(s, x, strain);
+    stretch_[s] = stretches ? Vec3(Eigen::Map<const Vec3>(stretches + 3 * s)) : Vec3::Zero();
+    const ContactMode mode = modes ? modes[s] : ContactMode::automatic;
+    PairTerms& term = terms_[s];
+    term = evaluate_pair<double>(r, stretch_[s], radii_[slot.i], radii_[slot.j], model_, mode);
+    if (!term.interacting) continue;
+    if (term.resistance.active) {
+      term.resistance.blocks(ii, ij, jj);
+      matrix_.add_block(matrix_.diagonal_handle(slot.i), ii);
+      matrix_.add_block(matrix_.diagonal_handle(slot.j), jj);
+      matrix_.add_block(pair_blocks_[s][0], ij);
+      matrix_.add_block_transposed(pair_blocks_[s][1], ij);
+      const Vec12T<double> fe = term.resistance.strain_forcing(e, r);
+      strain_forcing_.segment<6>(6 * slot.i) += fe.head<6>();
+      strain_forcing_.segment<6>(6 * slot.j) += fe.tail<6>();
+    }
+    const Vec12T<double> fc = term.conservative_force();
+    conservative_.segment<6>(6 * slot.i) += fc.head<6>();
+    conservative_.segment<6>(6 * slot.j) += fc.tail<6>();
+  }
+}
+
+void ForceBalance::factorize() {
+  ScopedTimer t(costs_.factorization);
+  solver_->factor(matrix_);
+  ++costs_.factorizations;
+}
+
+void ForceBalance::solve(const Eigen::VectorXd& b, Eigen::VectorXd& u) {
+  ScopedTimer t(costs_.solves);
+  u.resize(b.size());
+  solver_->solve(b.data(), u.data());
+  ++costs_.solve_calls;
+}
+
+void ForceBalance::velocities(double shear_rate, Eigen::VectorXd& u) {
+  const Eigen::VectorXd b = shear_rate * strain_forcing_ + conservative_;
+  solve(b, u);
+}
+
+Vec12T<double> ForceBalance::pair_velocity(std::size_t s, const Eigen::VectorXd& u) const {
+  Vec12T<double> v;
+  v << u.segment<6>(6 * pairs_[s].i), u.segment<6>(6 * pairs_[s].j);
+  return v;
+}
+
+void ForceBalance::pair_kinematics(std::size_t s, const Eigen::VectorXd& u, double shear_rate,
+                                   Vec3& relative_velocity, Vec3& surface_rotation) const {
+  const PairSlot& slot = pairs_[s];
+  const Vec3& r = terms_[s].geometry.r;
+  // U∞(x_j + image) − U∞(x_i) = γ̇ r_z x̂ exactly, so the Lees-Edwards shift comes with r.
+  relative_velocity = u.segment<3>(6 * slot.j) - u.segment<3>(6 * slot.i);
+  relative_velocity.x() += shear_rate * r.z();
+  const Vec3 spin = shear_rate * unit_vorticity_rotation();
+  surface_rotation = radii_[slot.i] * (u.segment<3>(6 * slot.i + 3) + spin) +
+                     radii_[slot.j] * (u.segment<3>(6 * slot.j + 3) + spin);
+}
+
+StressComponents ForceBalance::stress(const Eigen::VectorXd& u, double shear_rate) const {
+  StressComponents sc;
+  const Mat3 e = shear_rate * unit_rate_of_strain();
+  sc.solvent = 2.0 * solvent_viscosity * e;
+  for (double a : radii_) sc.einstein += einstein_stresslet(a, e);
+  for (std::size_t s = 0; s < pairs_.size(); ++s) {
+    const PairTerms& t = terms_[s];
+    if (!t.interacting) continue;
+    const Vec3& r = t.geometry.r;
+    auto dipole = [&](const Vec3& f) -> Mat3 { return 0.5 * (r * f.transpose() + f * r.transpose()); };
+    if (t.resistance.active) {
+      const Vec12T<double> v = pair_velocity(s, u);
+      const Mat3 lub = t.resistance.stresslet(v, e);
+      if (t.touching) {
+        sc.dashpot += lub + dipole(t.resistance.dashpot_force(v, e, r));
+      } else {
+        sc.hydro += lub;
+      }
+    }
+    if (t.touching) sc.contact += dipole(t.contact.force_i);
+    sc.repulsion += dipole(-t.repulsion * t.geometry.normal);
+  }
+  return sc.scaled(1.0 / box_.volume());
+}
+
+ContactCounts ForceBalance::contact_counts() const {
+  ContactCounts c;
+  bool first = true;
+  for (const auto& t : terms_) {
+    if (!t.interacting) continue;
+    const double scaled_gap = t.geometry.gap / t.geometry.mean_radius();
+    c.min_gap = first ? scaled_gap : std::min(c.min_gap, scaled_gap);
+    first = false;
+    if (!t.touching) continue;
+    ++c.contacts;
+    if (t.contact.tangential_force.squaredNorm() > 0) ++c.frictional;
+    if (t.contact.sliding) ++c.sliding;
+    c.max_overlap = std::max(c.max_overlap, -scaled_gap);
+  }
+  return c;
+}
+
+}  // namespace oobleck

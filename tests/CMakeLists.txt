@@ -1,0 +1,24 @@
+# Fast tests (default label "unit") and longer physics checks (label "physics").
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE OOBLECK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(oobleck_tests ${OOBLECK_TEST_SOURCES} test_support.cpp)
+target_include_directories(oobleck_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(oobleck_tests PRIVATE oobleck_core oobleck_warnings GTest::gtest_main)
+target_compile_definitions(oobleck_tests PRIVATE
+  OOBLECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OOBLECK_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  OOBLECK_BINARY="$<TARGET_FILE:oobleck>")
+add_dependencies(oobleck_tests oobleck)
+
+# Tests whose name starts with "Physics" are long: they carry the "physics" label.
+gtest_discover_tests(oobleck_tests
+  TEST_FILTER "-Physics*"
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(oobleck_tests
+  TEST_FILTER "Physics*"
+  TEST_SUFFIX ".physics"
+  PROPERTIES LABELS physics
+  DISCOVERY_TIMEOUT 60)
