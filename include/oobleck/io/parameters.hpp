@@ -1,0 +1,88 @@
+// Every case-file key as a typed, validated value (see ../shared/docs/interface.md for
+// the contract). Not the parser: io/case_file.hpp reads TOML and --set overrides into it.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace oobleck {
+
+struct SystemParameters {
+  std::filesystem::path configuration;  // HDF5 (oobleck init) or LF_DEM text (.dat); resolved
+                                        // relative to the case file's folder. Empty: generate.
+  int n = 0;                            // generate: particle count (≥ 2)
+  double phi = 0;                       // generate: volume fraction (0, 0.64]
+  double size_ratio = 1.4;              // a2/a1 ≥ 1, equal volume fractions of the species
+  unsigned seed = 1;
+  std::string box = "cubic";            // cubic | slab (shear plane square, depth half)
+};
+
+enum class FlowControl { rate, stress };
+
+struct FlowParameters {
+  FlowControl control = FlowControl::rate;
+  double shear_rate = 0;  // Γ̇ = 6πη0 a1² γ̇ / F_R* (rate control), > 0
+  double stress = 0;      // σ̃ = η_r Γ̇ (stress control), > 0
+  // The reference rate all hydrodynamic units refer to: Γ̇ (rate control) or σ̃ (stress).
+  double reference_rate() const { return control == FlowControl::rate ? shear_rate : stress; }
+};
+
+struct HydrodynamicsParameters {
+  std::string lubrication = "tangential";  // tangential | normal | none
+  double regularization = 1e-3;            // δ, (0, 0.1]
+  double max_gap = 0.5;                    // lubrication range in reduced gap, (0, 5]
+  bool stokes_drag = true;
+};
+
+struct ContactCaseParameters {
+  double kn = 1e5;                // hydrodynamic units at the reference rate, > 0
+  std::optional<double> kt;       // default 0.5 kn, ≥ 0
+  double mu = 1.0;                // ≥ 0
+  double relaxation_time = 1e-3;  // normal dashpot, strain units at the reference rate, > 0
+  double tangential_stiffness() const { return kt.value_or(0.5 * kn); }
+};
+
+struct RepulsionCaseParameters {
+  double length = 0.05;  // Debye length λ_D / a1, > 0
+};
+
+struct IntegratorParameters {
+  std::string method = "bdf";      // bdf | bdf-dae | euler | predictor-corrector | backward-euler
+  double rtol = 1e-5;              // bdf, bdf-dae: (1e-14, 0.1]
+  double atol = 1e-8;              // bdf, bdf-dae: positions (a1); stretches scale with it, > 0
+  std::string events = "step-through";  // step-through | exact (bdf)
+  std::optional<double> dt;        // fixed-step methods: strain step, > 0
+  double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0
+  double skin = 0.5;               // pair-list skin, a1 units, > 0
+  std::string linear_solver = "cholmod";  // R solves: cholmod | klu
+  std::string newton_solver = "umfpack";  // Newton matrix: umfpack | klu
+  int max_order = 5;               // bdf: 1..5
+  long max_steps = 100000000;      // per run segment, > 0
+};
+
+struct RunParameters {
+  double strain = 5.0;              // total strain of the run, > 0
+  double output_interval = 0.01;    // time-series rows, > 0
+  double snapshot_interval = 0.5;   // configuration snapshots, > 0
+  double checkpoint_interval = 0.1; // exact-restart checkpoints, > 0
+};
+
+struct OutputParameters {
+  std::filesystem::path dir;  // empty: out/<case name>
+};
+
+struct CaseParameters {
+  std::string name;                 // default: the case file's stem
+  std::filesystem::path case_file;  // where it was read from (empty for built-in defaults)
+  SystemParameters system;
+  FlowParameters flow;
+  HydrodynamicsParameters hydrodynamics;
+  ContactCaseParameters contact;
+  RepulsionCaseParameters repulsion;
+  IntegratorParameters integrator;
+  RunParameters run;
+  OutputParameters output;
+};
+
+}  // namespace oobleck
