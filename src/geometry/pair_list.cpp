@@ -19,10 +19,13 @@ PairList::PairList(const std::vector<Vec3>& positions, const std::vector<double>
   if (2 * cell_min > std::min({box.lx(), box.ly(), box.lz()}))
     throw std::invalid_argument("box too small for the pair range: a side is below twice the list distance");
   const bool cells_fit = box.lx() >= 3 * cell_min && box.ly() >= 3 * cell_min && box.lz() >= 3 * cell_min;
+  // Cells use wrapped coordinates; images are computed for the positions as given.
+  original_ = &positions;
   if (cells_fit && positions.size() > 64)
     build_cells(x, radii, box, strain, cell_min);
   else
     build_brute_force(x, radii, box, strain);
+  original_ = nullptr;
   // Sorted slots make the matrix pattern and the output order independent of the build path.
   std::sort(slots_.begin(), slots_.end(),
             [](const PairSlot& a, const PairSlot& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
@@ -36,8 +39,9 @@ int PairList::find(int i, int j) const {
   return it == index_.end() ? -1 : it->second;
 }
 
-void PairList::add_if_close(int i, int j, const std::vector<Vec3>& x, const std::vector<double>& radii,
+void PairList::add_if_close(int i, int j, const std::vector<Vec3>&, const std::vector<double>& radii,
                             const Box& box, double strain) {
+  const std::vector<Vec3>& x = *original_;
   Vec3i k;
   const Vec3 r = box.minimum_image(x[j] - x[i], strain, &k);
   const double cutoff = list_distance(radii[i], radii[j]);

@@ -121,7 +121,6 @@ void ForceBalance::pair_kinematics(std::size_t s, const Eigen::VectorXd& u, doub
 StressComponents ForceBalance::stress(const Eigen::VectorXd& u, double shear_rate) const {
   StressComponents sc;
   const Mat3 e = shear_rate * unit_rate_of_strain();
-  sc.solvent = 2.0 * solvent_viscosity * e;
   for (double a : radii_) sc.einstein += einstein_stresslet(a, e);
   for (std::size_t s = 0; s < pairs_.size(); ++s) {
     const PairTerms& t = terms_[s];
@@ -140,7 +139,9 @@ StressComponents ForceBalance::stress(const Eigen::VectorXd& u, double shear_rat
     if (t.touching) sc.contact += dipole(t.contact.force_i);
     sc.repulsion += dipole(-t.repulsion * t.geometry.normal);
   }
-  return sc.scaled(1.0 / box_.volume());
+  sc = sc.scaled(1.0 / box_.volume());
+  sc.solvent = 2.0 * solvent_viscosity * e;  // intensive: not a sum over particles
+  return sc;
 }
 
 ContactCounts ForceBalance::contact_counts() const {

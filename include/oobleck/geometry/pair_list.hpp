@@ -28,8 +28,8 @@ inline double interaction_distance(double ai, double aj, double max_gap) {
 class PairList {
  public:
   PairList() = default;
-  // Pairs of `positions` (any periodic image; wrapped internally) within
-  // interaction_distance + skin at the given strain.
+  // Pairs of `positions` (any periodic images, e.g. unwrapped) within interaction_distance
+  // + skin at the given strain; each slot's image refers to the positions as given.
   PairList(const std::vector<Vec3>& positions, const std::vector<double>& radii, const Box& box,
            double strain, double max_gap, double skin);
 
@@ -53,6 +53,7 @@ class PairList {
   void add_if_close(int i, int j, const std::vector<Vec3>& x, const std::vector<double>& radii,
                     const Box& box, double strain);
 
+  const std::vector<Vec3>* original_ = nullptr;  // positions as given, during the build only
   std::vector<PairSlot> slots_;
   std::unordered_map<PairId, int> index_;
   std::size_t n_ = 0;
