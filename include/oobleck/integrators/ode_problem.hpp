@@ -1,0 +1,72 @@
+// What an integrator needs from a problem: the right-hand side, the Newton-matrix solve,
+// tolerances, events and restarts. Integrators know nothing about particles; the
+// suspension (problem/suspension.hpp) knows nothing about integrators.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace oobleck {
+
+// Failure inside a callback that a smaller step may cure (singular matrix, NaN).
+struct RecoverableFailure {
+  std::string what;
+};
+
+class OdeProblem {
+ public:
+  virtual ~OdeProblem() = default;
+
+  virtual std::size_t size() const = 0;
+  virtual std::vector<double> state() const = 0;  // the state at the last restart point
+  // y' = f(t, y). Throws RecoverableFailure or std::exception.
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+  // Absolute tolerance per component for a base atol (relative scaling by the problem).
+  virtual void absolute_tolerances(double atol, double* out) const = 0;
+
+  // Newton matrix M = I − γ ∂f/∂y at (t, y): factor, then solve M z = b exactly.
+  virtual void newton_setup(double t, const double* y, double gamma) = 0;
+  virtual void newton_solve(const double* b, double* z) = 0;
+  // True when the RHS was last evaluated with a different contact set than the setup saw.
+  virtual bool newton_stale() const = 0;
+
+  // Fully implicit (DAE) form with algebraic unknowns u: F = [y' − g(y, u); A(y) u − b(y)].
+  virtual std::size_t algebraic_size() const { return 0; }
+  virtual void algebraic_state(double t, const double* y, double* u) { (void)t, (void)y, (void)u; }
+  virtual void dae_residual(double t, const double* y, const double* yp, const double* u, double* res_y,
+                            double* res_u) {
+    (void)t, (void)y, (void)yp, (void)u, (void)res_y, (void)res_u;
+  }
+  // Newton system of the DAE at (t, y, u) with γ = 1/α: factor, then solve for (δy, δu).
+  virtual void dae_setup(double t, const double* y, const double* u, double gamma) {
+    (void)t, (void)y, (void)u, (void)gamma;
+  }
+  virtual void dae_solve(const double* b_y, const double* b_u, double* dy, double* du) {
+    (void)b_y, (void)b_u, (void)dy, (void)du;
+  }
+  // Scale of the algebraic residual rows (force units) for the KINSOL/IDA norms.
+  virtual double algebraic_scale() const { return 1.0; }
+
+  // Exact events: root functions g(t, y), and what to do when some cross zero.
+  virtual int root_count() const { return 0; }
+  virtual void roots(double t, const double* y, double* g) { (void)t, (void)y, (void)g; }
+  // `which[k]` is ±1 for roots found (CVodeGetRootInfo); may modify y. Returns the number
+  // of switches made (0: spurious, continue without a restart).
+  virtual int handle_roots(double t, double* y, const int* which) {
+    (void)t, (void)y, (void)which;
+    return 0;
+  }
+
+  // Structural restart (pair-list rebuild): the integrator stops at a step end, asks,
+  // and re-initializes from the new state (whose size may differ).
+  virtual bool needs_restart(double t, const double* y) const = 0;
+  virtual void restart(double t, const double* y) = 0;  // then state() is the new state
+
+  // Post-step projection for fixed-step methods (Coulomb cone, dropped stretches).
+  virtual void project(double t, double* y) { (void)t, (void)y; }
+  // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
+  virtual double max_relative_speed() const { return 0.0; }
+};
+
+}  // namespace oobleck

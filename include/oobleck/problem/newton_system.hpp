@@ -1,0 +1,66 @@
+// The Newton matrix of the implicit integrators, solved exactly in velocity space:
+// M = I − γJ with J = Q R⁻¹ K + D becomes (R − γ K Λ⁻¹ Q) w = K Λ⁻¹ b, z = Λ⁻¹(b + γQw),
+// Λ = I − γD, a 6n × 6n sparse system with the pattern of R. Not the RHS.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "oobleck/geometry/pair_list.hpp"
+#include "oobleck/linalg/block_sparse.hpp"
+#include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/problem/pair_kinetics.hpp"
+#include "oobleck/state/state_layout.hpp"
+#include "oobleck/util/timer.hpp"
+
+namespace oobleck {
+
+// Linearization of the suspension's equations at one state, gathered per slot.
+struct SystemLinearization {
+  const StateLayout* layout = nullptr;
+  const PairList* pairs = nullptr;
+  const BlockSparseMatrix* resistance = nullptr;  // R at the state
+  const std::vector<PairLinearization>* slots = nullptr;
+  std::vector<char> active;  // slot has forces or a velocity-dependent rate
+  double rate_scale = 1;     // c = γ̇_ref/γ̇: rates are c·(kinematic rate)
+  double stretch_decay = 1e3;  // 1/t_n for slots out of contact
+};
+
+class NewtonSystem {
+ public:
+  explicit NewtonSystem(SolverBackend backend) : backend_(backend) {}
+
+  void set_pattern(const BlockSparseMatrix& r);
+  // Build and factor R − γ K Λ⁻¹ Q. `signature` identifies the contact set it saw.
+  void setup(const SystemLinearization& lin, double gamma, std::size_t signature);
+  // M z = b (state space, CVODE form); the time row (if any) is the identity.
+  void solve(const double* b, double* z);
+  // [[αI − D, −Q], [−K, R]] (δy; δu) = (b_y; b_u), α = 1/γ (IDA, KINSOL).
+  void solve_dae(const double* b_y, const double* b_u, double* dy, double* du);
+
+  std::size_t signature() const { return signature_; }
+  double gamma() const { return gamma_; }
+  const CostBreakdown& costs() const { return costs_; }
+  CostBreakdown& costs() { return costs_; }
+  const BlockSparseMatrix& matrix() const { return matrix_; }
+
+ private:
+  void apply_lambda_inverse(const double* b, double* v) const;  // v = Λ⁻¹ b (state space)
+  void apply_k(const double* v, Eigen::VectorXd& f) const;      // f = K v (6n)
+  void add_gamma_q(const Eigen::VectorXd& w, double* b) const;   // b += γ Q w
+
+  SolverBackend backend_;
+  std::unique_ptr<SparseSolver> solver_;
+  BlockSparseMatrix matrix_;
+  std::vector<std::array<int, 4>> handles_;  // (ii, ij, ji, jj) per slot
+  SystemLinearization lin_;
+  std::vector<Eigen::Matrix3d> stretch_lambda_inverse_;  // (I − γ c ∂rate/∂ξ)⁻¹ per slot
+  double gamma_ = 0;
+  std::size_t signature_ = 0;
+  CostBreakdown costs_;
+  bool valid_ = false;
+};
+
+}  // namespace oobleck

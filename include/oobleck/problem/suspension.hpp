@@ -1,0 +1,132 @@
+// The suspension as an ODE/DAE problem in strain: state layout, right-hand side (force
+// balance solve per evaluation), sparse Newton solves in velocity space, contact events
+// and pair-list rebuilds, and the observables of a state. Not an integrator.
+//
+// Independent variable: strain γ (time × reference rate). Rate control: γ̇/γ̇_ref = 1.
+// Stress control: γ̇/γ̇_ref follows from σ_xz = σ_target at every evaluation.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "oobleck/geometry/configuration.hpp"
+#include "oobleck/integrators/ode_problem.hpp"
+#include "oobleck/io/parameters.hpp"
+#include "oobleck/problem/force_balance.hpp"
+#include "oobleck/problem/newton_system.hpp"
+#include "oobleck/state/state_layout.hpp"
+
+namespace oobleck {
+
+struct SuspensionSettings {
+  ModelParameters model;  // hydrodynamic units at the reference rate
+  FlowControl control = FlowControl::rate;
+  double skin = 0.5;
+  SolverBackend resistance_solver = SolverBackend::cholmod;
+  SolverBackend newton_solver = SolverBackend::umfpack;
+  bool exact_events = false;
+  double reference_rate = 1;  // Γ̇ (rate control) or σ̃ (stress control), case units
+};
+
+// Model parameters in hydrodynamic units from a case (k_n per reference rate, F_R* = 1/rate).
+SuspensionSettings settings_from_case(const CaseParameters& c);
+
+// Everything measured at one state.
+struct Observation {
+  double strain = 0, time = 0;
+  double shear_rate = 1;  // γ̇/γ̇_ref
+  StressComponents stress;
+  Rheology rheology;
+  ContactCounts counts;
+  std::size_t particles = 0;
+  double phi = 0;
+};
+
+class Suspension final : public OdeProblem {
+ public:
+  // `stretches_by_id` restores contact stretches (restart); `time` the elapsed time.
+  Suspension(const Configuration& initial, const SuspensionSettings& settings,
+             const std::vector<std::pair<PairId, Vec3>>& stretches_by_id = {}, double time = 0);
+
+  // OdeProblem
+  std::size_t size() const override { return layout_.size(); }
+  std::vector<double> state() const override { return state_; }
+  void rhs(double t, const double* y, double* ydot) override;
+  void absolute_tolerances(double atol, double* out) const override;
+  void newton_setup(double t, const double* y, double gamma) override;
+  void newton_solve(const double* b, double* z) override;
+  bool newton_stale() const override { return newton_.signature() != last_signature_; }
+  std::size_t algebraic_size() const override { return 6 * particle_count(); }
+  void algebraic_state(double t, const double* y, double* u) override;
+  void dae_residual(double t, const double* y, const double* yp, const double* u, double* res_y,
+                    double* res_u) override;
+  void dae_setup(double t, const double* y, const double* u, double gamma) override;
+  void dae_solve(const double* b_y, const double* b_u, double* dy, double* du) override;
+  double algebraic_scale() const override;
+  int root_count() const override;
+  void roots(double t, const double* y, double* g) override;
+  int handle_roots(double t, double* y, const int* which) override;
+  bool needs_restart(double t, const double* y) const override;
+  void restart(double t, const double* y) override;
+  void project(double t, double* y) override;
+  double max_relative_speed() const override { return max_speed_; }
+
+  // Observables of the state y at strain t (one force-balance solve).
+  Observation observe(double t, const double* y);
+  // Absolute positions (unwrapped since the last rebuild) of state y.
+  std::vector<Vec3> positions(const double* y) const;
+  // The configuration at (t, y), wrapped into the box.
+  Configuration configuration(double t, const double* y) const;
+  // Stretch of every touching slot, by persistent pair id (checkpoints, snapshots).
+  std::vector<std::pair<PairId, Vec3>> stretches(const double* y) const;
+  double elapsed_time(double t, const double* y) const;
+
+  const StateLayout& layout() const { return layout_; }
+  const SuspensionSettings& settings() const { return settings_; }
+  std::size_t particle_count() const { return radii_.size(); }
+  const ForceBalance& force_balance() const { return balance_; }
+  ForceBalance& force_balance() { return balance_; }
+  const Eigen::VectorXd& last_velocities() const { return velocity_; }
+  double last_shear_rate() const { return shear_rate_; }
+  const CostBreakdown& newton_costs() const { return newton_.costs(); }
+  long rebuilds() const { return rebuilds_; }
+  const std::vector<ContactMode>& modes() const { return modes_; }
+  double reference_strain() const { return reference_strain_; }
+
+ private:
+  void build(double strain, const std::vector<Vec3>& positions, const std::vector<std::pair<PairId, Vec3>>& stretches,
+             double time);
+  void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
+  void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
+  std::size_t contact_signature() const;
+  SlotInputs slot_inputs(std::size_t s) const;
+  // dy/dγ for velocities u (relative to U∞) at the last assembled geometry.
+  void rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot);
+  void assemble_only(double t, const double* y);  // geometry, R and forces; no factorization
+  void invalidate() { evaluated_t_ = std::numeric_limits<double>::quiet_NaN(); }
+
+  SuspensionSettings settings_;
+  std::vector<double> radii_;
+  Box box_;
+  StateLayout layout_;
+  std::vector<double> reference_positions_;  // 3n, wrapped at the last rebuild
+  double reference_strain_ = 0;
+  std::vector<double> state_;
+  std::vector<ContactMode> modes_;
+  ForceBalance balance_;
+  NewtonSystem newton_;
+  std::vector<PairLinearization> linearization_;
+  // Cache of the last evaluation.
+  std::vector<double> evaluated_y_;
+  double evaluated_t_ = -1e300;
+  Eigen::VectorXd velocity_;
+  double shear_rate_ = 1;
+  double max_speed_ = 0;
+  std::size_t last_signature_ = 0;
+  long rebuilds_ = 0;
+  std::vector<double> positions_scratch_;
+};
+
+}  // namespace oobleck

@@ -1,0 +1,159 @@
+#include "oobleck/problem/newton_system.hpp"
+
+#include <Eigen/Dense>
+
+namespace oobleck {
+
+namespace {
+// (I − γ e_x e_zᵀ)⁻¹: the affine flow makes dx/dγ depend on z.
+Eigen::Matrix3d position_lambda_inverse(double gamma) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
+  m(0, 2) = gamma;
+  return m;
+}
+}  // namespace
+
+void NewtonSystem::set_pattern(const BlockSparseMatrix& r) {
+  matrix_ = r;
+  solver_ = make_sparse_solver(backend_, false);
+  ScopedTimer t(costs_.factorization);
+  solver_->analyze(matrix_);
+  valid_ = false;
+}
+
+void NewtonSystem::setup(const SystemLinearization& lin, double gamma, std::size_t signature) {
+  lin_ = lin;
+  gamma_ = gamma;
+  signature_ = signature;
+  const PairList& pairs = *lin.pairs;
+  {
+    ScopedTimer t(costs_.assembly);
+    if (handles_.size() != pairs.size()) {
+      handles_.resize(pairs.size());
+      for (std::size_t s = 0; s < pairs.size(); ++s) {
+        const int i = pairs[s].i, j = pairs[s].j;
+        handles_[s] = {matrix_.block_handle(i, i), matrix_.block_handle(i, j), matrix_.block_handle(j, i),
+                       matrix_.block_handle(j, j)};
+      }
+    }
+    matrix_.values() = lin.resistance->values();
+    const double c = lin.rate_scale;
+    const Eigen::Matrix3d lx = position_lambda_inverse(gamma);
+    stretch_lambda_inverse_.resize(pairs.size());
+    Eigen::Matrix<double, 12, 12> local;
+    BlockSparseMatrix::Block block;
+    for (std::size_t s = 0; s < pairs.size(); ++s) {
+      if (!lin.active[s]) {
+        stretch_lambda_inverse_[s] = Eigen::Matrix3d::Identity() / (1.0 + gamma * c * lin.stretch_decay);
+        continue;
+      }
+      const PairLinearization& p = (*lin.slots)[s];
+      const Eigen::Matrix3d lxi = (Eigen::Matrix3d::Identity() - gamma * c * p.rate_stretch).inverse();
+      stretch_lambda_inverse_[s] = lxi;
+      // Stretch rows of Λ⁻¹Q over (u_i, u_j); positions enter through the rate's r-dependence.
+      Eigen::Matrix<double, 3, 12> g = c * (lxi * p.rate_u);
+      const Eigen::Matrix3d through_positions = gamma * c * c * (lxi * p.rate_r * lx);
+      g.block<3, 3>(0, 0) -= through_positions;
+      g.block<3, 3>(0, 6) += through_positions;
+      local.noalias() = -gamma * (p.force_stretch * g);
+      const Eigen::Matrix<double, 12, 3> kr = gamma * c * (p.force_r * lx);
+      local.block<12, 3>(0, 0) += kr;  // −γ K_r (−1) c Lx⁻¹
+      local.block<12, 3>(0, 6) -= kr;
+      block = local.block<6, 6>(0, 0);
+      matrix_.add_block(handles_[s][0], block);
+      block = local.block<6, 6>(0, 6);
+      matrix_.add_block(handles_[s][1], block);
+      block = local.block<6, 6>(6, 0);
+      matrix_.add_block(handles_[s][2], block);
+      block = local.block<6, 6>(6, 6);
+      matrix_.add_block(handles_[s][3], block);
+    }
+  }
+  ScopedTimer t(costs_.factorization);
+  solver_->factor(matrix_);
+  ++costs_.factorizations;
+  valid_ = true;
+}
+
+void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
+  const StateLayout& layout = *lin_.layout;
+  const Eigen::Matrix3d lx = position_lambda_inverse(gamma_);
+  for (std::size_t p = 0; p < layout.particles(); ++p) {
+    const std::size_t o = layout.displacement(p);
+    Eigen::Map<Eigen::Vector3d>(v + o) = lx * Eigen::Map<const Eigen::Vector3d>(b + o);
+  }
+  const PairList& pairs = *lin_.pairs;
+  const double c = lin_.rate_scale;
+  for (std::size_t s = 0; s < layout.slots(); ++s) {
+    const std::size_t o = layout.stretch(s);
+    Eigen::Vector3d rhs = Eigen::Map<const Eigen::Vector3d>(b + o);
+    if (lin_.active[s]) {
+      const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(pairs[s].i)), vj(v + layout.displacement(pairs[s].j));
+      rhs += gamma_ * c * ((*lin_.slots)[s].rate_r * (vj - vi));
+    }
+    Eigen::Map<Eigen::Vector3d>(v + o) = stretch_lambda_inverse_[s] * rhs;
+  }
+  if (layout.has_time()) v[layout.time()] = b[layout.time()];
+}
+
+void NewtonSystem::apply_k(const double* v, Eigen::VectorXd& f) const {
+  const StateLayout& layout = *lin_.layout;
+  const PairList& pairs = *lin_.pairs;
+  f.setZero(6 * layout.particles());
+  for (std::size_t s = 0; s < layout.slots(); ++s) {
+    if (!lin_.active[s]) continue;
+    const int i = pairs[s].i, j = pairs[s].j;
+    const PairLinearization& p = (*lin_.slots)[s];
+    const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(i)), vj(v + layout.displacement(j)),
+        vs(v + layout.stretch(s));
+    const Eigen::Matrix<double, 12, 1> df = p.force_r * (vj - vi) + p.force_stretch * vs;
+    f.segment<6>(6 * i) += df.head<6>();
+    f.segment<6>(6 * j) += df.tail<6>();
+  }
+}
+
+void NewtonSystem::add_gamma_q(const Eigen::VectorXd& w, double* b) const {
+  const StateLayout& layout = *lin_.layout;
+  const PairList& pairs = *lin_.pairs;
+  const double gc = gamma_ * lin_.rate_scale;
+  for (std::size_t p = 0; p < layout.particles(); ++p)
+    Eigen::Map<Eigen::Vector3d>(b + layout.displacement(p)) += gc * w.segment<3>(6 * p);
+  for (std::size_t s = 0; s < layout.slots(); ++s) {
+    if (!lin_.active[s]) continue;
+    Eigen::Matrix<double, 12, 1> ws;
+    ws << w.segment<6>(6 * pairs[s].i), w.segment<6>(6 * pairs[s].j);
+    Eigen::Map<Eigen::Vector3d>(b + layout.stretch(s)) += gc * ((*lin_.slots)[s].rate_u * ws);
+  }
+}
+
+void NewtonSystem::solve(const double* b, double* z) {
+  ScopedTimer t(costs_.solves);
+  const std::size_t n = lin_.layout->size();
+  std::vector<double> v(n), bb(b, b + n);
+  apply_lambda_inverse(b, v.data());
+  Eigen::VectorXd f, w(6 * lin_.layout->particles());
+  apply_k(v.data(), f);
+  solver_->solve(f.data(), w.data());
+  ++costs_.solve_calls;
+  add_gamma_q(w, bb.data());
+  apply_lambda_inverse(bb.data(), z);
+}
+
+void NewtonSystem::solve_dae(const double* b_y, const double* b_u, double* dy, double* du) {
+  ScopedTimer t(costs_.solves);
+  const std::size_t n = lin_.layout->size(), m = 6 * lin_.layout->particles();
+  std::vector<double> v(n), bb(b_y, b_y + n);
+  apply_lambda_inverse(b_y, v.data());
+  Eigen::VectorXd f;
+  apply_k(v.data(), f);
+  f = gamma_ * f + Eigen::Map<const Eigen::VectorXd>(b_u, static_cast<Eigen::Index>(m));
+  Eigen::Map<Eigen::VectorXd> w(du, static_cast<Eigen::Index>(m));
+  solver_->solve(f.data(), du);
+  ++costs_.solve_calls;
+  // δy = γ Λ⁻¹ (b_y + Q δu): add_gamma_q adds γQ, so scale b_y by γ first.
+  for (double& x : bb) x *= gamma_;
+  add_gamma_q(w, bb.data());
+  apply_lambda_inverse(bb.data(), dy);
+}
+
+}  // namespace oobleck
