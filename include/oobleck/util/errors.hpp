@@ -21,7 +21,13 @@ class InputError : public std::runtime_error {
 
   static std::string locate(const std::filesystem::path& file, long line) {
     if (file.empty()) return "";
-    return file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
+    std::string s = file.string();  // built with += : GCC 12 warns falsely on the + chain (PR 105329)
+    if (line > 0) {
+      s += ':';
+      s += std::to_string(line);
+    }
+    s += ": ";
+    return s;
   }
 
  private:

@@ -1,0 +1,41 @@
+// Reading and writing particle configurations: LF_DEM text (.dat/.txt) and oobleck HDF5 (.h5).
+// Not the run output: run.h5 as a whole is written by the output observer, which stores its
+// initial configuration and snapshots through write_configuration(Group&, …).
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "oobleck/geometry/configuration.hpp"
+#include "oobleck/io/hdf5.hpp"
+
+namespace oobleck {
+
+// HDF5 layout (in /configuration of a configuration file, or in any run-file subgroup):
+// datasets positions (n × 3, a1 units) and radii (n); attributes lx, ly, lz, strain and
+// format = configuration_format.
+inline constexpr std::string_view configuration_format = "oobleck-configuration-1";
+
+// LF_DEM text: "# np1 np2 vf lx ly lz vf1 vf2 disp", "# <values>", then "x y z a" per line.
+// Strain = disp / lz. Every problem is an InputError naming the file and line. Positions are
+// kept as written (not wrapped into the box).
+Configuration read_lfdem(const std::filesystem::path& file);
+// Numbers in their shortest exact form, so reading back gives the same doubles (strain up to
+// the rounding of disp = strain · lz). np1 counts the particles of the smallest radius, np2
+// the rest; particles keep their order.
+void write_lfdem(const std::filesystem::path& file, const Configuration& configuration);
+
+// A file holding one configuration in /configuration (created or truncated).
+void write_configuration_hdf5(const std::filesystem::path& file, const Configuration& configuration);
+Configuration read_configuration_hdf5(const std::filesystem::path& file);
+
+// The same layout in an open group (run-file initial configuration, snapshots/<k>).
+void write_configuration(hdf5::Group& group, const Configuration& configuration);
+Configuration read_configuration(const hdf5::Group& group);
+
+// By extension: .dat or .txt → LF_DEM text, .h5 or .hdf5 → HDF5 (case-insensitive); else
+// InputError. Every configuration read has passed Configuration::validate().
+Configuration read_configuration(const std::filesystem::path& file);
+void write_configuration(const std::filesystem::path& file, const Configuration& configuration);
+
+}  // namespace oobleck

@@ -1,0 +1,283 @@
+#include "oobleck/io/configuration_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "oobleck/util/errors.hpp"
+
+namespace oobleck {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* lfdem_header_names = "np1 np2 vf lx ly lz vf1 vf2 disp";
+constexpr const char* lfdem_particle_fields = "expected 4 numbers 'x y z a'";
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    std::size_t end = i;
+    while (end < line.size() && !std::isspace(static_cast<unsigned char>(line[end]))) ++end;
+    if (end > i) fields.push_back(line.substr(i, end - i));
+    i = end;
+  }
+  return fields;
+}
+
+// The whole field as a number (from_chars: locale-independent, rejects trailing junk).
+bool parse_number(const std::string& field, double& value) {
+  const char* first = field.data();
+  const char* last = first + field.size();
+  if (first < last && *first == '+') ++first;
+  const auto [end, ec] = std::from_chars(first, last, value);
+  return ec == std::errc{} && end == last && first != last;
+}
+
+bool is_blank(const std::string& line) {
+  return std::all_of(line.begin(), line.end(), [](unsigned char c) { return std::isspace(c); });
+}
+
+// Reads lines counting them; drops a Windows '\r'.
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : in_(in) {}
+  bool next(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++number_;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  }
+  long number() const { return number_; }
+
+ private:
+  std::istream& in_;
+  long number_ = 0;
+};
+
+void require_readable_file(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw InputError(file, 0, "configuration file does not exist");
+  if (fs::is_directory(file, ec)) throw InputError(file, 0, "is a directory, expected a configuration file");
+}
+
+// A configuration that fails validate() is bad input in this file.
+void validate_read(const Configuration& configuration, const fs::path& file, const std::string& where = "") {
+  try {
+    configuration.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, where + e.what());
+  }
+}
+
+InputError input_error_from(const hdf5::Error& e) {
+  if (e.object() == "/") return InputError(e.file(), 0, e.description());
+  return InputError(e.file(), 0, "object '" + e.object() + "': " + e.description());
+}
+
+double volume_of(double radius) { return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+Configuration read_lfdem(const fs::path& file) {
+  require_readable_file(file);
+  std::ifstream in(file);
+  if (!in) throw InputError(file, 0, fmt::format("cannot open configuration file for reading ({})", std::strerror(errno)));
+  LineReader reader(in);
+  std::string line;
+
+  const std::string expected_names = fmt::format("expected the LF_DEM header '# {}'", lfdem_header_names);
+  if (!reader.next(line)) throw InputError(file, 1, "file is empty, " + expected_names);
+  if (line.empty() || line.front() != '#') throw InputError(file, 1, expected_names);
+  if (split_fields(line.substr(1)) != split_fields(lfdem_header_names)) throw InputError(file, 1, expected_names);
+
+  const std::string expected_values = fmt::format("expected '# ' and 9 numbers '{}'", lfdem_header_names);
+  if (!reader.next(line)) throw InputError(file, 2, "file ends after the first header line, " + expected_values);
+  if (line.empty() || line.front() != '#') throw InputError(file, 2, expected_values);
+  const auto header_fields = split_fields(line.substr(1));
+  if (header_fields.size() != 9)
+    throw InputError(file, 2, fmt::format("{}, found {} fields", expected_values, header_fields.size()));
+  double header[9];
+  for (int k = 0; k < 9; ++k)
+    if (!parse_number(header_fields[k], header[k]))
+      throw InputError(file, 2, fmt::format("{}, '{}' is not a number", expected_values, header_fields[k]));
+  const auto header_name = split_fields(lfdem_header_names);
+  for (int k : {0, 1})
+    if (!(header[k] >= 0 && header[k] < 1e12 && std::floor(header[k]) == header[k]))
+      throw InputError(file, 2, fmt::format("{} = {} is not a particle count (accepted: integer ≥ 0)", header_name[k],
+                                            header_fields[k]));
+  for (int k : {3, 4, 5})
+    if (!(header[k] > 0 && std::isfinite(header[k])))
+      throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", header_name[k], header_fields[k]));
+  if (!std::isfinite(header[8])) throw InputError(file, 2, fmt::format("disp = {} is not finite", header_fields[8]));
+  const auto expected_count = static_cast<std::size_t>(header[0] + header[1]);
+
+  Configuration configuration;
+  configuration.box = Box(header[3], header[4], header[5]);
+  configuration.strain = header[8] / header[5];  // disp is the Lees-Edwards shift strain · lz
+  configuration.positions.reserve(expected_count);
+  configuration.radii.reserve(expected_count);
+  while (reader.next(line)) {
+    if (is_blank(line)) continue;
+    const long at = reader.number();
+    const auto fields = split_fields(line);
+    if (fields.size() != 4) throw InputError(file, at, fmt::format("{}, found {} fields", lfdem_particle_fields, fields.size()));
+    double value[4];
+    for (int k = 0; k < 4; ++k)
+      if (!parse_number(fields[k], value[k]))
+        throw InputError(file, at, fmt::format("{}, '{}' is not a number", lfdem_particle_fields, fields[k]));
+    if (configuration.size() == expected_count)
+      throw InputError(file, at, fmt::format("more particle lines than np1 + np2 = {} in the header (line 2)", expected_count));
+    if (!(std::isfinite(value[0]) && std::isfinite(value[1]) && std::isfinite(value[2])))
+      throw InputError(file, at, fmt::format("position ({} {} {}) is not finite", fields[0], fields[1], fields[2]));
+    if (!(value[3] > 0 && std::isfinite(value[3])))
+      throw InputError(file, at, fmt::format("radius a = {} is out of range (accepted: > 0)", fields[3]));
+    configuration.positions.emplace_back(value[0], value[1], value[2]);
+    configuration.radii.push_back(value[3]);
+  }
+  if (in.bad()) throw InputError(file, reader.number(), "read error");
+  if (configuration.size() != expected_count)
+    throw InputError(file, 2, fmt::format("header says np1 + np2 = {} particles, but the file has {} particle lines",
+                                          expected_count, configuration.size()));
+  validate_read(configuration, file);
+  return configuration;
+}
+
+void write_lfdem(const fs::path& file, const Configuration& configuration) {
+  const Configuration& c = configuration;
+  const double smallest = c.radii.empty() ? 0.0 : *std::min_element(c.radii.begin(), c.radii.end());
+  std::size_t np1 = 0;
+  double small_volume = 0, large_volume = 0;
+  for (double a : c.radii) {
+    if (a == smallest) {
+      ++np1;
+      small_volume += volume_of(a);
+    } else {
+      large_volume += volume_of(a);
+    }
+  }
+  const double box_volume = c.box.volume();
+  // fmt's "{}" is the shortest representation that reads back as the same double.
+  std::string text = fmt::format("# {}\n# {} {} {} {} {} {} {} {} {}\n", lfdem_header_names, np1, c.size() - np1,
+                                 (small_volume + large_volume) / box_volume, c.box.lx(), c.box.ly(), c.box.lz(),
+                                 small_volume / box_volume, large_volume / box_volume, c.strain * c.box.lz());
+  auto out_text = std::back_inserter(text);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Vec3& x = c.positions[i];
+    fmt::format_to(out_text, "{} {} {} {}\n", x.x(), x.y(), x.z(), i < c.radii.size() ? c.radii[i] : 0.0);
+  }
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(file, 0, fmt::format("cannot open configuration file for writing ({})", std::strerror(errno)));
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) throw InputError(file, 0, "cannot write configuration file");
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void write_configuration(hdf5::Group& group, const Configuration& configuration) {
+  group.write("positions", configuration.positions);
+  group.write("radii", configuration.radii);
+  group.write_attribute("lx", configuration.box.lx());
+  group.write_attribute("ly", configuration.box.ly());
+  group.write_attribute("lz", configuration.box.lz());
+  group.write_attribute("strain", configuration.strain);
+  group.write_attribute("format", std::string(configuration_format));
+}
+
+Configuration read_configuration(const hdf5::Group& group) {
+  const fs::path& file = group.file_path();
+  const std::string where = group.path() + ": ";
+  try {
+    if (!group.has_attribute("format"))
+      throw InputError(file, 0, fmt::format("{}missing attribute 'format' (accepted: '{}')", where, configuration_format));
+    const std::string format = group.read_attribute_string("format");
+    if (format != configuration_format)
+      throw InputError(file, 0, fmt::format("{}format = '{}' is not supported (accepted: '{}')", where, format,
+                                            configuration_format));
+    Configuration configuration;
+    configuration.positions = group.read_vec3s("positions");
+    configuration.radii = group.read_doubles("radii");
+    configuration.box = Box(group.read_attribute_double("lx"), group.read_attribute_double("ly"),
+                            group.read_attribute_double("lz"));
+    configuration.strain = group.read_attribute_double("strain");
+    validate_read(configuration, file, where);
+    return configuration;
+  } catch (const hdf5::Error& e) {
+    throw input_error_from(e);
+  } catch (const std::invalid_argument& e) {  // from Box: lengths not positive
+    throw InputError(file, 0, where + e.what());
+  }
+}
+
+void write_configuration_hdf5(const fs::path& file, const Configuration& configuration) {
+  hdf5::File out = [&] {
+    try {
+      return hdf5::File::create(file);
+    } catch (const hdf5::Error& e) {
+      throw input_error_from(e);  // an unwritable output path is a bad command-line value
+    }
+  }();
+  hdf5::Group group = out.group("configuration");
+  write_configuration(group, configuration);
+  out.flush();  // report a failed write here rather than lose it in a destructor
+}
+
+Configuration read_configuration_hdf5(const fs::path& file) {
+  require_readable_file(file);
+  try {
+    const hdf5::File in = hdf5::File::open_read_only(file);
+    return read_configuration(in.open_group("configuration"));
+  } catch (const hdf5::Error& e) {
+    throw input_error_from(e);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+enum class ConfigurationFormat { lfdem, hdf5 };
+
+ConfigurationFormat format_from_extension(const fs::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".dat" || extension == ".txt") return ConfigurationFormat::lfdem;
+  if (extension == ".h5" || extension == ".hdf5") return ConfigurationFormat::hdf5;
+  const std::string found = extension.empty() ? "no extension" : "extension '" + extension + "'";
+  throw InputError(file, 0, fmt::format("configuration file has {} (accepted: .dat, .txt for LF_DEM text; "
+                                        ".h5, .hdf5 for HDF5)", found));
+}
+
+}  // namespace
+
+Configuration read_configuration(const fs::path& file) {
+  return format_from_extension(file) == ConfigurationFormat::lfdem ? read_lfdem(file) : read_configuration_hdf5(file);
+}
+
+void write_configuration(const fs::path& file, const Configuration& configuration) {
+  if (format_from_extension(file) == ConfigurationFormat::lfdem)
+    write_lfdem(file, configuration);
+  else
+    write_configuration_hdf5(file, configuration);
+}
+
+}  // namespace oobleck
