@@ -62,22 +62,40 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions,
   if (layout_.has_time()) state_[layout_.time()] = time;
   linearization_.assign(list.size(), PairLinearization{});
   modes_.assign(list.size(), ContactMode::automatic);
-  if (settings_.exact_events) {
-    // Exact events hold each pair's state between switches; start from the geometry.
-    const double* x = reference_positions_.data();
-    for (std::size_t s = 0; s < list.size(); ++s) {
-      const PairGeometry g = make_pair_geometry<double>(balance_.separation(s, x, strain), radii_[list[s].i],
-                                                        radii_[list[s].j]);
-      if (!g.in_contact()) {
-        modes_[s] = ContactMode::separated;
-        continue;
-      }
-      const Vec3 xi(state_.data() + layout_.stretch(s));
-      const Vec3 ts = xi - g.normal * g.normal.dot(xi);
-      modes_[s] = ts.norm() >= settings_.model.contact.cone(g.gap) && ts.norm() > 0 ? ContactMode::slip
-                                                                                      : ContactMode::stick;
+  held_ = false;
+  // Exact events hold each pair's state between switches; start from the geometry.
+  if (settings_.exact_events) modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.stretch_begin());
+  invalidate();
+}
+
+void Suspension::modes_from_geometry(double strain, const double* x, const double* stretches) {
+  const PairList& list = balance_.pairs();
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    const PairGeometry g =
+        make_pair_geometry<double>(balance_.separation(s, x, strain), radii_[list[s].i], radii_[list[s].j]);
+    if (!g.in_contact()) {
+      modes_[s] = ContactMode::separated;
+      continue;
     }
+    const Vec3 xi(stretches + 3 * s);
+    const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
+    modes_[s] = ts > 0 && ts >= settings_.model.contact.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
   }
+}
+
+void Suspension::hold_modes(double t, const double* y) {
+  if (settings_.exact_events) return;  // already held between events
+  std::vector<double> x(3 * radii_.size());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
+  modes_from_geometry(t, x.data(), y + layout_.stretch_begin());
+  held_ = true;
+  invalidate();
+}
+
+void Suspension::release_modes() {
+  if (settings_.exact_events || !held_) return;
+  std::fill(modes_.begin(), modes_.end(), ContactMode::automatic);
+  held_ = false;
   invalidate();
 }
 
@@ -118,8 +136,7 @@ void Suspension::assemble_only(double t, const double* y) {
   const std::size_t n3 = 3 * radii_.size();
   positions_scratch_.resize(n3);
   for (std::size_t k = 0; k < n3; ++k) positions_scratch_[k] = reference_positions_[k] + y[k];
-  balance_.assemble(positions_scratch_.data(), t, y + layout_.stretch_begin(),
-                    settings_.exact_events ? modes_.data() : nullptr);
+  balance_.assemble(positions_scratch_.data(), t, y + layout_.stretch_begin(), uses_modes() ? modes_.data() : nullptr);
 }
 
 std::size_t Suspension::contact_signature() const {
@@ -190,7 +207,7 @@ void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_r
     if (terms[s].touching || xi.squaredNorm() > 0) {
       Vec12T<double> v;
       v << u.segment<6>(6 * pairs[s].i), u.segment<6>(6 * pairs[s].j);
-      const ContactMode mode = settings_.exact_events ? modes_[s] : ContactMode::automatic;
+      const ContactMode mode = uses_modes() ? modes_[s] : ContactMode::automatic;
       rate = slot_stretch_rate<double>(terms[s].geometry, terms[s].touching, xi, v, shear_rate,
                                        settings_.model.contact, mode);
       if (terms[s].contact.sliding) speed = std::max(speed, rate.norm());
@@ -200,7 +217,7 @@ void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_r
     for (int k = 0; k < 3; ++k) ydot[o + k] = c * rate[k];
   }
   if (layout_.has_time()) ydot[layout_.time()] = c;
-  max_speed_ = speed;
+  max_speed_ = c * speed;  // per unit strain
 }
 
 void Suspension::rhs(double t, const double* y, double* ydot) {
@@ -222,7 +239,7 @@ SlotInputs Suspension::slot_inputs(std::size_t s) const {
   in.stretch = balance_.stretches()[s];
   in.ai = radii_[balance_.pairs()[s].i];
   in.aj = radii_[balance_.pairs()[s].j];
-  in.mode = settings_.exact_events ? modes_[s] : ContactMode::automatic;
+  in.mode = uses_modes() ? modes_[s] : ContactMode::automatic;
   in.velocity = balance_.pair_velocity(s, velocity_);
   in.shear_rate = shear_rate_;
   return in;
@@ -253,6 +270,7 @@ SystemLinearization make_linearization(const StateLayout& layout, const ForceBal
 }  // namespace
 
 void Suspension::newton_setup(double t, const double* y, double gamma) {
+  dae_mode_ = false;
   evaluate(t, y);
   linearize(t, y);
   try {
@@ -265,6 +283,17 @@ void Suspension::newton_setup(double t, const double* y, double gamma) {
 }
 
 void Suspension::newton_solve(const double* b, double* z) { newton_.solve(b, z); }
+
+void Suspension::newton_refresh() {
+  if (dae_mode_) {
+    const std::vector<double> y = dae_y_, u = dae_u_;
+    dae_setup(dae_t_, y.data(), u.data(), newton_.gamma());
+    return;
+  }
+  if (evaluated_y_.size() != layout_.size()) return;
+  const std::vector<double> y = evaluated_y_;
+  newton_setup(evaluated_t_, y.data(), newton_.gamma());
+}
 
 void Suspension::algebraic_state(double t, const double* y, double* u) {
   evaluate(t, y);
@@ -284,6 +313,10 @@ void Suspension::dae_residual(double t, const double* y, const double* yp, const
   rates(y, uu, 1.0, res_y);
   for (std::size_t k = 0; k < layout_.size(); ++k) res_y[k] = yp[k] - res_y[k];
   last_signature_ = contact_signature();
+  dae_mode_ = true;
+  dae_t_ = t;
+  dae_y_.assign(y, y + layout_.size());
+  dae_u_.assign(u, u + m);
 }
 
 void Suspension::dae_setup(double t, const double* y, const double* u, double gamma) {
@@ -394,17 +427,29 @@ bool Suspension::needs_restart(double t, const double* y) const {
 
 void Suspension::restart(double t, const double* y) {
   const double time = layout_.has_time() ? y[layout_.time()] : 0.0;
-  // Keep stretches of touching pairs only: a separated pair's stretch is dropped.
+  // Keep the stretches (and, with exact events, the held modes) of touching pairs only:
+  // a separated pair's stretch is dropped.
   std::vector<std::pair<PairId, Vec3>> keep;
+  std::vector<std::pair<PairId, ContactMode>> held;
   const auto& pairs = balance_.pairs();
   const std::vector<Vec3> x = positions(y);
   for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const Vec3 xi(y + layout_.stretch(s));
-    if (xi.squaredNorm() == 0) continue;
     const Vec3 r = x[pairs[s].j] - x[pairs[s].i] + box_.image_offset(pairs[s].image, t);
-    if (r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j]) keep.emplace_back(pairs.id(s), xi);
+    const bool touching = settings_.exact_events ? modes_[s] != ContactMode::separated
+                                                 : r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j];
+    if (settings_.exact_events && touching) held.emplace_back(pairs.id(s), modes_[s]);
+    const Vec3 xi(y + layout_.stretch(s));
+    if (touching && xi.squaredNorm() > 0) keep.emplace_back(pairs.id(s), xi);
   }
   build(t, x, keep, time);
+  if (settings_.exact_events) {
+    for (auto& m : modes_) m = ContactMode::separated;
+    const std::size_t n = radii_.size();
+    for (const auto& [id, mode] : held) {
+      const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
+      if (s >= 0) modes_[s] = mode;
+    }
+  }
   ++rebuilds_;
 }
 

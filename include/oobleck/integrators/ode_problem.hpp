@@ -30,6 +30,9 @@ class OdeProblem {
   virtual void newton_solve(const double* b, double* z) = 0;
   // True when the RHS was last evaluated with a different contact set than the setup saw.
   virtual bool newton_stale() const = 0;
+  // Re-linearize at the last RHS evaluation with the γ of the last setup (a stale
+  // Newton matrix across a contact change converges to wrong answers: numerics.md).
+  virtual void newton_refresh() = 0;
 
   // Fully implicit (DAE) form with algebraic unknowns u: F = [y' − g(y, u); A(y) u − b(y)].
   virtual std::size_t algebraic_size() const { return 0; }
@@ -62,6 +65,11 @@ class OdeProblem {
   // and re-initializes from the new state (whose size may differ).
   virtual bool needs_restart(double t, const double* y) const = 0;
   virtual void restart(double t, const double* y) = 0;  // then state() is the new state
+
+  // Hold every discrete state (contact, stick/slip) at its value at (t, y) until
+  // release_modes(): a fixed implicit step then solves a smooth system.
+  virtual void hold_modes(double t, const double* y) { (void)t, (void)y; }
+  virtual void release_modes() {}
 
   // Post-step projection for fixed-step methods (Coulomb cone, dropped stretches).
   virtual void project(double t, double* y) { (void)t, (void)y; }

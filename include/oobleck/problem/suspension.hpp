@@ -58,6 +58,7 @@ class Suspension final : public OdeProblem {
   void newton_setup(double t, const double* y, double gamma) override;
   void newton_solve(const double* b, double* z) override;
   bool newton_stale() const override { return newton_.signature() != last_signature_; }
+  void newton_refresh() override;
   std::size_t algebraic_size() const override { return 6 * particle_count(); }
   void algebraic_state(double t, const double* y, double* u) override;
   void dae_residual(double t, const double* y, const double* yp, const double* u, double* res_y,
@@ -71,6 +72,8 @@ class Suspension final : public OdeProblem {
   bool needs_restart(double t, const double* y) const override;
   void restart(double t, const double* y) override;
   void project(double t, double* y) override;
+  void hold_modes(double t, const double* y) override;
+  void release_modes() override;
   double max_relative_speed() const override { return max_speed_; }
 
   // Observables of the state y at strain t (one force-balance solve).
@@ -101,6 +104,8 @@ class Suspension final : public OdeProblem {
   void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
   std::size_t contact_signature() const;
+  void modes_from_geometry(double strain, const double* x, const double* stretches);
+  bool uses_modes() const { return settings_.exact_events || held_; }
   SlotInputs slot_inputs(std::size_t s) const;
   // dy/dγ for velocities u (relative to U∞) at the last assembled geometry.
   void rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot);
@@ -127,6 +132,11 @@ class Suspension final : public OdeProblem {
   std::size_t last_signature_ = 0;
   long rebuilds_ = 0;
   std::vector<double> positions_scratch_;
+  // The last DAE residual point (refreshes of the DAE Newton matrix re-linearize there).
+  bool held_ = false;
+  bool dae_mode_ = false;
+  double dae_t_ = 0;
+  std::vector<double> dae_y_, dae_u_;
 };
 
 }  // namespace oobleck

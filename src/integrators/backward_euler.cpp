@@ -1,0 +1,182 @@
+#include "oobleck/integrators/backward_euler.hpp"
+
+#include <kinsol/kinsol.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "oobleck/util/errors.hpp"
+#include "oobleck/util/timer.hpp"
+
+namespace oobleck {
+
+BackwardEuler::BackwardEuler(OdeProblem& problem, const IntegratorParameters& p, double t0)
+    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+  if (!p.dt) throw InputError("integrator.method = backward-euler needs integrator.dt (a fixed strain step)");
+  dt_ = *p.dt;
+  create();
+}
+
+BackwardEuler::~BackwardEuler() { destroy(); }
+
+void BackwardEuler::create() {
+  const std::size_t ny = y_.size(), nu = problem_.algebraic_size();
+  u_.resize(nu);
+  problem_.algebraic_state(t_, y_.data(), u_.data());
+  w_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
+  uscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
+  fscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
+  mem_ = KINCreate(ctx_);
+  if (!mem_) throw SolverError("KINCreate failed");
+  KINSetErrHandlerFn(mem_, error_callback, this);
+  if (KINInit(mem_, residual_callback, w_->get()) < 0) throw SolverError("KINInit failed");
+  KINSetUserData(mem_, this);
+  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this](const double* b, double* x) {
+    try {
+      if (problem_.newton_stale()) {
+        problem_.newton_refresh();
+        ++refreshes_;
+      }
+      const std::size_t ny = y_.size();
+      // J_BE = diag(dt, 1) · J_DAE(α = 1/dt): rescale the state rows.
+      std::vector<double> by(b, b + ny);
+      for (double& v : by) v /= dt_;
+      problem_.dae_solve(by.data(), b + ny, x, x + ny);
+      return 0;
+    } catch (const RecoverableFailure&) {
+      return 1;
+    } catch (...) {
+      pending_ = std::current_exception();
+      return -1;
+    }
+  });
+  KINSetLinearSolver(mem_, ls_->solver(), ls_->matrix());
+  KINSetJacFn(mem_, jacobian_callback);
+  KINSetMaxSetupCalls(mem_, 1);  // exact Newton: a fresh linearization every iteration
+  KINSetNumMaxIters(mem_, 50);
+  KINSetFuncNormTol(mem_, 1.0);
+  KINSetScaledStepTol(mem_, 1e-6);
+}
+
+void BackwardEuler::destroy() {
+  if (mem_) KINFree(&mem_);
+  mem_ = nullptr;
+  ls_.reset();
+}
+
+IntegratorStats BackwardEuler::stats() const {
+  IntegratorStats s = stats_;
+  s.newton_iters = iterations_done_;
+  s.linear_setups = setups_done_ + refreshes_;
+  s.newton_refreshes = refreshes_;
+
+  return s;
+}
+
+void BackwardEuler::restart() {
+  problem_.restart(t_, y_.data());
+  y_ = problem_.state();
+  destroy();
+  create();
+  ++stats_.rebuilds;
+  ++stats_.reinits;
+}
+
+void BackwardEuler::step(double dt) {
+  const std::size_t ny = y_.size(), nu = u_.size();
+  dt_ = dt;
+  y_old_ = y_;
+  // Explicit predictor from the converged (y_n, u_n): y* = y_n + dt g(y_n, u_n).
+  std::vector<double> ry(ny), ru(nu), zero(ny, 0.0);
+  problem_.dae_residual(t_, y_.data(), zero.data(), u_.data(), ry.data(), ru.data());
+  ++stats_.rhs_evals;
+  double* w = w_->data();
+  for (std::size_t k = 0; k < ny; ++k) w[k] = y_[k] - dt * ry[k];
+  std::copy(u_.begin(), u_.end(), w + ny);
+  // Scales: state rows in units of atol; force rows so that a residual r moves the state
+  // by about dt·r (R ≥ drag ~ 1): their floor is stiffness × round-off, far below this.
+  const double force_scale = problem_.algebraic_scale();
+  for (std::size_t k = 0; k < ny; ++k) uscale_->data()[k] = fscale_->data()[k] = 1.0 / params_.atol;
+  for (std::size_t k = ny; k < ny + nu; ++k) {
+    uscale_->data()[k] = dt / params_.atol;
+    fscale_->data()[k] = std::min(dt / params_.atol, 1e12 / force_scale);
+  }
+  // Contact and stick/slip states are decided at the start of the step (as LF_DEM does):
+  // the step's nonlinear system is then smooth and Newton converges.
+  problem_.hold_modes(t_, y_.data());
+  t_ += dt;  // the residual is evaluated at the new time
+  const int flag = KINSol(mem_, w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
+  problem_.release_modes();
+  long iterations = 0;
+  KINGetNumNonlinSolvIters(mem_, &iterations);  // per KINSol call
+  iterations_done_ += iterations;
+  if (pending_) {
+    auto e = pending_;
+    pending_ = nullptr;
+    std::rethrow_exception(e);
+  }
+  if (flag < 0)
+    throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}): {}", t_, KINGetReturnFlagName(flag), last_message_));
+  std::copy(w, w + ny, y_.begin());
+  std::copy(w + ny, w + ny + nu, u_.begin());
+  last_step_ = dt;
+  ++stats_.steps;
+}
+
+void BackwardEuler::advance(double t_out) {
+  WallTimer timer;
+  while (t_ < t_out) {
+    double dt = *params_.dt;
+    const bool last = t_ + dt > t_out - 1e-9 * dt;
+    if (last) dt = t_out - t_;
+    step(dt);
+    if (last) t_ = t_out;
+    problem_.project(t_, y_.data());
+    problem_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+  }
+  stats_.wall_seconds += timer.seconds();
+}
+
+int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
+  auto* self = static_cast<BackwardEuler*>(self_ptr);
+  try {
+    const std::size_t ny = self->y_.size();
+    const double* w = N_VGetArrayPointer(wv);
+    double* g = N_VGetArrayPointer(gv);
+    std::vector<double> yp(ny);
+    for (std::size_t k = 0; k < ny; ++k) yp[k] = (w[k] - self->y_old_[k]) / self->dt_;
+    self->problem_.dae_residual(self->t_, w, yp.data(), w + ny, g, g + ny);
+    for (std::size_t k = 0; k < ny; ++k) g[k] *= self->dt_;
+    ++self->stats_.rhs_evals;
+    return 0;
+  } catch (const RecoverableFailure&) {
+    return 1;
+  } catch (...) {
+    self->pending_ = std::current_exception();
+    return -1;
+  }
+}
+
+int BackwardEuler::jacobian_callback(N_Vector wv, N_Vector, SUNMatrix, void* self_ptr, N_Vector, N_Vector) {
+  auto* self = static_cast<BackwardEuler*>(self_ptr);
+  try {
+    const double* w = N_VGetArrayPointer(wv);
+    self->problem_.dae_setup(self->t_, w, w + self->y_.size(), self->dt_);
+    ++self->setups_done_;
+    return 0;
+  } catch (const RecoverableFailure&) {
+    return 1;
+  } catch (...) {
+    self->pending_ = std::current_exception();
+    return -1;
+  }
+}
+
+void BackwardEuler::error_callback(int, const char* module, const char* function, char* msg, void* self_ptr) {
+  static_cast<BackwardEuler*>(self_ptr)->last_message_ = fmt::format("{} {}: {}", module, function, msg);
+}
+
+}  // namespace oobleck

@@ -1,0 +1,175 @@
+#include "oobleck/integrators/cvode_bdf.hpp"
+
+#include <cvode/cvode.h>
+
+#include <fmt/format.h>
+
+#include "oobleck/util/errors.hpp"
+#include "oobleck/util/timer.hpp"
+
+namespace oobleck {
+
+CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0)
+    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+  create();
+}
+
+CvodeBdf::~CvodeBdf() { destroy(); }
+
+void CvodeBdf::check(int flag, const char* what) {
+  if (flag < 0) throw SolverError(fmt::format("CVODE {} failed ({}): {}", what, CVodeGetReturnFlagName(flag), last_message_));
+}
+
+void CvodeBdf::create() {
+  const std::size_t n = y_.size();
+  y_vec_ = std::make_unique<sundials::Vector>(n, ctx_);
+  atol_vec_ = std::make_unique<sundials::Vector>(n, ctx_);
+  std::copy(y_.begin(), y_.end(), y_vec_->data());
+  problem_.absolute_tolerances(params_.atol, atol_vec_->data());
+  mem_ = CVodeCreate(CV_BDF, ctx_);
+  if (!mem_) throw SolverError("CVodeCreate failed");
+  check(CVodeSetErrHandlerFn(mem_, error_callback, this), "SetErrHandlerFn");
+  check(CVodeInit(mem_, rhs_callback, t_, y_vec_->get()), "Init");
+  check(CVodeSetUserData(mem_, this), "SetUserData");
+  check(CVodeSVtolerances(mem_, params_.rtol, atol_vec_->get()), "SVtolerances");
+  check(CVodeSetMaxOrd(mem_, params_.max_order), "SetMaxOrd");
+  check(CVodeSetMaxNumSteps(mem_, params_.max_steps), "SetMaxNumSteps");
+  check(CVodeSetMaxConvFails(mem_, 50), "SetMaxConvFails");
+  check(CVodeSetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
+  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this](const double* b, double* x) {
+    try {
+      // The contact set changed since the setup: re-linearize at the current iterate.
+      if (problem_.newton_stale()) {
+        problem_.newton_refresh();
+        ++refreshes_;
+      }
+      problem_.newton_solve(b, x);
+      return 0;
+    } catch (const RecoverableFailure&) {
+      return 1;
+    } catch (...) {
+      pending_ = std::current_exception();
+      return -1;
+    }
+  });
+  check(CVodeSetLinearSolver(mem_, ls_->solver(), ls_->matrix()), "SetLinearSolver");
+  check(CVodeSetLinSysFn(mem_, linsys_callback), "SetLinSysFn");
+  if (problem_.root_count() > 0) check(CVodeRootInit(mem_, problem_.root_count(), root_callback), "RootInit");
+}
+
+void CvodeBdf::harvest(IntegratorStats& s) const {
+  if (!mem_) return;
+  long v = 0;
+  CVodeGetNumSteps(mem_, &v), s.steps += v;
+  CVodeGetNumRhsEvals(mem_, &v), s.rhs_evals += v;
+  CVodeGetNumNonlinSolvIters(mem_, &v), s.newton_iters += v;
+  CVodeGetNumNonlinSolvConvFails(mem_, &v), s.nonlinear_fails += v;
+  CVodeGetNumErrTestFails(mem_, &v), s.error_test_fails += v;
+  CVodeGetNumLinSolvSetups(mem_, &v), s.linear_setups += v;
+}
+
+void CvodeBdf::destroy() {
+  harvest(done_);  // CVodeReInit/CVodeFree zero the counters: keep them
+  if (mem_) CVodeFree(&mem_);
+  mem_ = nullptr;
+  ls_.reset();
+}
+
+IntegratorStats CvodeBdf::stats() const {
+  IntegratorStats s = done_;
+  harvest(s);
+  s.newton_refreshes = refreshes_;
+  s.linear_setups += refreshes_;
+  s.wall_seconds = wall_;
+  return s;
+}
+
+void CvodeBdf::restart() {
+  problem_.restart(t_, y_.data());
+  y_ = problem_.state();
+  destroy();
+  create();  // a fresh CVODE: the state length may have changed (ReInit does not check it)
+  ++done_.reinits;
+  ++done_.rebuilds;
+}
+
+void CvodeBdf::advance(double t_out) {
+  WallTimer timer;
+  while (t_ < t_out) {
+    check(CVodeSetStopTime(mem_, t_out), "SetStopTime");  // set per segment: there is no ClearStopTime
+    double t_reached = t_;
+    const int flag = CVode(mem_, t_out, y_vec_->get(), &t_reached, CV_ONE_STEP);
+    if (pending_) {
+      auto e = pending_;
+      pending_ = nullptr;
+      std::rethrow_exception(e);
+    }
+    check(flag, "step");
+    CVodeGetLastStep(mem_, &last_step_);
+    t_ = t_reached;
+    std::copy(y_vec_->data(), y_vec_->data() + y_.size(), y_.begin());
+    if (flag == CV_ROOT_RETURN) {
+      std::vector<int> which(problem_.root_count());
+      CVodeGetRootInfo(mem_, which.data());
+      ++done_.root_events;
+      if (problem_.handle_roots(t_, y_.data(), which.data()) > 0) {
+        // The contact state switched (and stretches may have jumped): start afresh.
+        problem_.restart(t_, y_.data());
+        y_ = problem_.state();
+        destroy();
+        create();
+        ++done_.reinits;
+      }
+      continue;
+    }
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+  }
+  wall_ += timer.seconds();
+}
+
+int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) {
+  auto* self = static_cast<CvodeBdf*>(self_ptr);
+  try {
+    self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return 0;
+  } catch (const RecoverableFailure&) {
+    return 1;
+  } catch (...) {
+    self->pending_ = std::current_exception();
+    return -1;
+  }
+}
+
+int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, booleantype, booleantype* jcur,
+                              double gamma, void* self_ptr, N_Vector, N_Vector, N_Vector) {
+  auto* self = static_cast<CvodeBdf*>(self_ptr);
+  try {
+    // Always a fresh linearization: the exact Jacobian is cheap next to a stale one.
+    self->problem_.newton_setup(t, N_VGetArrayPointer(y), gamma);
+    *jcur = SUNTRUE;
+    return 0;
+  } catch (const RecoverableFailure&) {
+    return 1;
+  } catch (...) {
+    self->pending_ = std::current_exception();
+    return -1;
+  }
+}
+
+int CvodeBdf::root_callback(double t, N_Vector y, double* g, void* self_ptr) {
+  auto* self = static_cast<CvodeBdf*>(self_ptr);
+  try {
+    self->problem_.roots(t, N_VGetArrayPointer(y), g);
+    return 0;
+  } catch (...) {
+    self->pending_ = std::current_exception();
+    return -1;
+  }
+}
+
+void CvodeBdf::error_callback(int, const char* module, const char* function, char* msg, void* self_ptr) {
+  auto* self = static_cast<CvodeBdf*>(self_ptr);
+  self->last_message_ = fmt::format("{} {}: {}", module, function, msg);
+}
+
+}  // namespace oobleck

@@ -1,0 +1,59 @@
+#include "oobleck/integrators/fixed_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "oobleck/util/errors.hpp"
+#include "oobleck/util/timer.hpp"
+
+namespace oobleck {
+
+ExplicitStepper::ExplicitStepper(OdeProblem& problem, const IntegratorParameters& p, double t0, Scheme scheme)
+    : problem_(problem), params_(p), scheme_(scheme), t_(t0), y_(problem.state()) {}
+
+void ExplicitStepper::restart() {
+  problem_.restart(t_, y_.data());
+  y_ = problem_.state();
+  ++stats_.rebuilds;
+  ++stats_.reinits;
+}
+
+void ExplicitStepper::advance(double t_out) {
+  WallTimer timer;
+  auto eval = [&](double t, const std::vector<double>& y, std::vector<double>& f) {
+    f.resize(y.size());
+    try {
+      problem_.rhs(t, y.data(), f.data());
+    } catch (const RecoverableFailure& e) {
+      throw SolverError(fmt::format("{} at strain {:.6g}: {}", name(), t, e.what));
+    }
+    ++stats_.rhs_evals;
+  };
+  while (t_ < t_out) {
+    eval(t_, y_, f0_);
+    double dt = params_.dt ? *params_.dt
+                           : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));
+    // Land exactly on the output strain (no sliver step just before it).
+    if (t_ + dt > t_out - 1e-9 * dt) dt = t_out - t_;
+    const std::size_t n = y_.size();
+    if (scheme_ == Scheme::euler) {
+      for (std::size_t k = 0; k < n; ++k) y_[k] += dt * f0_[k];
+    } else {
+      y1_.resize(n);
+      for (std::size_t k = 0; k < n; ++k) y1_[k] = y_[k] + dt * f0_[k];
+      problem_.project(t_ + dt, y1_.data());
+      eval(t_ + dt, y1_, f1_);
+      for (std::size_t k = 0; k < n; ++k) y_[k] += 0.5 * dt * (f0_[k] + f1_[k]);
+    }
+    t_ = (dt == t_out - t_) ? t_out : t_ + dt;
+    problem_.project(t_, y_.data());
+    last_step_ = dt;
+    ++stats_.steps;
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+  }
+  stats_.wall_seconds += timer.seconds();
+}
+
+}  // namespace oobleck
