@@ -29,7 +29,9 @@ TEST(Box, minimum_image_is_the_shortest_lees_edwards_image_within_half_a_side) {
         for (int kx = -8; kx <= 8; ++kx)
           for (int ky = -5; ky <= 5; ++ky) best = std::min(best, (d + box.image_offset(Vec3i(kx, ky, kz), strain)).norm());
       // Guaranteed for pairs closer than half the smallest side (all the physics needs).
-      if (best < 3.0) EXPECT_NEAR(m.norm(), best, 1e-9);
+      if (best < 3.0) {
+        EXPECT_NEAR(m.norm(), best, 1e-9);
+      }
     }
   }
 }
