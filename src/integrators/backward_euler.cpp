@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
 
 namespace oobleck {
@@ -128,6 +129,7 @@ void BackwardEuler::step(double dt) {
 void BackwardEuler::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
+    check_interrupt();
     double dt = *params_.dt;
     const bool last = t_ + dt > t_out - 1e-9 * dt;
     if (last) dt = t_out - t_;

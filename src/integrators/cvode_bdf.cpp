@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
 
 namespace oobleck {
@@ -96,6 +97,7 @@ void CvodeBdf::restart() {
 void CvodeBdf::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
+    check_interrupt();
     check(CVodeSetStopTime(mem_, t_out), "SetStopTime");  // set per segment: there is no ClearStopTime
     double t_reached = t_;
     const int flag = CVode(mem_, t_out, y_vec_->get(), &t_reached, CV_ONE_STEP);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
 
 namespace oobleck {
@@ -32,6 +33,7 @@ void ExplicitStepper::advance(double t_out) {
     ++stats_.rhs_evals;
   };
   while (t_ < t_out) {
+    check_interrupt();
     eval(t_, y_, f0_);
     double dt = params_.dt ? *params_.dt
                            : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));

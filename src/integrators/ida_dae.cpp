@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
 
 namespace oobleck {
@@ -109,6 +110,7 @@ void IdaDae::restart() {
 void IdaDae::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
+    check_interrupt();
     check(IDASetStopTime(mem_, t_out), "SetStopTime");
     double t_reached = t_;
     const int flag = IDASolve(mem_, t_out, &t_reached, yy_->get(), yp_->get(), IDA_ONE_STEP);

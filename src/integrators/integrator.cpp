@@ -20,6 +20,14 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   reinits += o.reinits;
   rebuilds += o.rebuilds;
   wall_seconds += o.wall_seconds;
+  assembly_seconds += o.assembly_seconds;
+  factorization_seconds += o.factorization_seconds;
+  solve_seconds += o.solve_seconds;
+  factorizations += o.factorizations;
+  pcg_iterations += o.pcg_iterations;
+  newton_setup_seconds += o.newton_setup_seconds;
+  newton_factorization_seconds += o.newton_factorization_seconds;
+  newton_solve_seconds += o.newton_solve_seconds;
   return *this;
 }
 

@@ -233,6 +233,10 @@ const std::vector<KeySpec>& specs() {
     t.push_back(choice(
         "integrator", "newton_solver", {"umfpack", "klu"}, "Newton matrix",
         [](auto& p) -> auto& { return p.integrator.newton_solver; }));
+    t.push_back(real(
+        "integrator", "rhs_tolerance", at_least(0),
+        "PCG relative residual on the last factor of R; 0: refactor at every evaluation",
+        [](auto& p) -> auto& { return p.integrator.rhs_tolerance; }));
     t.push_back(integer(
         "integrator", "max_order", from_to(1, 5), "bdf", [](auto& p) -> auto& { return p.integrator.max_order; }));
     t.push_back(integer(

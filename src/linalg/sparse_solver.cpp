@@ -1,10 +1,12 @@
 #include "oobleck/linalg/sparse_solver.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -48,6 +50,15 @@ class CholmodSolver final : public SparseSolver {
   CholmodSolver() {
     cholmod_l_start(&common_);
     common_.print = 0;
+    if (const char* o = std::getenv("OOBLECK_CHOLMOD_ORDERING")) {  // experiments: amd | metis | nesdis | all
+      const std::string s(o);
+      if (s == "all") {
+        common_.nmethods = 9;
+      } else {
+        common_.nmethods = 1;
+        common_.method[0].ordering = s == "metis" ? CHOLMOD_METIS : s == "nesdis" ? CHOLMOD_NESDIS : CHOLMOD_AMD;
+      }
+    }
   }
   ~CholmodSolver() override {
     free_workspace();
@@ -222,7 +233,23 @@ int available_cores() {
   return n > 0 ? static_cast<int>(n) : 1;
 }
 
+int solver_threads() {
+  if (const char* env = std::getenv("OOBLECK_THREADS")) {
+    const int t = std::atoi(env);
+    if (t > 0) return std::min(t, available_cores());
+  }
+  return 1;
+}
+
+void keep_freed_memory() {
+  // UMFPACK and CHOLMOD allocate and memset large workspaces per factorization; keeping
+  // freed blocks in the heap (no mmap/munmap per call) removes the page-fault churn.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 void cap_solver_threads(int threads) {
+  keep_freed_memory();
   threads = std::max(1, threads);
   omp_set_num_threads(threads);
   // OpenBLAS is loaded through libblas.so.3 when Debian's alternative points at it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "oobleck/hydrodynamics/stokes_drag.hpp"
+#include "oobleck/linalg/pcg.hpp"
 
 namespace oobleck {
 
@@ -32,6 +33,7 @@ void ForceBalance::set_pairs(const PairList& pairs) {
   for (std::size_t s = 0; s < pairs.size(); ++s)
     pair_blocks_[s] = {matrix_.block_handle(pairs[s].i, pairs[s].j), matrix_.block_handle(pairs[s].j, pairs[s].i)};
   terms_.assign(pairs.size(), PairTerms{});
+  has_factor_ = factor_fresh_ = false;  // a new pattern: the old factor does not apply
   stretch_.assign(pairs.size(), Vec3::Zero());
   ScopedTimer t(costs_.factorization);
   solver_->analyze(matrix_);
@@ -86,13 +88,50 @@ void ForceBalance::factorize() {
   ScopedTimer t(costs_.factorization);
   solver_->factor(matrix_);
   ++costs_.factorizations;
+  has_factor_ = factor_fresh_ = true;
+  refactor_next_ = false;
+}
+
+void ForceBalance::set_iterative(double tolerance, int refactor_after_iterations) {
+  pcg_tolerance_ = tolerance;
+  refactor_after_ = refactor_after_iterations;
+}
+
+void ForceBalance::prepare(std::size_t signature) {
+  // Contacts switch the squeeze resistance (lubrication ↔ dashpot) by orders of
+  // magnitude: a factor from another contact set is a poor preconditioner.
+  if (pcg_tolerance_ <= 0 || !has_factor_ || refactor_next_ || signature != factor_signature_) {
+    factorize();
+    factor_signature_ = signature;
+  } else {
+    factor_fresh_ = false;
+  }
 }
 
 void ForceBalance::solve(const Eigen::VectorXd& b, Eigen::VectorXd& u) {
   ScopedTimer t(costs_.solves);
   u.resize(b.size());
-  solver_->solve(b.data(), u.data());
   ++costs_.solve_calls;
+  if (factor_fresh_) {
+    solver_->solve(b.data(), u.data());
+    return;
+  }
+  // Warm start from the preconditioner's own answer.
+  solver_->solve(b.data(), u.data());
+  const PcgResult r = preconditioned_cg([this](const Eigen::VectorXd& x, Eigen::VectorXd& y) { matrix_.multiply(x, y); },
+                                        [this](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+                                          y.resize(x.size());
+                                          solver_->solve(x.data(), y.data());
+                                        },
+                                        b, u, pcg_tolerance_, 4 * refactor_after_);
+  costs_.iterative_iterations += r.iterations;
+  if (!r.converged || r.iterations > refactor_after_) {
+    refactor_next_ = true;
+    if (!r.converged) {  // fall back to a direct solve now
+      factorize();
+      solver_->solve(b.data(), u.data());
+    }
+  }
 }
 
 void ForceBalance::velocities(double shear_rate, Eigen::VectorXd& u) {

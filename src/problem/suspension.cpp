@@ -24,6 +24,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
   s.resistance_solver = parse_solver_backend(c.integrator.linear_solver);
   s.newton_solver = parse_solver_backend(c.integrator.newton_solver);
   s.exact_events = c.integrator.events == "exact";
+  s.rhs_tolerance = c.integrator.rhs_tolerance;
   return s;
 }
 
@@ -35,6 +36,7 @@ Suspension::Suspension(const Configuration& initial, const SuspensionSettings& s
       balance_(settings.model, initial.radii, initial.box, settings.resistance_solver),
       newton_(settings.newton_solver) {
   initial.validate();
+  balance_.set_iterative(settings.rhs_tolerance, 25);
   build(initial.strain, initial.positions, stretches_by_id, time);
 }
 
@@ -81,6 +83,25 @@ void Suspension::modes_from_geometry(double strain, const double* x, const doubl
     const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
     modes_[s] = ts > 0 && ts >= settings_.model.contact.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
   }
+}
+
+std::vector<std::pair<PairId, ContactMode>> Suspension::modes_by_id() const {
+  std::vector<std::pair<PairId, ContactMode>> out;
+  if (!settings_.exact_events) return out;
+  for (std::size_t s = 0; s < modes_.size(); ++s)
+    if (modes_[s] != ContactMode::separated) out.emplace_back(balance_.pairs().id(s), modes_[s]);
+  return out;
+}
+
+void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes) {
+  if (!settings_.exact_events) return;
+  std::fill(modes_.begin(), modes_.end(), ContactMode::separated);
+  const std::size_t n = radii_.size();
+  for (const auto& [id, mode] : modes) {
+    const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
+    if (s >= 0) modes_[s] = mode;
+  }
+  invalidate();
 }
 
 void Suspension::hold_modes(double t, const double* y) {
@@ -139,12 +160,12 @@ void Suspension::assemble_only(double t, const double* y) {
   balance_.assemble(positions_scratch_.data(), t, y + layout_.stretch_begin(), uses_modes() ? modes_.data() : nullptr);
 }
 
-std::size_t Suspension::contact_signature() const {
-  std::size_t h = 1469598103934665603ull;
+std::size_t Suspension::contact_signature(bool with_sliding) const {
+  std::size_t h = 1469598103934665603ull;  // FNV-1a over the touching (and sliding) slots
   const auto& terms = balance_.terms();
   for (std::size_t s = 0; s < terms.size(); ++s) {
     if (!terms[s].touching) continue;
-    h = (h ^ (2 * s + (terms[s].contact.sliding ? 1 : 0))) * 1099511628211ull;
+    h = (h ^ (2 * s + (with_sliding && terms[s].contact.sliding ? 1 : 0))) * 1099511628211ull;
   }
   return h;
 }
@@ -155,7 +176,7 @@ void Suspension::evaluate(double t, const double* y) {
     return;
   assemble_only(t, y);
   try {
-    balance_.factorize();
+    balance_.prepare(contact_signature(false));
   } catch (const std::runtime_error& e) {
     invalidate();
     throw RecoverableFailure{e.what()};
@@ -466,6 +487,21 @@ void Suspension::project(double t, double* y) {
     for (int k = 0; k < 3; ++k) xi[k] = p[k];
   }
   invalidate();
+}
+
+IntegratorStats Suspension::costs() const {
+  IntegratorStats s;
+  const CostBreakdown& b = balance_.costs();
+  const CostBreakdown& n = newton_.costs();
+  s.assembly_seconds = b.assembly;
+  s.factorization_seconds = b.factorization;
+  s.solve_seconds = b.solves;
+  s.factorizations = b.factorizations;
+  s.pcg_iterations = b.iterative_iterations;
+  s.newton_setup_seconds = n.assembly;
+  s.newton_factorization_seconds = n.factorization;
+  s.newton_solve_seconds = n.solves;
+  return s;
 }
 
 Observation Suspension::observe(double t, const double* y) {

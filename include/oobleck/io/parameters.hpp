@@ -57,6 +57,7 @@ struct IntegratorParameters {
   double skin = 0.5;               // pair-list skin, a1 units, > 0
   std::string linear_solver = "cholmod";  // R solves: cholmod | klu
   std::string newton_solver = "umfpack";  // Newton matrix: umfpack | klu
+  double rhs_tolerance = 1e-8;     // PCG on a stale factor of R (0: refactor every RHS), ≥ 0
   int max_order = 5;               // bdf: 1..5
   long max_steps = 100000000;      // per run segment, > 0
 };

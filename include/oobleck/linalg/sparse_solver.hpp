@@ -38,5 +38,8 @@ std::unique_ptr<SparseSolver> make_sparse_solver(SolverBackend backend, bool sym
 // Caps OpenMP and OpenBLAS threads (CHOLMOD thrashes with more threads than cores).
 void cap_solver_threads(int threads);
 int available_cores();
+// Threads for the solver libraries: OOBLECK_THREADS if set, else 1 (multithreaded BLAS
+// spins in sched_yield on small supernodes and measured slower here; see bench/).
+int solver_threads();
 
 }  // namespace oobleck

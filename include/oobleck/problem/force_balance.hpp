@@ -49,8 +49,15 @@ class ForceBalance {
   // force vectors. `modes` (one per slot) may be null: contact read off the geometry.
   void assemble(const double* x, double strain, const double* stretches, const ContactMode* modes = nullptr);
   void factorize();
-  // u = R⁻¹ b (6n).
+  // Reuse the last factorization as a preconditioner (PCG) unless the contact set
+  // changed since it was made or the last solve needed too many iterations; otherwise
+  // refactor. `signature` identifies the contact set of the current assembly.
+  void prepare(std::size_t signature);
+  // u = R⁻¹ b (6n): a direct solve with a fresh factor, or PCG on a stale one.
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& u);
+  // Iterative RHS solves: relative residual tolerance (0: always refactor and solve directly).
+  void set_iterative(double tolerance, int refactor_after_iterations);
+  bool factor_is_fresh() const { return factor_fresh_; }
   // Velocities relative to U∞ at shear rate γ̇ (relative to the reference rate).
   void velocities(double shear_rate, Eigen::VectorXd& u);
 
@@ -85,6 +92,11 @@ class ForceBalance {
   std::vector<Vec3> stretch_;
   Eigen::VectorXd strain_forcing_, conservative_;
   CostBreakdown costs_;
+  double pcg_tolerance_ = 0;
+  int refactor_after_ = 25;
+  bool has_factor_ = false, factor_fresh_ = false, refactor_next_ = false;
+  std::size_t factor_signature_ = 0;
+  std::vector<double> factor_values_;  // the matrix the factor was made from (for PCG restarts)
 };
 
 }  // namespace oobleck

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "oobleck/geometry/configuration.hpp"
+#include "oobleck/integrators/integrator.hpp"  // IntegratorStats (the counters every run reports)
 #include "oobleck/integrators/ode_problem.hpp"
 #include "oobleck/io/parameters.hpp"
 #include "oobleck/problem/force_balance.hpp"
@@ -28,6 +29,7 @@ struct SuspensionSettings {
   SolverBackend newton_solver = SolverBackend::umfpack;
   bool exact_events = false;
   double reference_rate = 1;  // Γ̇ (rate control) or σ̃ (stress control), case units
+  double rhs_tolerance = 1e-8;  // PCG on a stale factor for the RHS solves (0: always refactor)
 };
 
 // Model parameters in hydrodynamic units from a case (k_n per reference rate, F_R* = 1/rate).
@@ -84,7 +86,10 @@ class Suspension final : public OdeProblem {
   Configuration configuration(double t, const double* y) const;
   // Stretch of every touching slot, by persistent pair id (checkpoints, snapshots).
   std::vector<std::pair<PairId, Vec3>> stretches(const double* y) const;
-  double elapsed_time(double t, const double* y) const;
+  double elapsed_time(double t, const double* y) const;  // units 6πη0 a1²/F_R*
+  double internal_time(double t, const double* y) const {  // units 1/γ̇_ref (the state's)
+    return layout_.has_time() ? y[layout_.time()] : t;
+  }
 
   const StateLayout& layout() const { return layout_; }
   const SuspensionSettings& settings() const { return settings_; }
@@ -95,7 +100,12 @@ class Suspension final : public OdeProblem {
   double last_shear_rate() const { return shear_rate_; }
   const CostBreakdown& newton_costs() const { return newton_.costs(); }
   long rebuilds() const { return rebuilds_; }
+  // Cost counters of the force balance and the Newton system since construction.
+  IntegratorStats costs() const;
   const std::vector<ContactMode>& modes() const { return modes_; }
+  // Held contact modes (exact events) by pair id, and their restoration after a resume.
+  std::vector<std::pair<PairId, ContactMode>> modes_by_id() const;
+  void set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes);
   double reference_strain() const { return reference_strain_; }
 
  private:
@@ -103,7 +113,7 @@ class Suspension final : public OdeProblem {
              double time);
   void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
-  std::size_t contact_signature() const;
+  std::size_t contact_signature(bool with_sliding = true) const;
   void modes_from_geometry(double strain, const double* x, const double* stretches);
   bool uses_modes() const { return settings_.exact_events || held_; }
   SlotInputs slot_inputs(std::size_t s) const;

@@ -1,0 +1,53 @@
+// The oobleck subcommands (run, evaluate, init, restart, info) as functions returning
+// exit codes, so tests can call them in-process. Not argument parsing (src/app/main.cpp).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace oobleck {
+
+struct RunCommand {
+  std::filesystem::path case_file;
+  std::vector<std::string> overrides;
+  std::filesystem::path out_dir;  // empty: [output] dir, else out/<name>
+  bool json = false, force = false, progress = true;
+};
+int command_run(const RunCommand& c);
+
+struct EvaluateCommand {
+  std::filesystem::path case_file;
+  std::vector<std::string> overrides;
+  bool json = false;
+};
+int command_evaluate(const EvaluateCommand& c);
+
+struct InitCommand {
+  int n = 0;
+  double phi = 0, size_ratio = 1.4, min_gap = 1e-3;
+  unsigned seed = 1;
+  std::string box = "cubic";
+  std::filesystem::path out;
+};
+int command_init(const InitCommand& c);
+
+struct RestartCommand {
+  std::filesystem::path run_file;
+  std::optional<double> strain;
+  bool json = false, progress = true;
+};
+int command_restart(const RestartCommand& c);
+
+struct InfoCommand {
+  std::filesystem::path run_file;
+  bool json = false;
+};
+int command_info(const InfoCommand& c);
+
+// Where a case's run goes: --out, else [output] dir, else out/<name> (relative to cwd).
+std::filesystem::path run_directory(const std::filesystem::path& out, const std::filesystem::path& case_dir,
+                                    const std::string& name);
+
+}  // namespace oobleck

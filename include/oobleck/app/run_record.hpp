@@ -1,0 +1,84 @@
+// Everything a run produces, in memory, and its self-describing HDF5 file (run.h5):
+// parameters, time series with units, snapshots, the exact-restart checkpoint, counters.
+// The file is always replaced atomically (temporary + rename). Not the simulation loop.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "oobleck/contacts/contact_law.hpp"
+#include "oobleck/geometry/configuration.hpp"
+#include "oobleck/geometry/pair_list.hpp"
+#include "oobleck/integrators/integrator.hpp"
+#include "oobleck/io/case_file.hpp"
+
+namespace oobleck {
+
+// Named columns of equal length; units per column.
+class TimeSeries {
+ public:
+  void add_column(const std::string& name, const std::string& units);
+  void append(const std::map<std::string, double>& row);  // every column must be present
+  std::size_t rows() const { return rows_; }
+  void truncate(std::size_t rows);
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<double>& column(const std::string& name) const { return columns_.at(name); }
+  bool has(const std::string& name) const { return columns_.count(name) > 0; }
+  const std::string& units(const std::string& name) const { return units_.at(name); }
+  // Mean of a column over rows with strain ≥ from (for the "last half" summaries).
+  double mean_since(const std::string& name, double from) const;
+
+ private:
+  std::vector<std::string> names_;
+  std::map<std::string, std::vector<double>> columns_;
+  std::map<std::string, std::string> units_;
+  std::size_t rows_ = 0;
+};
+
+struct ContactRecord {
+  int i, j;
+  double normal_force;       // spring, case force units F_R*
+  Vec3 tangential_force;     // on i, F_R*
+  Vec3 stretch;              // tangential stretch, a1
+  bool sliding;
+};
+
+struct Snapshot {
+  double strain = 0, time = 0;
+  Configuration configuration;  // wrapped
+  std::vector<ContactRecord> contacts;
+};
+
+// The complete state at a restart point (the integrator re-initializes there in the
+// original run too, so a resumed run repeats it bit for bit).
+struct Checkpoint {
+  double strain = 0, time = 0;
+  Configuration configuration;  // reference positions, wrapped at `strain`
+  std::vector<std::pair<PairId, Vec3>> stretches;
+  std::vector<std::pair<PairId, ContactMode>> modes;  // exact events only
+  IntegratorStats stats;
+  std::size_t rows = 0, snapshots = 0;
+  long next_output = 0, next_snapshot = 0, next_checkpoint = 0;  // indices k of t0 + kΔ
+};
+
+struct RunRecord {
+  CaseParameters parameters;
+  std::string case_toml;  // the resolved case, re-read on restart
+  double start_strain = 0, end_strain = 0;
+  Configuration initial;
+  TimeSeries series;
+  std::vector<Snapshot> snapshots;
+  std::optional<Checkpoint> checkpoint;
+  IntegratorStats stats;
+  std::string status = "running";  // running | finished | interrupted | failed
+  std::string diagnosis;           // what failed, where
+  std::string version = OOBLECK_VERSION;
+};
+
+void write_run_file(const std::filesystem::path& file, const RunRecord& record);
+RunRecord read_run_file(const std::filesystem::path& file);
+
+}  // namespace oobleck

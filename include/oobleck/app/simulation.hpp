@@ -1,0 +1,70 @@
+// A run from start to finish: builds the suspension and integrator from a case, steps
+// from row to row, records time series, snapshots and checkpoints, reports progress, and
+// turns failures and signals into a readable run file and an exit code.
+// Not the command line (app/commands.hpp) nor the file layout (app/run_record.hpp).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "oobleck/app/run_record.hpp"
+#include "oobleck/integrators/integrator.hpp"
+#include "oobleck/problem/suspension.hpp"
+
+namespace oobleck {
+
+struct SimulationOptions {
+  std::filesystem::path run_file;  // where run.h5 goes
+  bool progress = true;            // progress line on stderr
+  bool write_file = true;
+  double overlap_limit = 0.5;      // max_overlap (h/ā) beyond this is a solver failure
+};
+
+// The initial configuration of a case: its file, or a generated packing.
+Configuration initial_configuration(const CaseParameters& p);
+
+class Simulation {
+ public:
+  // A new run of the case.
+  Simulation(const CaseParameters& p, const SimulationOptions& o);
+  // Continue the run stored in run_file from its checkpoint; `strain` extends the total.
+  static std::unique_ptr<Simulation> resume(const std::filesystem::path& run_file, std::optional<double> strain,
+                                            SimulationOptions o);
+
+  // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
+  int run();
+
+  const RunRecord& record() const { return record_; }
+  Suspension& suspension() { return *problem_; }
+  Integrator& integrator() { return *integrator_; }
+  nlohmann::json summary() const;
+
+ private:
+  Simulation() = default;
+  void setup_series();
+  void record_row(double t);
+  void record_snapshot(double t);
+  void record_checkpoint(double t, long next_output, long next_snapshot, long next_checkpoint);
+  void save();
+  IntegratorStats current_stats() const;
+  void progress(double t, bool final);
+
+  RunRecord record_;
+  SimulationOptions options_;
+  std::unique_ptr<Suspension> problem_;
+  std::unique_ptr<Integrator> integrator_;
+  IntegratorStats base_stats_;  // counters from before a resume
+  double wall_start_ = 0, last_progress_ = -1e9;
+  long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
+};
+
+// η_r and the components, N1, N2, Π, contacts, overlaps of the last row, the means over
+// the last half, n, φ, strain and the counters (interface.md's --json object).
+nlohmann::json run_summary(const RunRecord& r);
+// The same quantities for one observation (oobleck evaluate).
+nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control);
+
+}  // namespace oobleck

@@ -1,0 +1,126 @@
+#include "oobleck/app/commands.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "oobleck/app/simulation.hpp"
+#include "oobleck/geometry/packing.hpp"
+#include "oobleck/io/case_file.hpp"
+#include "oobleck/io/configuration_io.hpp"
+#include "oobleck/util/errors.hpp"
+
+namespace oobleck {
+
+namespace fs = std::filesystem;
+
+fs::path run_directory(const fs::path& out, const fs::path& case_dir, const std::string& name) {
+  if (!out.empty()) return out;
+  if (!case_dir.empty()) return case_dir;
+  return fs::path("out") / name;
+}
+
+int command_run(const RunCommand& c) {
+  const CaseParameters p = load_case(c.case_file, c.overrides);
+  const fs::path dir = run_directory(c.out_dir, p.output.dir, p.name);
+  const fs::path run_file = dir / "run.h5";
+  if (fs::exists(run_file) && !c.force)
+    throw InputError(fmt::format("{} exists: pass --force to overwrite it, or `oobleck restart {}` to continue it",
+                                 run_file.string(), run_file.string()));
+  // Validation and set-up happen before anything is written.
+  SimulationOptions o;
+  o.run_file = run_file;
+  o.progress = c.progress;
+  Simulation sim(p, o);
+  fs::create_directories(dir);
+  const int code = sim.run();
+  if (c.json) std::cout << run_summary(sim.record()).dump(2) << std::endl;
+  return code;
+}
+
+int command_restart(const RestartCommand& c) {
+  SimulationOptions o;
+  o.progress = c.progress;
+  auto sim = Simulation::resume(c.run_file, c.strain, o);
+  const int code = sim->run();
+  if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;
+  return code;
+}
+
+int command_evaluate(const EvaluateCommand& c) {
+  const CaseParameters p = load_case(c.case_file, c.overrides);
+  const Configuration conf = initial_configuration(p);
+  const SuspensionSettings settings = settings_from_case(p);
+  Suspension s(conf, settings);
+  const std::vector<double> y = s.state();
+  const Observation o = s.observe(conf.strain, y.data());
+  const nlohmann::json j = observation_summary(o, settings.reference_rate, settings.control);
+  if (c.json) {
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  }
+  const auto& r = o.rheology;
+  std::cout << fmt::format("{}: n = {}, phi = {:.4f}, shear rate {:.4g}\n", p.name, o.particles, o.phi,
+                           o.shear_rate * settings.reference_rate);
+  std::cout << fmt::format("eta_r = {:.6g}  (solvent {:.4g}, einstein {:.4g}, hydro {:.4g}, contact {:.4g}, dashpot {:.4g}, "
+                           "repulsion {:.4g})\n",
+                           r.viscosity, r.solvent, r.einstein, r.hydro, r.contact, r.dashpot, r.repulsion);
+  std::cout << fmt::format("N1 = {:.4g}, N2 = {:.4g}, pressure = {:.4g}; contacts/particle {:.3f}, max overlap {:.3g}\n", r.n1,
+                           r.n2, r.pressure, 2.0 * o.counts.contacts / o.particles, o.counts.max_overlap);
+  return 0;
+}
+
+int command_init(const InitCommand& c) {
+  PackingOptions o;
+  o.n = c.n;
+  o.phi = c.phi;
+  o.size_ratio = c.size_ratio;
+  o.seed = c.seed;
+  o.min_gap = c.min_gap;
+  try {
+    o.box = parse_box_shape(c.box);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("--box: {}", e.what()));
+  }
+  PackingReport report;
+  Configuration conf;
+  try {
+    conf = generate_packing(o, &report);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("init: {}", e.what()));
+  }
+  write_configuration(c.out, conf);
+  std::cout << fmt::format("{}: {} particles ({} small + {} large), phi = {:.6f}, box {:.6g} x {:.6g} x {:.6g}, "
+                           "min gap {:.3g}, {:.2f} s\n",
+                           c.out.string(), conf.size(), report.small_count, report.large_count, report.phi,
+                           conf.box.lx(), conf.box.ly(), conf.box.lz(), report.min_gap, report.seconds);
+  return 0;
+}
+
+int command_info(const InfoCommand& c) {
+  const RunRecord r = read_run_file(c.run_file);
+  const nlohmann::json j = run_summary(r);
+  if (c.json) {
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  }
+  std::cout << fmt::format("{}: {} ({}), n = {}, phi = {:.4f}\n", c.run_file.string(), r.parameters.name.empty() ? "run" : r.parameters.name,
+                           r.status, r.initial.size(), r.initial.volume_fraction());
+  if (!r.diagnosis.empty()) std::cout << "  " << r.diagnosis << "\n";
+  if (r.series.rows() == 0) return 0;
+  std::cout << fmt::format("  strain {:.4g} of {:.4g}, {} rows, {} snapshots, checkpoint at {:.4g}\n",
+                           r.series.column("strain").back() - r.start_strain, r.end_strain - r.start_strain,
+                           r.series.rows(), r.snapshots.size(), r.checkpoint ? r.checkpoint->strain : 0.0);
+  std::cout << fmt::format("  eta_r now {:.5g}, mean over the last half {:.5g}; contacts/particle {:.3f}\n",
+                           j["viscosity"].get<double>(), j["mean"]["viscosity"].get<double>(),
+                           j["contacts_per_particle"].get<double>());
+  const auto& s = r.stats;
+  std::cout << fmt::format("  steps {}, rhs {}, newton {}, error-test fails {}, nonlinear fails {}, setups {}, "
+                           "events {}, reinits {}, wall {:.1f} s\n",
+                           s.steps, s.rhs_evals, s.newton_iters, s.error_test_fails, s.nonlinear_fails, s.linear_setups,
+                           s.root_events, s.reinits, s.wall_seconds);
+  return 0;
+}
+
+}  // namespace oobleck

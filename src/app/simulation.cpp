@@ -1,0 +1,399 @@
+#include "oobleck/app/simulation.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "oobleck/geometry/packing.hpp"
+#include "oobleck/io/configuration_io.hpp"
+#include "oobleck/stress/contact_network.hpp"
+#include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
+#include "oobleck/util/timer.hpp"
+
+namespace oobleck {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Strain of the k-th event of period Δ after t0 (integer k: no drift).
+double event_strain(double t0, double interval, long k) { return t0 + static_cast<double>(k) * interval; }
+
+}  // namespace
+
+Configuration initial_configuration(const CaseParameters& p) {
+  if (!p.system.configuration.empty()) return read_configuration(p.system.configuration);
+  PackingOptions o;
+  o.n = p.system.n;
+  o.phi = p.system.phi;
+  o.size_ratio = p.system.size_ratio;
+  o.seed = p.system.seed;
+  o.box = parse_box_shape(p.system.box);
+  o.min_gap = 1e-3;  // a margin so the first lubrication forces are not at the cut-off
+  o.time_limit_seconds = 120;
+  try {
+    return generate_packing(o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(p.case_file, 0, fmt::format("[system] cannot generate a packing: {}", e.what()));
+  }
+}
+
+Simulation::Simulation(const CaseParameters& p, const SimulationOptions& o) : options_(o) {
+  record_.parameters = p;
+  record_.case_toml = to_toml(p);
+  record_.initial = initial_configuration(p);
+  record_.start_strain = record_.initial.strain;
+  record_.end_strain = record_.start_strain + p.run.strain;
+  problem_ = std::make_unique<Suspension>(record_.initial, settings_from_case(p));
+  integrator_ = make_integrator(p.integrator, *problem_, record_.start_strain);
+  setup_series();
+}
+
+std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::optional<double> strain,
+                                               SimulationOptions o) {
+  std::unique_ptr<Simulation> s(new Simulation());
+  s->options_ = o;
+  s->options_.run_file = run_file;
+  s->record_ = read_run_file(run_file);
+  RunRecord& r = s->record_;
+  if (!r.checkpoint) throw InputError(run_file, 0, "the run has no checkpoint to restart from");
+  // The stored case names its original configuration; the run file holds it too.
+  r.parameters = parse_case(r.case_toml, run_file, {"system.configuration=" + fs::absolute(run_file).string()});
+  if (strain) {
+    if (!(*strain > r.checkpoint->strain - r.start_strain))
+      throw InputError(fmt::format("--strain {} must exceed the strain already done ({})", *strain,
+                                   r.checkpoint->strain - r.start_strain));
+    r.parameters.run.strain = *strain;
+    r.end_strain = r.start_strain + *strain;
+  }
+  const Checkpoint& c = *r.checkpoint;
+  r.series.truncate(c.rows);
+  r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
+  s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.stretches, c.time);
+  s->problem_->set_modes(c.modes);
+  s->integrator_ = make_integrator(r.parameters.integrator, *s->problem_, c.strain);
+  s->base_stats_ = c.stats;
+  s->next_output_ = c.next_output;
+  s->next_snapshot_ = c.next_snapshot;
+  s->next_checkpoint_ = c.next_checkpoint;
+  s->record_.status = "running";
+  s->record_.diagnosis.clear();
+  s->setup_series();
+  return s;
+}
+
+void Simulation::setup_series() {
+  TimeSeries& ts = record_.series;
+  const std::string eta = "eta0", rate_units = "F_R*/(6 pi eta0 a1^2)";
+  ts.add_column("strain", "1");
+  ts.add_column("time", "6 pi eta0 a1^2/F_R*");
+  ts.add_column("shear_rate", rate_units);
+  ts.add_column("stress", "F_R*/(6 pi a1^2)");
+  for (const char* n : {"viscosity", "viscosity_solvent", "viscosity_einstein", "viscosity_hydro", "viscosity_contact",
+                        "viscosity_dashpot", "viscosity_repulsion"})
+    ts.add_column(n, eta);
+  ts.add_column("N1", "eta0 gammadot");
+  ts.add_column("N2", "eta0 gammadot");
+  ts.add_column("pressure", "eta0 gammadot");
+  ts.add_column("contacts_per_particle", "1");
+  ts.add_column("frictional_contacts_per_particle", "1");
+  ts.add_column("sliding_contacts_per_particle", "1");
+  ts.add_column("max_overlap", "mean radius");
+  ts.add_column("min_gap", "mean radius");
+  ts.add_column("largest_cluster", "particles");
+  for (const char* n : {"percolation_x", "percolation_y", "percolation_z"}) ts.add_column(n, "0/1");
+  for (const char* n : {"stress_eigenvalue_1", "stress_eigenvalue_2", "stress_eigenvalue_3",
+                        "contact_stress_eigenvalue_1", "contact_stress_eigenvalue_2", "contact_stress_eigenvalue_3"})
+    ts.add_column(n, "|trace|");
+  ts.add_column("step_size", "strain");
+  ts.add_column("steps", "1");
+  ts.add_column("rhs_evals", "1");
+  ts.add_column("wall_seconds", "s");
+}
+
+void Simulation::record_row(double t) {
+  const std::vector<double>& y = integrator_->state();
+  const Observation o = problem_->observe(t, y.data());
+  const double ref = problem_->settings().reference_rate;
+  const double rate = o.shear_rate * ref;  // Γ̇ in case units
+  const auto& rh = o.rheology;
+  const double n = static_cast<double>(o.particles);
+  std::vector<ContactBond> bonds;
+  const auto& terms = problem_->force_balance().terms();
+  const auto& pairs = problem_->force_balance().pairs();
+  for (std::size_t s = 0; s < terms.size(); ++s)
+    if (terms[s].touching) bonds.push_back({pairs[s].i, pairs[s].j, terms[s].geometry.r});
+  const ContactClusters clusters = contact_clusters(o.particles, bonds, problem_->force_balance().box().lengths());
+  const IntegratorStats st = current_stats();
+  std::map<std::string, double> row = {
+      {"strain", t},
+      {"time", o.time},
+      {"shear_rate", rate},
+      {"stress", rh.viscosity * rate},
+      {"viscosity", rh.viscosity},
+      {"viscosity_solvent", rh.solvent},
+      {"viscosity_einstein", rh.einstein},
+      {"viscosity_hydro", rh.hydro},
+      {"viscosity_contact", rh.contact},
+      {"viscosity_dashpot", rh.dashpot},
+      {"viscosity_repulsion", rh.repulsion},
+      {"N1", rh.n1},
+      {"N2", rh.n2},
+      {"pressure", rh.pressure},
+      {"contacts_per_particle", 2.0 * o.counts.contacts / n},
+      {"frictional_contacts_per_particle", 2.0 * o.counts.frictional / n},
+      {"sliding_contacts_per_particle", 2.0 * o.counts.sliding / n},
+      {"max_overlap", o.counts.max_overlap},
+      {"min_gap", o.counts.min_gap},
+      {"largest_cluster", static_cast<double>(clusters.largest)},
+      {"percolation_x", clusters.percolates[0] ? 1.0 : 0.0},
+      {"percolation_y", clusters.percolates[1] ? 1.0 : 0.0},
+      {"percolation_z", clusters.percolates[2] ? 1.0 : 0.0},
+      {"stress_eigenvalue_1", rh.total_eigenvalues[0]},
+      {"stress_eigenvalue_2", rh.total_eigenvalues[1]},
+      {"stress_eigenvalue_3", rh.total_eigenvalues[2]},
+      {"contact_stress_eigenvalue_1", rh.contact_eigenvalues[0]},
+      {"contact_stress_eigenvalue_2", rh.contact_eigenvalues[1]},
+      {"contact_stress_eigenvalue_3", rh.contact_eigenvalues[2]},
+      {"step_size", integrator_->last_step()},
+      {"steps", static_cast<double>(st.steps)},
+      {"rhs_evals", static_cast<double>(st.rhs_evals)},
+      {"wall_seconds", st.wall_seconds},
+  };
+  record_.series.append(row);
+  if (o.counts.max_overlap > options_.overlap_limit)
+    throw SolverError(fmt::format("overlap {:.3g} of the mean radius exceeds the limit {} (k_n too small for this rate?)",
+                                  o.counts.max_overlap, options_.overlap_limit));
+  if (!std::isfinite(rh.viscosity)) throw SolverError("the viscosity is not finite");
+}
+
+void Simulation::record_snapshot(double t) {
+  const std::vector<double>& y = integrator_->state();
+  problem_->observe(t, y.data());
+  Snapshot s;
+  s.strain = t;
+  s.time = problem_->elapsed_time(t, y.data());
+  s.configuration = problem_->configuration(t, y.data());
+  const double to_case_force = problem_->settings().reference_rate;  // F_h = Γ̇_ref F_R*
+  const auto& terms = problem_->force_balance().terms();
+  const auto& pairs = problem_->force_balance().pairs();
+  const auto& stretch = problem_->force_balance().stretches();
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    if (terms[k].touching)
+      s.contacts.push_back({pairs[k].i, pairs[k].j, terms[k].contact.normal_force * to_case_force,
+                            terms[k].contact.tangential_force * to_case_force, stretch[k], terms[k].contact.sliding});
+  record_.snapshots.push_back(std::move(s));
+}
+
+void Simulation::record_checkpoint(double t, long next_output, long next_snapshot, long next_checkpoint) {
+  // Re-initialize here in this run too, so a resumed run repeats it exactly.
+  integrator_->restart();
+  const std::vector<double>& y = integrator_->state();
+  Checkpoint c;
+  c.strain = t;
+  c.time = problem_->internal_time(t, y.data());  // exact: the state's own value
+  c.configuration = problem_->configuration(t, y.data());
+  c.stretches = problem_->stretches(y.data());
+  c.modes = problem_->modes_by_id();
+  c.stats = current_stats();
+  c.rows = record_.series.rows();
+  c.snapshots = record_.snapshots.size();
+  c.next_output = next_output;
+  c.next_snapshot = next_snapshot;
+  c.next_checkpoint = next_checkpoint;
+  record_.checkpoint = c;
+}
+
+IntegratorStats Simulation::current_stats() const {
+  IntegratorStats s = base_stats_;
+  s += integrator_->stats();
+  s += problem_->costs();
+  return s;
+}
+
+void Simulation::save() {
+  record_.stats = current_stats();
+  if (options_.write_file) write_run_file(options_.run_file, record_);
+}
+
+void Simulation::progress(double t, bool final) {
+  if (!options_.progress) return;
+  const double now = now_seconds();
+  const bool tty = isatty(STDERR_FILENO);
+  if (!final && now - last_progress_ < (tty ? 0.2 : 5.0)) return;
+  last_progress_ = now;
+  const double done = t - record_.start_strain, total = record_.end_strain - record_.start_strain;
+  const double elapsed = now - wall_start_;
+  const double fraction = total > 0 ? done / total : 1;
+  const double eta_seconds = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  const auto& ts = record_.series;
+  const double eta_r = ts.rows() ? ts.column("viscosity").back() : std::nan("");
+  const double z = ts.rows() ? ts.column("contacts_per_particle").back() : std::nan("");
+  const std::string line = fmt::format("strain {:.4f}/{:.4f} ({:5.1f}%)  eta_r {:.4g}  Z {:.2f}  step {:.2e}  elapsed {:.0f}s  ETA {:.0f}s",
+                                       done, total, 100 * fraction, eta_r, z, integrator_->last_step(), elapsed, eta_seconds);
+  if (tty)
+    std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final ? "\n" : "");
+  else
+    std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
+int Simulation::run() {
+  wall_start_ = now_seconds();
+  const RunParameters& rp = record_.parameters.run;
+  const double t0 = record_.start_strain, t_end = record_.end_strain;
+  const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);
+  try {
+    if (record_.series.rows() == 0 && next_output_ == 0) {
+      record_row(t0);
+      record_snapshot(t0);
+      next_output_ = next_snapshot_ = next_checkpoint_ = 1;
+      record_checkpoint(t0, next_output_, next_snapshot_, next_checkpoint_);
+      save();
+    }
+    for (;;) {
+      const double t = integrator_->time();
+      if (t >= t_end - tol) break;
+      const double to = event_strain(t0, rp.output_interval, next_output_);
+      const double ts = event_strain(t0, rp.snapshot_interval, next_snapshot_);
+      const double tc = event_strain(t0, rp.checkpoint_interval, next_checkpoint_);
+      double target = std::min({to, ts, tc, t_end});
+      integrator_->advance(target);
+      const double now = integrator_->time();
+      const bool at_end = std::abs(now - t_end) <= tol;
+      if (std::abs(now - to) <= tol || at_end) {
+        record_row(now);
+        while (event_strain(t0, rp.output_interval, next_output_) <= now + tol) ++next_output_;
+      }
+      if (std::abs(now - ts) <= tol || at_end) {
+        record_snapshot(now);
+        while (event_strain(t0, rp.snapshot_interval, next_snapshot_) <= now + tol) ++next_snapshot_;
+      }
+      if (std::abs(now - tc) <= tol || at_end) {
+        while (event_strain(t0, rp.checkpoint_interval, next_checkpoint_) <= now + tol) ++next_checkpoint_;
+        record_checkpoint(now, next_output_, next_snapshot_, next_checkpoint_);
+        save();
+      }
+      progress(now, false);
+    }
+    record_.status = "finished";
+    save();
+    progress(integrator_->time(), true);
+    return 0;
+  } catch (const Interrupted&) {
+    record_.status = "interrupted";
+    record_.diagnosis = fmt::format("interrupted at strain {:.6g}; restart resumes from the checkpoint at strain {:.6g}",
+                                    integrator_->time(), record_.checkpoint ? record_.checkpoint->strain : t0);
+    save();
+    if (options_.progress) std::fprintf(stderr, "\n%s\n", record_.diagnosis.c_str());
+    return 130;
+  } catch (const SolverError& e) {
+    const IntegratorStats st = integrator_->stats();
+    record_.status = "failed";
+    record_.diagnosis = fmt::format("{} (strain {:.6g}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", e.what(),
+                                    integrator_->time(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
+    save();
+    if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
+    return 3;
+  }
+}
+
+namespace {
+nlohmann::json stats_json(const IntegratorStats& s) {
+  return {{"steps", s.steps},
+          {"rhs_evals", s.rhs_evals},
+          {"newton_iters", s.newton_iters},
+          {"error_test_fails", s.error_test_fails},
+          {"nonlinear_fails", s.nonlinear_fails},
+          {"linear_setups", s.linear_setups},
+          {"newton_refreshes", s.newton_refreshes},
+          {"events", s.root_events},
+          {"reinits", s.reinits},
+          {"rebuilds", s.rebuilds},
+          {"wall_seconds", s.wall_seconds},
+          {"cost",
+           {{"assembly_seconds", s.assembly_seconds},
+            {"factorization_seconds", s.factorization_seconds},
+            {"solve_seconds", s.solve_seconds},
+            {"factorizations", s.factorizations},
+            {"pcg_iterations", s.pcg_iterations},
+            {"newton_setup_seconds", s.newton_setup_seconds},
+            {"newton_factorization_seconds", s.newton_factorization_seconds},
+            {"newton_solve_seconds", s.newton_solve_seconds}}}};
+}
+const char* kSummaryKeys[] = {"viscosity", "N1", "N2", "pressure", "contacts_per_particle",
+                              "frictional_contacts_per_particle", "sliding_contacts_per_particle", "max_overlap",
+                              "min_gap", "shear_rate", "stress", "largest_cluster"};
+const std::pair<const char*, const char*> kComponents[] = {{"solvent", "viscosity_solvent"}, {"einstein", "viscosity_einstein"},
+                                                           {"hydro", "viscosity_hydro"},     {"contact", "viscosity_contact"},
+                                                           {"dashpot", "viscosity_dashpot"}, {"repulsion", "viscosity_repulsion"}};
+}  // namespace
+
+nlohmann::json run_summary(const RunRecord& r) {
+  nlohmann::json j;
+  const TimeSeries& ts = r.series;
+  j["n"] = r.initial.size();
+  j["phi"] = r.initial.volume_fraction();
+  j["status"] = r.status;
+  if (!r.diagnosis.empty()) j["diagnosis"] = r.diagnosis;
+  if (ts.rows() == 0) return j;
+  const double strain = ts.column("strain").back();
+  j["strain"] = strain - r.start_strain;
+  for (const char* k : kSummaryKeys) j[k] = ts.column(k).back();
+  nlohmann::json comp, mean, mean_comp;
+  const double half = r.start_strain + 0.5 * (strain - r.start_strain);
+  for (const auto& [name, column] : kComponents) {
+    comp[name] = ts.column(column).back();
+    mean_comp[name] = ts.mean_since(column, half);
+  }
+  j["viscosity_components"] = comp;
+  for (const char* k : kSummaryKeys) mean[k] = ts.mean_since(k, half);
+  mean["viscosity_components"] = mean_comp;
+  mean["from_strain"] = half - r.start_strain;
+  j["mean"] = mean;
+  j["stats"] = stats_json(r.stats);
+  return j;
+}
+
+nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control) {
+  const auto& rh = o.rheology;
+  const double n = static_cast<double>(o.particles);
+  nlohmann::json j = {{"viscosity", rh.viscosity},
+                      {"viscosity_components",
+                       {{"solvent", rh.solvent},
+                        {"einstein", rh.einstein},
+                        {"hydro", rh.hydro},
+                        {"contact", rh.contact},
+                        {"dashpot", rh.dashpot},
+                        {"repulsion", rh.repulsion}}},
+                      {"N1", rh.n1},
+                      {"N2", rh.n2},
+                      {"pressure", rh.pressure},
+                      {"contacts_per_particle", 2 * o.counts.contacts / n},
+                      {"frictional_contacts_per_particle", 2 * o.counts.frictional / n},
+                      {"sliding_contacts_per_particle", 2 * o.counts.sliding / n},
+                      {"max_overlap", o.counts.max_overlap},
+                      {"min_gap", o.counts.min_gap},
+                      {"strain", o.strain},
+                      {"n", o.particles},
+                      {"phi", o.phi},
+                      {"shear_rate", o.shear_rate * reference_rate},
+                      {"control", control == FlowControl::rate ? "rate" : "stress"}};
+  const Mat3 total = o.stress.total() / solvent_viscosity / o.shear_rate;
+  j["stress_tensor"] = {{total(0, 0), total(0, 1), total(0, 2)}, {total(1, 0), total(1, 1), total(1, 2)},
+                        {total(2, 0), total(2, 1), total(2, 2)}};
+  j["stress_eigenvalues"] = rh.total_eigenvalues;
+  j["contact_stress_eigenvalues"] = rh.contact_eigenvalues;
+  return j;
+}
+
+}  // namespace oobleck
