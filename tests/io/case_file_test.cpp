@@ -215,7 +215,7 @@ TEST(CaseFile, unknown_key_names_file_line_and_accepted_keys) {
 
   const std::string integrator = parse_error(minimal_with("integrator", "metod = \"bdf\""));
   EXPECT_EQ(integrator.rfind("case.toml:8: unknown key integrator.metod", 0), 0u) << integrator;
-  EXPECT_NE(integrator.find("method, rtol, atol, events, dt, disp_max, skin, linear_solver, newton_solver, "
+  EXPECT_NE(integrator.find("method, rtol, atol, events, dt, disp_max, skin, linear_solver, newton_solver, rhs_tolerance, "
                             "max_order, max_steps"),
             std::string::npos)
       << integrator;
@@ -517,6 +517,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.skin",
       "integrator.linear_solver",
       "integrator.newton_solver",
+      "integrator.rhs_tolerance",
       "integrator.max_order",
       "integrator.max_steps",
       "run.strain",

@@ -29,6 +29,7 @@ SmallSystem small_system(unsigned seed, double mu = 1.0) {
   s.settings.model.repulsion = {0.3, 0.05};
   s.settings.skin = 0.3;
   s.settings.model.lubrication.max_gap = 0.25;
+  s.settings.rhs_tolerance = 0;  // exact solves: the finite differences need a smooth RHS
   // Random stretches on touching pairs, some beyond the Coulomb cone (sliding).
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-4e-3, 4e-3);
