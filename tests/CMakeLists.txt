@@ -22,3 +22,7 @@ gtest_discover_tests(oobleck_tests
   TEST_SUFFIX ".physics"
   PROPERTIES LABELS physics
   DISCOVERY_TIMEOUT 60)
+
+# The analysis scripts (analysis/, Python with Debian's numpy, h5py, matplotlib) make their figures.
+add_test(NAME analysis_scripts_make_their_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/analysis_scripts_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis)
+set_tests_properties(analysis_scripts_make_their_figures PROPERTIES LABELS unit TIMEOUT 300)

@@ -42,7 +42,7 @@ int command_run(const RunCommand& c) {
 int command_restart(const RestartCommand& c) {
   SimulationOptions o;
   o.progress = c.progress;
-  auto sim = Simulation::resume(c.run_file, c.strain, o);
+  auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides);
   const int code = sim->run();
   if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;
   return code;

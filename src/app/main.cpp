@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   auto* restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
   restart_cmd->add_option("run", restart.run_file, "run.h5")->required();
   restart_cmd->add_option("--strain", restart.strain, "new total strain of the run");
+  restart_cmd->add_option("--set", restart.overrides, "change a case key for the continuation (not bit-identical then)");
   restart_cmd->add_flag("--json", restart.json, "print a JSON summary at the end");
   restart_cmd->add_flag("--quiet", quiet, "no progress line");
 

@@ -59,7 +59,7 @@ Simulation::Simulation(const CaseParameters& p, const SimulationOptions& o) : op
 }
 
 std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::optional<double> strain,
-                                               SimulationOptions o) {
+                                               SimulationOptions o, const std::vector<std::string>& overrides) {
   std::unique_ptr<Simulation> s(new Simulation());
   s->options_ = o;
   s->options_.run_file = run_file;
@@ -67,7 +67,10 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   RunRecord& r = s->record_;
   if (!r.checkpoint) throw InputError(run_file, 0, "the run has no checkpoint to restart from");
   // The stored case names its original configuration; the run file holds it too.
-  r.parameters = parse_case(r.case_toml, run_file, {"system.configuration=" + fs::absolute(run_file).string()});
+  std::vector<std::string> sets = overrides;
+  sets.push_back("system.configuration=" + fs::absolute(run_file).string());
+  r.parameters = parse_case(r.case_toml, run_file, sets);
+  if (!overrides.empty()) r.case_toml = to_toml(r.parameters);
   if (strain) {
     if (!(*strain > r.checkpoint->strain - r.start_strain))
       throw InputError(fmt::format("--strain {} must exceed the strain already done ({})", *strain,

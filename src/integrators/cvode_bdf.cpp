@@ -2,6 +2,9 @@
 
 #include <cvode/cvode.h>
 
+#include <cstdio>
+#include <cstdlib>
+
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
@@ -12,6 +15,7 @@ namespace oobleck {
 
 CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0)
     : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+  debug_steps_ = std::getenv("OOBLECK_DEBUG_STEPS") != nullptr;  // per-step trace on stderr
   create();
 }
 
@@ -27,6 +31,7 @@ void CvodeBdf::create() {
   atol_vec_ = std::make_unique<sundials::Vector>(n, ctx_);
   std::copy(y_.begin(), y_.end(), y_vec_->data());
   problem_.absolute_tolerances(params_.atol, atol_vec_->data());
+  problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
   mem_ = CVodeCreate(CV_BDF, ctx_);
   if (!mem_) throw SolverError("CVodeCreate failed");
   check(CVodeSetErrHandlerFn(mem_, error_callback, this), "SetErrHandlerFn");
@@ -36,6 +41,7 @@ void CvodeBdf::create() {
   check(CVodeSetMaxOrd(mem_, params_.max_order), "SetMaxOrd");
   check(CVodeSetMaxNumSteps(mem_, params_.max_steps), "SetMaxNumSteps");
   check(CVodeSetMaxConvFails(mem_, 50), "SetMaxConvFails");
+  check(CVodeSetMaxNonlinIters(mem_, params_.max_newton_iterations), "SetMaxNonlinIters");
   check(CVodeSetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
   ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this](const double* b, double* x) {
     try {
@@ -108,6 +114,17 @@ void CvodeBdf::advance(double t_out) {
     }
     check(flag, "step");
     CVodeGetLastStep(mem_, &last_step_);
+    if (debug_steps_) {
+      int order = 0;
+      long ncf = 0, netf = 0, nni = 0, nsetups = 0;
+      CVodeGetLastOrder(mem_, &order);
+      CVodeGetNumNonlinSolvConvFails(mem_, &ncf);
+      CVodeGetNumErrTestFails(mem_, &netf);
+      CVodeGetNumNonlinSolvIters(mem_, &nni);
+      CVodeGetNumLinSolvSetups(mem_, &nsetups);
+      std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld\n", t_reached,
+                   last_step_, order, nni, ncf, netf, nsetups, refreshes_);
+    }
     t_ = t_reached;
     std::copy(y_vec_->data(), y_vec_->data() + y_.size(), y_.begin());
     if (flag == CV_ROOT_RETURN) {
@@ -124,7 +141,11 @@ void CvodeBdf::advance(double t_out) {
       }
       continue;
     }
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) {
+      restart();
+    } else {
+      problem_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
+    }
   }
   wall_ += timer.seconds();
 }
@@ -142,13 +163,13 @@ int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) 
   }
 }
 
-int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, booleantype, booleantype* jcur,
+int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, booleantype jok, booleantype* jcur,
                               double gamma, void* self_ptr, N_Vector, N_Vector, N_Vector) {
   auto* self = static_cast<CvodeBdf*>(self_ptr);
   try {
-    // Always a fresh linearization: the exact Jacobian is cheap next to a stale one.
-    self->problem_.newton_setup(t, N_VGetArrayPointer(y), gamma);
-    *jcur = SUNTRUE;
+    // A fresh linearization unless CVODE says the Jacobian is still good and the contact
+    // set is unchanged (then only γ is new).
+    *jcur = self->problem_.newton_setup(t, N_VGetArrayPointer(y), gamma, jok == SUNTRUE) ? SUNTRUE : SUNFALSE;
     return 0;
   } catch (const RecoverableFailure&) {
     return 1;

@@ -32,6 +32,7 @@ void IdaDae::create() {
   double* yy = yy_->data();
   double* yp = yp_->data();
   std::copy(y_.begin(), y_.end(), yy);
+  problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
   problem_.algebraic_state(t_, y_.data(), yy + ny);
   problem_.rhs(t_, y_.data(), yp);
   std::fill(yp + ny, yp + n, 0.0);
@@ -51,6 +52,7 @@ void IdaDae::create() {
   check(IDASetMaxOrd(mem_, params_.max_order), "SetMaxOrd");
   check(IDASetMaxNumSteps(mem_, params_.max_steps), "SetMaxNumSteps");
   check(IDASetMaxConvFails(mem_, 50), "SetMaxConvFails");
+  check(IDASetMaxNonlinIters(mem_, params_.max_newton_iterations), "SetMaxNonlinIters");
   check(IDASetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
   ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this, ny](const double* b, double* x) {
     try {
@@ -123,7 +125,11 @@ void IdaDae::advance(double t_out) {
     IDAGetLastStep(mem_, &last_step_);
     t_ = t_reached;
     std::copy(yy_->data(), yy_->data() + y_.size(), y_.begin());
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) {
+      restart();
+    } else {
+      problem_.hold_modes(t_, y_.data());
+    }
   }
   wall_ += timer.seconds();
 }

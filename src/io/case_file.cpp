@@ -186,6 +186,10 @@ const std::vector<KeySpec>& specs() {
     t.push_back(real(
         "hydrodynamics", "max_gap", above_up_to(0, 5), "lubrication range in reduced gap",
         [](auto& p) -> auto& { return p.hydrodynamics.max_gap; }));
+    t.push_back(real(
+        "hydrodynamics", "cutoff_width", at_least(0),
+        "smooth taper of the pair range over [max_gap - width, max_gap]; 0: sharp cut-off (LF_DEM)",
+        [](auto& p) -> auto& { return p.hydrodynamics.cutoff_width; }));
     t.push_back(key(
         "hydrodynamics", "stokes_drag", Kind::boolean, {}, {}, "",
         [](auto& p) -> auto& { return p.hydrodynamics.stokes_drag; }));
@@ -231,14 +235,22 @@ const std::vector<KeySpec>& specs() {
         "integrator", "linear_solver", {"cholmod", "klu"}, "resistance-matrix solves",
         [](auto& p) -> auto& { return p.integrator.linear_solver; }));
     t.push_back(choice(
-        "integrator", "newton_solver", {"umfpack", "klu"}, "Newton matrix",
+        "integrator", "newton_solver", {"umfpack", "klu", "gmres"},
+        "Newton matrix: direct factorization, or GMRES on a CHOLMOD factor of its symmetric part",
         [](auto& p) -> auto& { return p.integrator.newton_solver; }));
     t.push_back(real(
         "integrator", "rhs_tolerance", at_least(0),
         "PCG relative residual on the last factor of R; 0: refactor at every evaluation",
         [](auto& p) -> auto& { return p.integrator.rhs_tolerance; }));
+    t.push_back(real(
+        "integrator", "newton_tolerance", at_least(0),
+        "GMRES relative residual on the Newton matrix with a stale factor; 0: factor at every setup",
+        [](auto& p) -> auto& { return p.integrator.newton_tolerance; }));
     t.push_back(integer(
         "integrator", "max_order", from_to(1, 5), "bdf", [](auto& p) -> auto& { return p.integrator.max_order; }));
+    t.push_back(integer(
+        "integrator", "max_newton_iterations", from_to(1, 20), "bdf, bdf-dae: Newton iterations per step attempt",
+        [](auto& p) -> auto& { return p.integrator.max_newton_iterations; }));
     t.push_back(integer(
         "integrator", "max_steps", above(0), "per run segment",
         [](auto& p) -> auto& { return p.integrator.max_steps; }));

@@ -244,6 +244,8 @@ Configuration read_configuration_hdf5(const fs::path& file) {
   require_readable_file(file);
   try {
     const hdf5::File in = hdf5::File::open_read_only(file);
+    // A run file (oobleck run) starts a new run from its last checkpoint.
+    if (!in.exists("configuration") && in.exists("checkpoint")) return read_configuration(in.open_group("checkpoint"));
     return read_configuration(in.open_group("configuration"));
   } catch (const hdf5::Error& e) {
     throw input_error_from(e);

@@ -48,6 +48,18 @@ int BlockSparseMatrix::block_handle(int bi, int bj) const {
   return (it != col.end() && it->first == bi) ? it->second : -1;
 }
 
+const std::vector<Index64>& BlockSparseMatrix::transpose_index() const {
+  if (!transpose_.empty() || values_.empty()) return transpose_;
+  transpose_.resize(values_.size());
+  for (std::size_t bj = 0; bj < n_; ++bj)
+    for (auto [bi, handle] : column_blocks_[bj]) {
+      const BlockSlot a = blocks_[handle], b = blocks_[block_handle(static_cast<int>(bj), bi)];
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < 6; ++r) transpose_[a.base + c * a.stride + r] = b.base + r * b.stride + c;
+    }
+  return transpose_;
+}
+
 void BlockSparseMatrix::set_zero() { std::fill(values_.begin(), values_.end(), 0.0); }
 
 void BlockSparseMatrix::add_block(int handle, const Block& b) {

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include "oobleck/linalg/gmres.hpp"
+
 namespace oobleck {
 
 namespace {
@@ -15,16 +17,81 @@ Eigen::Matrix3d position_lambda_inverse(double gamma) {
 
 void NewtonSystem::set_pattern(const BlockSparseMatrix& r) {
   matrix_ = r;
-  solver_ = make_sparse_solver(backend_, false);
   ScopedTimer t(costs_.factorization);
-  solver_->analyze(matrix_);
+  if (method_ == NewtonMethod::gmres_symmetric) {
+    symmetric_ = r;
+    solver_ = make_sparse_solver(SolverBackend::cholmod, true);
+    solver_->analyze(symmetric_);
+  } else {
+    solver_ = make_sparse_solver(backend_, false);
+    solver_->analyze(matrix_);
+  }
   valid_ = false;
+  refactor_next_ = true;  // no factor of this pattern yet
+  factor_fresh_ = false;
+}
+
+void NewtonSystem::set_iterative(double tolerance, int refactor_after) {
+  gmres_tolerance_ = tolerance;
+  refactor_after_ = refactor_after;
+}
+
+void NewtonSystem::factor_preconditioner() {
+  ScopedTimer t(costs_.factorization);
+  if (method_ == NewtonMethod::gmres_symmetric) {
+    // sym(N) = (N + Nᵀ)/2 on the (symmetric) pattern: average each entry with its mirror.
+    const auto& mirror = matrix_.transpose_index();
+    const auto& v = matrix_.values();
+    auto& sv = symmetric_.values();
+    for (std::size_t k = 0; k < v.size(); ++k) sv[k] = 0.5 * (v[k] + v[mirror[k]]);
+    solver_->factor(symmetric_);
+  } else {
+    solver_->factor(matrix_);
+  }
+  ++costs_.factorizations;
+  refactor_next_ = false;
+}
+
+void NewtonSystem::solve_matrix(const Eigen::VectorXd& f, double* w) {
+  if (factor_fresh_ && method_ == NewtonMethod::direct) {
+    solver_->solve(f.data(), w);
+    return;
+  }
+  // The stale factor preconditions GMRES; its own answer is the initial guess.
+  Eigen::Map<Eigen::VectorXd> x(w, f.size());
+  Eigen::VectorXd guess(f.size());
+  solver_->solve(f.data(), guess.data());
+  Eigen::VectorXd xx = guess;
+  const GmresResult r = gmres([this](const Eigen::VectorXd& u, Eigen::VectorXd& v) { matrix_.multiply(u, v); },
+                              [this](const Eigen::VectorXd& u, Eigen::VectorXd& v) {
+                                v.resize(u.size());
+                                solver_->solve(u.data(), v.data());
+                              },
+                              f, xx, gmres_tolerance_, 4 * refactor_after_, 4 * refactor_after_);
+  costs_.iterative_iterations += r.iterations;
+  if (!r.converged || r.iterations > refactor_after_) refactor_next_ = true;
+  if (!r.converged) {
+    if (method_ == NewtonMethod::direct) {  // fall back to a fresh factorization now
+      factor_preconditioner();
+      factor_fresh_ = true;
+      solver_->solve(f.data(), w);
+      return;
+    }
+    throw std::runtime_error("Newton GMRES did not converge");  // recoverable: CVODE retries smaller
+  }
+  x = xx;
 }
 
 void NewtonSystem::setup(const SystemLinearization& lin, double gamma, std::size_t signature) {
   lin_ = lin;
-  gamma_ = gamma;
+  resistance_values_ = lin.resistance->values();
   signature_ = signature;
+  reassemble(gamma);
+}
+
+void NewtonSystem::reassemble(double gamma) {
+  const SystemLinearization& lin = lin_;
+  gamma_ = gamma;
   const PairList& pairs = *lin.pairs;
   {
     ScopedTimer t(costs_.assembly);
@@ -36,7 +103,7 @@ void NewtonSystem::setup(const SystemLinearization& lin, double gamma, std::size
                        matrix_.block_handle(j, j)};
       }
     }
-    matrix_.values() = lin.resistance->values();
+    matrix_.values() = resistance_values_;
     const double c = lin.rate_scale;
     const Eigen::Matrix3d lx = position_lambda_inverse(gamma);
     stretch_lambda_inverse_.resize(pairs.size());
@@ -69,10 +136,12 @@ void NewtonSystem::setup(const SystemLinearization& lin, double gamma, std::size
       matrix_.add_block(handles_[s][3], block);
     }
   }
-  ScopedTimer t(costs_.factorization);
-  solver_->factor(matrix_);
-  ++costs_.factorizations;
   valid_ = true;
+  const bool reuse = (gmres_tolerance_ > 0 || method_ == NewtonMethod::gmres_symmetric) && !refactor_next_;
+  factor_fresh_ = false;
+  if (reuse) return;  // keep the old factor as GMRES's preconditioner
+  factor_preconditioner();
+  factor_fresh_ = true;
 }
 
 void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
@@ -133,7 +202,7 @@ void NewtonSystem::solve(const double* b, double* z) {
   apply_lambda_inverse(b, v.data());
   Eigen::VectorXd f, w(6 * lin_.layout->particles());
   apply_k(v.data(), f);
-  solver_->solve(f.data(), w.data());
+  solve_matrix(f, w.data());
   ++costs_.solve_calls;
   add_gamma_q(w, bb.data());
   apply_lambda_inverse(bb.data(), z);
@@ -148,7 +217,7 @@ void NewtonSystem::solve_dae(const double* b_y, const double* b_u, double* dy, d
   apply_k(v.data(), f);
   f = gamma_ * f + Eigen::Map<const Eigen::VectorXd>(b_u, static_cast<Eigen::Index>(m));
   Eigen::Map<Eigen::VectorXd> w(du, static_cast<Eigen::Index>(m));
-  solver_->solve(f.data(), du);
+  solve_matrix(f, du);
   ++costs_.solve_calls;
   // δy = γ Λ⁻¹ (b_y + Q δu): add_gamma_q adds γQ, so scale b_y by γ first.
   for (double& x : bb) x *= gamma_;

@@ -13,7 +13,7 @@ namespace oobleck {
 SuspensionSettings settings_from_case(const CaseParameters& c) {
   SuspensionSettings s;
   s.model.lubrication = {parse_lubrication_model(c.hydrodynamics.lubrication), c.hydrodynamics.regularization,
-                         c.hydrodynamics.max_gap};
+                         c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width};
   s.model.stokes_drag = c.hydrodynamics.stokes_drag;
   s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
   s.reference_rate = c.flow.reference_rate();
@@ -22,9 +22,15 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
   s.control = c.flow.control;
   s.skin = c.integrator.skin;
   s.resistance_solver = parse_solver_backend(c.integrator.linear_solver);
-  s.newton_solver = parse_solver_backend(c.integrator.newton_solver);
+  if (c.integrator.newton_solver == "gmres") {
+    s.newton_method = NewtonMethod::gmres_symmetric;
+  } else {
+    s.newton_method = NewtonMethod::direct;
+    s.newton_solver = parse_solver_backend(c.integrator.newton_solver);
+  }
   s.exact_events = c.integrator.events == "exact";
   s.rhs_tolerance = c.integrator.rhs_tolerance;
+  s.newton_tolerance = c.integrator.newton_tolerance;
   return s;
 }
 
@@ -34,9 +40,10 @@ Suspension::Suspension(const Configuration& initial, const SuspensionSettings& s
       radii_(initial.radii),
       box_(initial.box),
       balance_(settings.model, initial.radii, initial.box, settings.resistance_solver),
-      newton_(settings.newton_solver) {
+      newton_(settings.newton_solver, settings.newton_method) {
   initial.validate();
   balance_.set_iterative(settings.rhs_tolerance, 25);
+  newton_.set_iterative(settings.newton_tolerance, 15);
   build(initial.strain, initial.positions, stretches_by_id, time);
 }
 
@@ -63,6 +70,7 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions,
   }
   if (layout_.has_time()) state_[layout_.time()] = time;
   linearization_.assign(list.size(), PairLinearization{});
+  linearization_valid_ = false;
   modes_.assign(list.size(), ContactMode::automatic);
   held_ = false;
   // Exact events hold each pair's state between switches; start from the geometry.
@@ -108,9 +116,18 @@ void Suspension::hold_modes(double t, const double* y) {
   if (settings_.exact_events) return;  // already held between events
   std::vector<double> x(3 * radii_.size());
   for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
-  modes_from_geometry(t, x.data(), y + layout_.stretch_begin());
+  const PairList& list = balance_.pairs();
+  const double max_gap = settings_.model.lubrication.max_gap;
+  bool changed = !held_;
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    const PairGeometry g =
+        make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[list[s].i], radii_[list[s].j]);
+    const ContactMode m = held_mode(g.gap, g.reduced_gap, max_gap);
+    changed |= m != modes_[s];
+    modes_[s] = m;
+  }
   held_ = true;
-  invalidate();
+  if (changed) invalidate();
 }
 
 void Suspension::release_modes() {
@@ -205,7 +222,7 @@ void Suspension::evaluate(double t, const double* y) {
   }
   evaluated_y_.assign(y, y + n);
   evaluated_t_ = t;
-  last_signature_ = contact_signature();
+  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
 }
 
 void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot) {
@@ -290,17 +307,27 @@ SystemLinearization make_linearization(const StateLayout& layout, const ForceBal
 }
 }  // namespace
 
-void Suspension::newton_setup(double t, const double* y, double gamma) {
+bool Suspension::newton_setup(double t, const double* y, double gamma, bool jacobian_ok) {
   dae_mode_ = false;
   evaluate(t, y);
-  linearize(t, y);
+  // Only γ changed and the contact set is the one linearized: rebuild N from the saved
+  // linearization (and the R it was made with).
+  const bool reuse = jacobian_ok && linearization_valid_ && linearization_signature_ == last_signature_;
   try {
+    if (reuse) {
+      newton_.reassemble(gamma);
+      return false;
+    }
+    linearize(t, y);
+    linearization_valid_ = true;
+    linearization_signature_ = last_signature_;
     newton_.setup(make_linearization(layout_, balance_, linearization_, shear_rate_,
                                      settings_.model.contact.relaxation_time),
                   gamma, last_signature_);
   } catch (const std::runtime_error& e) {
     throw RecoverableFailure{e.what()};
   }
+  return true;
 }
 
 void Suspension::newton_solve(const double* b, double* z) { newton_.solve(b, z); }
@@ -333,7 +360,7 @@ void Suspension::dae_residual(double t, const double* y, const double* yp, const
   Eigen::Map<Eigen::VectorXd>(res_u, m) = ru - balance_.strain_forcing() - balance_.conservative_force();
   rates(y, uu, 1.0, res_y);
   for (std::size_t k = 0; k < layout_.size(); ++k) res_y[k] = yp[k] - res_y[k];
-  last_signature_ = contact_signature();
+  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
   dae_mode_ = true;
   dae_t_ = t;
   dae_y_.assign(y, y + layout_.size());
@@ -346,7 +373,7 @@ void Suspension::dae_setup(double t, const double* y, const double* u, double ga
   velocity_ = Eigen::Map<const Eigen::VectorXd>(u, static_cast<Eigen::Index>(6 * radii_.size()));
   shear_rate_ = 1.0;
   linearize(t, y);
-  last_signature_ = contact_signature();
+  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
   try {
     newton_.setup(make_linearization(layout_, balance_, linearization_, 1.0, settings_.model.contact.relaxation_time),
                   gamma, last_signature_);

@@ -216,7 +216,7 @@ TEST(CaseFile, unknown_key_names_file_line_and_accepted_keys) {
   const std::string integrator = parse_error(minimal_with("integrator", "metod = \"bdf\""));
   EXPECT_EQ(integrator.rfind("case.toml:8: unknown key integrator.metod", 0), 0u) << integrator;
   EXPECT_NE(integrator.find("method, rtol, atol, events, dt, disp_max, skin, linear_solver, newton_solver, rhs_tolerance, "
-                            "max_order, max_steps"),
+                            "newton_tolerance, max_order, max_newton_iterations, max_steps"),
             std::string::npos)
       << integrator;
 
@@ -304,7 +304,7 @@ TEST(CaseFile, enumerations_list_accepted_values) {
   EXPECT_EQ(enum_error("integrator", "linear_solver = \"lu\""),
             "case.toml:8: integrator.linear_solver = \"lu\" is not accepted (accepted: cholmod, klu)");
   EXPECT_EQ(enum_error("integrator", "newton_solver = \"lu\""),
-            "case.toml:8: integrator.newton_solver = \"lu\" is not accepted (accepted: umfpack, klu)");
+            "case.toml:8: integrator.newton_solver = \"lu\" is not accepted (accepted: umfpack, klu, gmres)");
   EXPECT_EQ(parse_error("[system]\nn = 16\nphi = 0.3\nbox = \"sphere\"\n[flow]\nshear_rate = 1\n"),
             "case.toml:4: system.box = \"sphere\" is not accepted (accepted: cubic, slab)");
   // Every accepted value is accepted.
@@ -502,6 +502,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "hydrodynamics.lubrication",
       "hydrodynamics.regularization",
       "hydrodynamics.max_gap",
+      "hydrodynamics.cutoff_width",
       "hydrodynamics.stokes_drag",
       "contact.kn",
       "contact.kt",
@@ -518,7 +519,9 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.linear_solver",
       "integrator.newton_solver",
       "integrator.rhs_tolerance",
+      "integrator.newton_tolerance",
       "integrator.max_order",
+      "integrator.max_newton_iterations",
       "integrator.max_steps",
       "run.strain",
       "run.output_interval",

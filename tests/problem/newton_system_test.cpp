@@ -30,6 +30,7 @@ SmallSystem small_system(unsigned seed, double mu = 1.0) {
   s.settings.skin = 0.3;
   s.settings.model.lubrication.max_gap = 0.25;
   s.settings.rhs_tolerance = 0;  // exact solves: the finite differences need a smooth RHS
+  s.settings.newton_tolerance = 0;
   // Random stretches on touching pairs, some beyond the Coulomb cone (sliding).
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-4e-3, 4e-3);
@@ -62,6 +63,9 @@ Eigen::MatrixXd fd_jacobian(Suspension& p, double t, const std::vector<double>& 
 TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
   for (unsigned seed : {21u, 22u}) {
     SmallSystem sys = small_system(seed);
+    // Seed 21: direct UMFPACK factorization of N; seed 22: GMRES on CHOLMOD of sym(N).
+    sys.settings.newton_method = seed == 21 ? NewtonMethod::direct : NewtonMethod::gmres_symmetric;
+    sys.settings.newton_tolerance = seed == 21 ? 0.0 : 1e-13;
     Suspension p(sys.conf, sys.settings, sys.stretches);
     const double t = sys.conf.strain;
     std::vector<double> y = p.state();
@@ -88,6 +92,8 @@ TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
 
 TEST(NewtonSystem, dae_newton_solve_matches_finite_difference_jacobian) {
   SmallSystem sys = small_system(23);
+  sys.settings.newton_method = NewtonMethod::gmres_symmetric;
+  sys.settings.newton_tolerance = 1e-13;
   Suspension p(sys.conf, sys.settings, sys.stretches);
   const double t = sys.conf.strain;
   std::vector<double> y = p.state();

@@ -36,6 +36,7 @@ int command_init(const InitCommand& c);
 struct RestartCommand {
   std::filesystem::path run_file;
   std::optional<double> strain;
+  std::vector<std::string> overrides;
   bool json = false, progress = true;
 };
 int command_restart(const RestartCommand& c);

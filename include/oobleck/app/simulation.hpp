@@ -31,8 +31,9 @@ class Simulation {
   // A new run of the case.
   Simulation(const CaseParameters& p, const SimulationOptions& o);
   // Continue the run stored in run_file from its checkpoint; `strain` extends the total.
+  // `overrides` change case keys for the continuation (then it is no longer bit-identical).
   static std::unique_ptr<Simulation> resume(const std::filesystem::path& run_file, std::optional<double> strain,
-                                            SimulationOptions o);
+                                            SimulationOptions o, const std::vector<std::string>& overrides = {});
 
   // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
   int run();

@@ -25,10 +25,30 @@ struct ContactParameters {
   }
 };
 
-// How a pair's contact state is decided. `automatic` reads it off the geometry (h < 0,
-// Coulomb cap) at every evaluation (step-through); the others are held by exact event
-// handling between events.
-enum class ContactMode : std::uint8_t { automatic, separated, stick, slip };
+// How a pair's discrete state is decided. `automatic` reads it off the geometry (h < 0,
+// Coulomb cap, lubrication range) at every evaluation. Step-through integration holds
+// the contact and range state over each step (`held_*`, friction still automatic) so the
+// Newton iteration sees a smooth system; exact events hold contact and stick/slip
+// (`separated`, `stick`, `slip`) between located events.
+enum class ContactMode : std::uint8_t {
+  automatic,
+  separated,         // exact events: apart (range from the geometry)
+  stick,             // exact events: touching, stuck (no cap)
+  slip,              // exact events: touching, on the Coulomb cone
+  held_apart_near,   // step-through: apart, within the lubrication range
+  held_apart_far,    // step-through: apart, out of range
+  held_touching,     // step-through: touching, friction capped automatically
+};
+
+// The held state a pair has at this geometry (step-through integration).
+inline ContactMode held_mode(double gap, double reduced_gap, double max_gap) {
+  if (gap < 0) return ContactMode::held_touching;
+  return reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
+}
+// Whether the friction cap is read off the stretch at each evaluation.
+inline bool automatic_friction(ContactMode mode) {
+  return mode == ContactMode::automatic || mode == ContactMode::held_touching;
+}
 
 template <class T>
 struct ContactForceT {
@@ -40,7 +60,19 @@ struct ContactForceT {
 };
 
 inline bool touching(ContactMode mode, double gap) {
-  return mode == ContactMode::automatic ? gap < 0 : (mode == ContactMode::stick || mode == ContactMode::slip);
+  switch (mode) {
+    case ContactMode::automatic: return gap < 0;
+    case ContactMode::stick:
+    case ContactMode::slip:
+    case ContactMode::held_touching: return true;
+    default: return false;
+  }
+}
+// Whether an apart pair is within the lubrication range.
+inline bool in_range(ContactMode mode, double reduced_gap, double max_gap) {
+  if (mode == ContactMode::held_apart_near) return true;
+  if (mode == ContactMode::held_apart_far) return false;
+  return reduced_gap < max_gap;
 }
 
 // Spring forces for a touching pair with tangential stretch `stretch` (only its tangential
@@ -59,7 +91,7 @@ ContactForceT<T> contact_force(const PairGeometryT<T>& g, const Vec3T<T>& stretc
   const T ft_norm2 = ft.squaredNorm();
   const T cap = p.mu * c.normal_force;
   const bool over_cap = value_of(ft_norm2) > value_of(cap * cap);
-  if ((mode == ContactMode::automatic && over_cap) || (mode == ContactMode::slip && value_of(ft_norm2) > 0)) {
+  if ((automatic_friction(mode) && over_cap) || (mode == ContactMode::slip && value_of(ft_norm2) > 0)) {
     c.sliding = true;
     ft *= cap / sqrt(ft_norm2);
   }
@@ -91,7 +123,7 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
                       ContactMode mode = ContactMode::automatic) {
   using std::sqrt;
   Vec3T<T> rate = raw_stretch_rate(g, stretch, relative_velocity, surface_rotation);
-  if (mode == ContactMode::stick) return rate;
+  if (mode == ContactMode::stick) return rate;  // exact events: stuck until the cone is reached
   const Vec3T<T>& n = g.normal;
   const Vec3T<T> ts = stretch - n * n.dot(stretch);
   const T ts_norm = sqrt(ts.squaredNorm());

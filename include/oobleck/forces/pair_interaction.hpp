@@ -41,11 +41,14 @@ PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const Vec3T<T>& stretch, double a
   t.geometry = make_pair_geometry<T>(r, ai, aj);
   const double gap = value_of(t.geometry.gap);
   t.touching = touching(mode, gap);
-  t.interacting = t.touching || value_of(t.geometry.reduced_gap) < m.lubrication.max_gap;
+  t.interacting = t.touching || in_range(mode, value_of(t.geometry.reduced_gap), m.lubrication.max_gap);
   if (!t.interacting) return t;
-  t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(t.geometry.mean_radius()), t.touching);
+  t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(t.geometry.mean_radius()), t.touching,
+                                 mode == ContactMode::held_apart_near);
   t.contact = contact_force(t.geometry, stretch, m.contact, mode);
+  // The pair range (and its taper) is shared by every law, so leaving it is smooth.
   t.repulsion = repulsion_magnitude(t.geometry, m.repulsion);
+  if (!t.touching) t.repulsion *= range_taper(t.geometry.reduced_gap, m.lubrication.max_gap, m.lubrication.cutoff_width);
   return t;
 }
 

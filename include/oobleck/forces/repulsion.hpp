@@ -9,7 +9,7 @@
 namespace oobleck {
 
 struct RepulsionParameters {
-  double amplitude = 1.0;    // F_R* in hydrodynamic units: 1/Γ̇ under rate control
+  double amplitude = 1.0;      // F_R* in hydrodynamic units: 1/Γ̇ under rate control
   double debye_length = 0.05;  // λ_D / a1
 };
 

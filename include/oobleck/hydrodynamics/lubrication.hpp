@@ -25,7 +25,20 @@ struct LubricationParameters {
   LubricationModel model = LubricationModel::tangential;
   double regularization = 1e-3;  // δ, reduced-gap units
   double max_gap = 0.5;          // lubrication acts for ξ < max_gap
+  double cutoff_width = 0.05;    // C² taper to zero over [max_gap − width, max_gap]; 0: sharp (LF_DEM)
 };
+
+// Smooth range cut-off: 1 below max_gap − width, 0 beyond max_gap, quintic smootherstep
+// between (C²), so a pair leaving the range does not make the velocities jump.
+template <class T>
+T range_taper(const T& reduced_gap, double max_gap, double width) {
+  if (width <= 0) return T(value_of(reduced_gap) < max_gap ? 1.0 : 0.0);
+  const double x = value_of(reduced_gap);
+  if (x <= max_gap - width) return T(1.0);
+  if (x >= max_gap) return T(0.0);
+  const T s = (max_gap - reduced_gap) / width;
+  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+}
 
 constexpr double solvent_viscosity = 1.0 / (6.0 * std::numbers::pi);  // η0 in hydrodynamic units
 
@@ -73,9 +86,10 @@ struct PairResistanceT {
 // `contact` says whether the pair is treated as touching (normally g.in_contact(); exact
 // event handling may hold a pair's state across the switch). Out of contact the gap is
 // clamped at zero so an overlapping pair never sees a gap below −δ.
+// `in_range` forces the lubrication on beyond max_gap (a range state held over a step).
 template <class T>
 PairResistanceT<T> pair_resistance(const PairGeometryT<T>& g, const LubricationParameters& p,
-                                   double dashpot_coefficient, bool contact);
+                                   double dashpot_coefficient, bool contact, bool in_range = false);
 
 using PairResistance = PairResistanceT<double>;
 
@@ -90,12 +104,12 @@ Mat3T<T> cross_matrix(const Vec3T<T>& n) {
 // ---------------------------------------------------------------------------------------
 template <class T>
 PairResistanceT<T> pair_resistance(const PairGeometryT<T>& g, const LubricationParameters& p,
-                                   double dashpot_coefficient, bool contact) {
+                                   double dashpot_coefficient, bool contact, bool in_range) {
   namespace jo = jeffrey_onishi;
   using std::log;
   PairResistanceT<T> c;
   if (p.model == LubricationModel::none && !contact) return c;
-  if (!contact && !(value_of(g.reduced_gap) < p.max_gap)) return c;
+  if (!contact && !in_range && !(value_of(g.reduced_gap) < p.max_gap)) return c;
   c.active = true;
   c.normal = g.normal;
   c.contact_distance = g.ai + g.aj;
@@ -103,9 +117,11 @@ PairResistanceT<T> pair_resistance(const PairGeometryT<T>& g, const LubricationP
   const double ai = g.ai, aj = g.aj;
   // The regularized singularities; in contact the gap is zero.
   const T xi = (contact || value_of(g.reduced_gap) < 0) ? T(0) : g.reduced_gap;
-  const T inv_gap = 1.0 / (xi + p.regularization);
+  const T taper = contact ? T(1.0) : range_taper(xi, p.max_gap, p.cutoff_width);
+  const T inv_gap = taper / (xi + p.regularization);
   T log_gap = -log(xi + p.regularization);
   if (value_of(log_gap) < 0) log_gap = T(0);
+  log_gap *= taper;
   // 6πμ = 1 in these units: πμ = 1/6, 4πμ = 2/3, 8πμ = 4/3.
   if (contact) {
     c.dashpot = T(dashpot_coefficient);

@@ -48,6 +48,7 @@ class CvodeBdf final : public Integrator {
   std::exception_ptr pending_;
   std::string last_message_;
   double wall_ = 0;
+  bool debug_steps_ = false;
 };
 
 }  // namespace oobleck

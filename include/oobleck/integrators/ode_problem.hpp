@@ -26,7 +26,9 @@ class OdeProblem {
   virtual void absolute_tolerances(double atol, double* out) const = 0;
 
   // Newton matrix M = I − γ ∂f/∂y at (t, y): factor, then solve M z = b exactly.
-  virtual void newton_setup(double t, const double* y, double gamma) = 0;
+  // `jacobian_ok`: the integrator judges the last Jacobian still good (only γ changed);
+  // the problem may then reuse its linearization. Returns true if it re-linearized.
+  virtual bool newton_setup(double t, const double* y, double gamma, bool jacobian_ok = false) = 0;
   virtual void newton_solve(const double* b, double* z) = 0;
   // True when the RHS was last evaluated with a different contact set than the setup saw.
   virtual bool newton_stale() const = 0;
@@ -66,8 +68,9 @@ class OdeProblem {
   virtual bool needs_restart(double t, const double* y) const = 0;
   virtual void restart(double t, const double* y) = 0;  // then state() is the new state
 
-  // Hold every discrete state (contact, stick/slip) at its value at (t, y) until
-  // release_modes(): a fixed implicit step then solves a smooth system.
+  // Hold every discrete state (contact on/off, lubrication range) at its value at (t, y)
+  // until the next call or release_modes(): an implicit step then solves a smooth system
+  // and the switch happens between steps, under error control.
   virtual void hold_modes(double t, const double* y) { (void)t, (void)y; }
   virtual void release_modes() {}
 

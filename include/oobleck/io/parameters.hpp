@@ -32,6 +32,7 @@ struct HydrodynamicsParameters {
   std::string lubrication = "tangential";  // tangential | normal | none
   double regularization = 1e-3;            // δ, (0, 0.1]
   double max_gap = 0.5;                    // lubrication range in reduced gap, (0, 5]
+  double cutoff_width = 0.05;              // C² taper of every pair law over [max_gap − w, max_gap]; 0: sharp
   bool stokes_drag = true;
 };
 
@@ -56,9 +57,11 @@ struct IntegratorParameters {
   double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0
   double skin = 0.5;               // pair-list skin, a1 units, > 0
   std::string linear_solver = "cholmod";  // R solves: cholmod | klu
-  std::string newton_solver = "umfpack";  // Newton matrix: umfpack | klu
+  std::string newton_solver = "gmres";    // Newton matrix: gmres (on CHOLMOD of its symmetric part) | umfpack | klu
   double rhs_tolerance = 1e-8;     // PCG on a stale factor of R (0: refactor every RHS), ≥ 0
+  double newton_tolerance = 1e-9;  // GMRES on the Newton matrix, preconditioned by a stale factor (0: factor every setup)
   int max_order = 5;               // bdf: 1..5
+  int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
   long max_steps = 100000000;      // per run segment, > 0
 };
 

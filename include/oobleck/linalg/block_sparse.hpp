@@ -38,6 +38,10 @@ class BlockSparseMatrix {
   void multiply(const double* x, double* y) const;
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
 
+  // Index of the mirrored entry (row ↔ column) of every stored value (the pattern is
+  // symmetric), for forming symmetric parts.
+  const std::vector<Index64>& transpose_index() const;
+
   // Raw CSC arrays (full pattern, both triangles), for the solver backends.
   const std::vector<Index64>& column_pointers() const { return colptr_; }
   const std::vector<Index64>& row_indices() const { return rowind_; }
@@ -55,6 +59,7 @@ class BlockSparseMatrix {
   std::vector<BlockSlot> blocks_;
   std::vector<int> diagonal_;
   std::vector<std::vector<std::pair<int, int>>> column_blocks_;  // per block column: (block row, handle)
+  mutable std::vector<Index64> transpose_;
 };
 
 }  // namespace oobleck

@@ -28,17 +28,30 @@ struct SystemLinearization {
   double stretch_decay = 1e3;  // 1/t_n for slots out of contact
 };
 
+// How the Newton matrix N is solved: a direct factorization of N (UMFPACK or KLU), or
+// GMRES preconditioned by a CHOLMOD factor of its symmetric part (N is symmetric but for
+// lubrication-gradient and sliding terms). Either factor may be reused across setups.
+enum class NewtonMethod { direct, gmres_symmetric };
+
 class NewtonSystem {
  public:
-  explicit NewtonSystem(SolverBackend backend) : backend_(backend) {}
+  explicit NewtonSystem(SolverBackend backend, NewtonMethod method = NewtonMethod::direct)
+      : backend_(backend), method_(method) {}
 
   void set_pattern(const BlockSparseMatrix& r);
   // Build and factor R − γ K Λ⁻¹ Q. `signature` identifies the contact set it saw.
   void setup(const SystemLinearization& lin, double gamma, std::size_t signature);
+  // The same linearization (and R values) as the last setup, at a new γ.
+  void reassemble(double gamma);
   // M z = b (state space, CVODE form); the time row (if any) is the identity.
   void solve(const double* b, double* z);
   // [[αI − D, −Q], [−K, R]] (δy; δu) = (b_y; b_u), α = 1/γ (IDA, KINSOL).
   void solve_dae(const double* b_y, const double* b_u, double* dy, double* du);
+
+  // Solve with GMRES preconditioned by the last factorization of an earlier Newton matrix
+  // (relative tolerance), refactoring when a solve needs more than `refactor_after`
+  // iterations; tolerance 0: factor at every setup and solve directly.
+  void set_iterative(double tolerance, int refactor_after);
 
   std::size_t signature() const { return signature_; }
   double gamma() const { return gamma_; }
@@ -50,17 +63,25 @@ class NewtonSystem {
   void apply_lambda_inverse(const double* b, double* v) const;  // v = Λ⁻¹ b (state space)
   void apply_k(const double* v, Eigen::VectorXd& f) const;      // f = K v (6n)
   void add_gamma_q(const Eigen::VectorXd& w, double* b) const;   // b += γ Q w
+  void solve_matrix(const Eigen::VectorXd& f, double* w);          // w = N⁻¹ f
+
+  void factor_preconditioner();
 
   SolverBackend backend_;
-  std::unique_ptr<SparseSolver> solver_;
-  BlockSparseMatrix matrix_;
+  NewtonMethod method_;
+  std::unique_ptr<SparseSolver> solver_;  // factors N (direct) or sym(N) (gmres_symmetric)
+  BlockSparseMatrix matrix_, symmetric_;
   std::vector<std::array<int, 4>> handles_;  // (ii, ij, ji, jj) per slot
   SystemLinearization lin_;
+  std::vector<double> resistance_values_;  // R at the last linearization
   std::vector<Eigen::Matrix3d> stretch_lambda_inverse_;  // (I − γ c ∂rate/∂ξ)⁻¹ per slot
   double gamma_ = 0;
   std::size_t signature_ = 0;
   CostBreakdown costs_;
   bool valid_ = false;
+  double gmres_tolerance_ = 0;
+  int refactor_after_ = 15;
+  bool factor_fresh_ = false, refactor_next_ = true;
 };
 
 }  // namespace oobleck

@@ -27,9 +27,11 @@ struct SuspensionSettings {
   double skin = 0.5;
   SolverBackend resistance_solver = SolverBackend::cholmod;
   SolverBackend newton_solver = SolverBackend::umfpack;
+  NewtonMethod newton_method = NewtonMethod::gmres_symmetric;
   bool exact_events = false;
   double reference_rate = 1;  // Γ̇ (rate control) or σ̃ (stress control), case units
-  double rhs_tolerance = 1e-8;  // PCG on a stale factor for the RHS solves (0: always refactor)
+  double rhs_tolerance = 1e-8;     // PCG on a stale factor for the RHS solves (0: always refactor)
+  double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
 };
 
 // Model parameters in hydrodynamic units from a case (k_n per reference rate, F_R* = 1/rate).
@@ -57,7 +59,7 @@ class Suspension final : public OdeProblem {
   std::vector<double> state() const override { return state_; }
   void rhs(double t, const double* y, double* ydot) override;
   void absolute_tolerances(double atol, double* out) const override;
-  void newton_setup(double t, const double* y, double gamma) override;
+  bool newton_setup(double t, const double* y, double gamma, bool jacobian_ok = false) override;
   void newton_solve(const double* b, double* z) override;
   bool newton_stale() const override { return newton_.signature() != last_signature_; }
   void newton_refresh() override;
@@ -133,6 +135,8 @@ class Suspension final : public OdeProblem {
   ForceBalance balance_;
   NewtonSystem newton_;
   std::vector<PairLinearization> linearization_;
+  bool linearization_valid_ = false;
+  std::size_t linearization_signature_ = 0;
   // Cache of the last evaluation.
   std::vector<double> evaluated_y_;
   double evaluated_t_ = -1e300;

@@ -1,0 +1,207 @@
+#!/usr/bin/python3
+"""Contact network in 3-D and the largest contact cluster (PRL Fig. 2a and 2c).
+
+What it shows
+    STEM_network.png/pdf (Fig. 2a): every contact of one snapshot of one run as a bond
+    between the two particle centres, drawn through the minimum image under Lees-Edwards
+    boundaries (an image across +z is shifted by +strain·Lz in x), so bonds that cross the
+    box wall are drawn as two stubs, one from each particle. Colour and line width grow with
+    the normal force (F_R* units); particle centres are grey dots and the box is outlined.
+    Axes: x flow, y vorticity, z gradient.
+    STEM_cluster.png/pdf (Fig. 2c): the size of the largest contact cluster divided by n
+    (time-series column largest_cluster), against strain for every run given, and — when
+    two or more runs are given — its steady mean (with block-average error bars) against Γ̇
+    in a second panel, one line per (φ, μ, k_n) group, μ as line style.
+
+How to run
+    /usr/bin/python3 analysis/contact_network.py out/phi056_rate1/run.h5 --out net
+    /usr/bin/python3 analysis/contact_network.py out/phi056_*/ --snapshot -1 --network-run 0
+    --snapshot K picks the snapshot (default -1, the last; negative counts from the end);
+    --network-run I picks which of the runs (in sorted order) is drawn in 3-D (default 0).
+
+How to read it
+    Below the thickening onset the contacts form small, short-lived clusters (n_cc/n well
+    below 1); in the thickened state the frictional network spans the box (the PRL finds it
+    percolating in every direction) and n_cc/n approaches 1, the strongest bonds aligned with
+    the compressional axis (x = -z in the flow-gradient plane). A run without any contact in
+    the chosen snapshot gives an empty box, labelled as such.
+"""
+
+import argparse
+import sys
+
+import numpy as np
+
+import oobleck_analysis as oa
+from oobleck_analysis import plt
+from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+
+def network_segments(snap):
+    """Bond segments (m', 2, 3) and the normal force of each, for one snapshot.
+
+    A bond whose minimum-image vector leaves the box from particle i is drawn as two
+    stubs: r_i -> r_i + d and r_j - d -> r_j, each clipped visually by the box outline.
+    """
+    if len(snap.i) == 0:
+        return np.zeros((0, 2, 3)), np.zeros(0)
+    d = snap.bond_vectors()
+    ri, rj = snap.positions[snap.i], snap.positions[snap.j]
+    end_i = ri + d
+    inside = np.all((end_i >= -1e-9) & (end_i <= snap.box + 1e-9), axis=1)
+    segs = [np.stack([ri, end_i], axis=1)]
+    forces = [snap.normal_force]
+    if (~inside).any():
+        segs.append(np.stack([rj[~inside] - d[~inside], rj[~inside]], axis=1))
+        forces.append(snap.normal_force[~inside])
+    return np.concatenate(segs), np.concatenate(forces)
+
+
+def _box_edges(box):
+    lx, ly, lz = box
+    corners = np.array([[x, y, z] for x in (0, lx) for y in (0, ly) for z in (0, lz)])
+    edges = []
+    for a in range(8):
+        for b in range(a + 1, 8):
+            if np.count_nonzero(corners[a] != corners[b]) == 1:
+                edges.append([corners[a], corners[b]])
+    return np.array(edges)
+
+
+def plot_network(run, snapshot_index=-1):
+    fig = plt.figure(figsize=(7.5, 6.5))
+    ax = fig.add_subplot(projection="3d")
+    if not run.snapshots:
+        ax.set_title(f"{run.name}: no snapshots in the run file", fontsize=9)
+        return fig
+    k = snapshot_index if snapshot_index >= 0 else len(run.snapshots) + snapshot_index
+    k = min(max(k, 0), len(run.snapshots) - 1)
+    snap = run.snapshots[k]
+    ax.add_collection3d(Line3DCollection(_box_edges(snap.box), colors="0.5", linewidths=0.6))
+    ax.scatter(*snap.positions.T, s=4, color="0.6", alpha=0.5, depthshade=False)
+    segs, fn = network_segments(snap)
+    if len(segs):
+        fmax = max(float(fn.max()), 1e-300)
+        norm = plt.Normalize(vmin=0.0, vmax=fmax)
+        cmap = plt.get_cmap("inferno_r")
+        lines = Line3DCollection(segs, colors=cmap(norm(fn)), linewidths=0.4 + 3.0 * fn / fmax)
+        ax.add_collection3d(lines)
+        mappable = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+        mappable.set_array(fn)
+        unit = "F_R*"
+        fig.colorbar(mappable, ax=ax, shrink=0.6, pad=0.1, label=f"normal force ({unit})")
+        extra = f"{len(snap.i)} contacts, {int(snap.sliding.sum())} sliding"
+    else:
+        extra = "no contacts in this snapshot"
+        ax.text2D(0.5, 0.5, extra, transform=ax.transAxes, ha="center")
+    lx, ly, lz = snap.box
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, ly)
+    ax.set_zlim(0, lz)
+    try:
+        ax.set_box_aspect((lx, ly, lz))
+    except AttributeError:  # older matplotlib
+        pass
+    ax.set_xlabel("x (flow)")
+    ax.set_ylabel("y (vorticity)")
+    ax.set_zlabel("z (gradient)")
+    ax.view_init(elev=12, azim=-80)
+    ax.set_title(f"Contact network (PRL Fig. 2a): {run.name} ({run.label()})\n"
+                 f"snapshot {snap.index} at strain {snap.strain:.4g}, n = {snap.n}, {extra}",
+                 fontsize=9)
+    return fig
+
+
+def plot_clusters(runs, rows, prl_axis=False):
+    """n_cc/n vs strain for every run (colour: (φ, μ, k_n) group, line style: μ), and, with
+    two or more runs, the steady mean vs Γ̇ in a second panel with the same colours."""
+    many = len(rows) >= 2
+    fig, axes = plt.subplots(1, 2 if many else 1, figsize=(12 if many else 6.5, 4.5),
+                             squeeze=False)
+    groups = oa.group_rows(rows, ("phi", "mu", "kn"))
+    cmap = plt.get_cmap("tab10")
+    colour_of = {}
+    for gi, (key, members) in enumerate(groups):
+        for r in members:
+            colour_of[r["path"]] = (cmap(gi % 10), key)
+    ax = axes[0][0]
+    labelled = set()
+    for run in runs:
+        if "largest_cluster" not in run.series or not run.n:
+            continue
+        colour, key = colour_of.get(run.path, ("k", None))
+        label = None
+        if len(runs) == 1:
+            label = f"{run.name} ({run.label()})"
+        elif key is not None and key not in labelled:
+            labelled.add(key)
+            label = f"φ={key[0]:.3g}, μ={key[1]:g}, $k_n$={key[2]:.3g}"
+        ax.plot(run.strain, run.series["largest_cluster"] / run.n, lw=1, color=colour,
+                linestyle=oa.mu_linestyle(run.mu), label=label)
+    ax.set_xlabel("strain γ")
+    ax.set_ylabel(r"largest contact cluster $n_{cc}/n$")
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_title("Largest contact cluster vs strain (one line per run)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=6)
+    if many:
+        ax = axes[0][1]
+        for gi, ((phi, mu, kn), members) in enumerate(groups):
+            members = [r for r in members if oa._finite(r.get("largest_cluster_fraction"))
+                       and oa._finite(r["shear_rate"]) and r["shear_rate"] > 0]
+            if not members:
+                continue
+            members.sort(key=lambda r: r["shear_rate"])
+            x, xlabel = oa.rate_axis([r["shear_rate"] for r in members], prl_axis)
+            y = np.array([r["largest_cluster_fraction"] for r in members])
+            err = np.nan_to_num(np.array([r["largest_cluster_fraction_err"] for r in members]))
+            ax.errorbar(x, y, yerr=err, marker="o", markersize=4, capsize=2, color=cmap(gi % 10),
+                        linestyle=oa.mu_linestyle(mu),
+                        label=f"φ={phi:.3g}, μ={mu:g}, $k_n$={kn:.3g}")
+            ax.set_xlabel(xlabel)
+        ax.set_xscale("log")
+        ax.set_ylim(-0.03, 1.03)
+        ax.set_ylabel(r"steady $n_{cc}/n$")
+        ax.set_title("Largest contact cluster vs rate (PRL Fig. 2c)", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
+    p.add_argument("--out", default="contact_network",
+                   help="output stem: STEM_network.{png,pdf} and STEM_cluster.{png,pdf}")
+    p.add_argument("--snapshot", type=int, default=-1,
+                   help="snapshot index for the 3-D network (default -1: the last)")
+    p.add_argument("--network-run", type=int, default=0,
+                   help="which run (index in sorted order) to draw in 3-D (default 0)")
+    oa.add_common_arguments(p)
+    a = p.parse_args(argv)
+    try:
+        files = oa.find_runs(a.paths)
+    except FileNotFoundError as e:
+        p.error(str(e))
+    runs = []
+    for f in files:
+        try:
+            runs.append(oa.open_run(f))
+        except (OSError, ValueError, KeyError) as e:
+            print(f"warning: skipping {f}: {e}", file=sys.stderr)
+    if not runs:
+        print("contact_network: no readable runs", file=sys.stderr)
+        return 2
+    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
+    pick = min(max(a.network_run, 0), len(runs) - 1)
+    written = oa.save_figure(plot_network(runs[pick], a.snapshot), stem + "_network")
+    rows = [oa.run_row(r, a.skip_fraction, a.blocks) for r in runs if len(r.strain)]
+    written += oa.save_figure(plot_clusters(runs, rows, a.prl_axis), stem + "_cluster")
+    print("\n".join(written))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

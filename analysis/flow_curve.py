@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""Flow curves: relative viscosity vs shear rate and vs stress (PRL Fig. 1a and 1b).
+
+What it shows
+    Left panel, η_r against Γ̇ = 6πη0 a1² γ̇ / F_R* (Fig. 1a); right panel, η_r against
+    σ̃ = η_r Γ̇ (Fig. 1b). Each point is one run: the mean of the `viscosity` time series over
+    the steady part (the last half of the strain by default), with the standard error from
+    block averages as error bar. Runs are joined into lines by (φ, k_n, μ): the colour names
+    the (φ, k_n) group, the line style the friction (μ = 1 solid, 0.1 dashed, 0 dotted,
+    anything else dash-dot), as in the PRL. η_r includes the solvent 1 and the Einstein 5φ/2.
+
+How to run
+    /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
+    /usr/bin/python3 analysis/flow_curve.py out/phi0.56_*/run.h5 --prl-axis --out fig1ab
+    Paths are run.h5 files or folders searched recursively for run.h5. Writes STEM.png,
+    STEM.pdf and STEM.csv (one row per run, every steady mean with its error; --csv to move it).
+
+How to read it
+    A flat line is Newtonian; a slope between 0 and 1 on the left panel is continuous shear
+    thickening (CST); a jump of η_r over a small range of Γ̇ (local slope d ln η_r / d ln Γ̇ ≥ 1,
+    i.e. σ̃ growing at least like Γ̇²) is discontinuous shear thickening (DST). On the right
+    panel DST appears as a near-vertical rise at a common onset stress. With --prl-axis, Γ̇
+    and σ̃ are multiplied by 2, the mapping to the PRL's unit inferred in docs/model.md (not
+    established): compare with the PRL only on that axis, and keep the caveat in mind.
+"""
+
+import argparse
+import sys
+
+import numpy as np
+
+import oobleck_analysis as oa
+from oobleck_analysis import plt
+
+
+def plot_flow_curves(rows, prl_axis=False):
+    fig, (ax_rate, ax_stress) = plt.subplots(1, 2, figsize=(11, 4.5))
+    # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
+    keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
+    groups = oa.group_rows(rows, keys)
+    colours = plt.get_cmap("viridis" if len(groups) > 10 else "tab10")
+    for gi, (key, members) in enumerate(groups):
+        phi, kn = key[0], key[1]
+        size = f", n={key[2]}" if len(key) > 2 else ""
+        colour = colours(gi / max(1, len(groups) - 1)) if len(groups) > 10 else colours(gi % 10)
+        for (mu,), line in oa.group_rows(members, ("mu",)):
+            line = [r for r in line if oa._finite(r["viscosity"]) and oa._finite(r["shear_rate"])]
+            if not line:
+                continue
+            style = oa.mu_linestyle(mu)
+            eta = np.array([r["viscosity"] for r in line])
+            eta_err = np.nan_to_num(np.array([r["viscosity_err"] for r in line]))
+            rate, rate_lab = oa.rate_axis([r["shear_rate"] for r in line], prl_axis)
+            rate_err = np.nan_to_num(oa.rate_axis([r["shear_rate_err"] for r in line], prl_axis)[0])
+            stress, stress_lab = oa.stress_axis([r["stress"] for r in line], prl_axis)
+            stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line], prl_axis)[0])
+            label = f"φ={phi:.3g}, $k_n$={kn:.3g}{size}, μ={mu:g}"
+            for ax, x, xerr in ((ax_rate, rate, rate_err), (ax_stress, stress, stress_err)):
+                order = np.argsort(x)
+                ax.errorbar(x[order], eta[order], yerr=eta_err[order], xerr=xerr[order],
+                            color=colour, linestyle=style, marker="o", markersize=4,
+                            capsize=2, label=label)
+            ax_rate.set_xlabel(rate_lab)
+            ax_stress.set_xlabel(stress_lab)
+    for ax, title in ((ax_rate, "(a) η_r vs rate (PRL Fig. 1a)"),
+                      (ax_stress, "(b) η_r vs stress (PRL Fig. 1b)")):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylabel(r"$\eta_r$ (incl. 1 + 5φ/2)")
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    if not rows:
+        for ax in (ax_rate, ax_stress):
+            ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center")
+    else:
+        ax_stress.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                         title="colour: (φ, $k_n$); line: μ", title_fontsize=7)
+    fig.suptitle(f"Flow curves, {len(rows)} run(s); error bars: block-average standard error "
+                 "of the steady part", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
+    p.add_argument("--out", default="flow_curve", help="output stem: STEM.png, STEM.pdf, STEM.csv")
+    p.add_argument("--csv", default=None, help="CSV path (default STEM.csv)")
+    oa.add_common_arguments(p)
+    a = p.parse_args(argv)
+    try:
+        files = oa.find_runs(a.paths)
+    except FileNotFoundError as e:
+        p.error(str(e))
+    rows = oa.collect_rows(files, a.skip_fraction, a.blocks)
+    if not rows:
+        print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
+        return 2
+    fig = plot_flow_curves(rows, a.prl_axis)
+    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
+    written = oa.save_figure(fig, stem)
+    written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
+    print("\n".join(written))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

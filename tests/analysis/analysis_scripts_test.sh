@@ -1,0 +1,143 @@
+#!/bin/bash
+# The analysis scripts make their figures from fresh run files.
+#
+# Usage: analysis_scripts_test.sh OOBLECK_BINARY ANALYSIS_DIR
+# Runs three tiny cases (n = 48; two shear rates at phi = 0.5, one rate at phi = 0.45; a few
+# seconds in all), runs every script of ANALYSIS_DIR on them, and checks that each expected
+# PNG and PDF exists, is non-empty and starts with the right signature, that the collected
+# CSV has one row per run, and that the Python steady mean of the viscosity equals the mean
+# that `oobleck info --json` reports. Exits non-zero with a message on the first failure.
+set -u
+
+fail() { echo "analysis_scripts_test: FAIL: $*" >&2; exit 1; }
+
+[ $# -eq 2 ] || fail "usage: $0 OOBLECK_BINARY ANALYSIS_DIR"
+oobleck=$1
+analysis=$2
+python=/usr/bin/python3
+[ -x "$oobleck" ] || fail "oobleck binary '$oobleck' not found or not executable"
+[ -d "$analysis" ] || fail "analysis folder '$analysis' not found"
+[ -x "$python" ] || fail "$python not found (the scripts need Debian's python3 with numpy, h5py, matplotlib)"
+"$python" -c "import numpy, h5py, matplotlib" 2>/dev/null ||
+  fail "$python cannot import numpy, h5py and matplotlib (apt-get install python3-numpy python3-h5py python3-matplotlib)"
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/oobleck_analysis_test.XXXXXX") || fail "cannot create a temporary folder"
+trap 'rm -rf "$tmp"' EXIT
+export MPLCONFIGDIR="$tmp/mplconfig"  # matplotlib's cache, away from $HOME
+
+cat > "$tmp/tiny.toml" <<'TOML'
+# A tiny, fast case for the analysis-script test: dense enough to form a few contacts.
+name = "analysis_test"
+[system]
+n = 48
+phi = 0.5
+seed = 3
+[flow]
+shear_rate = 1.0
+[contact]
+kn = 5000
+[integrator]
+method = "predictor-corrector"
+dt = 1e-3
+[run]
+strain = 0.1
+output_interval = 0.005
+snapshot_interval = 0.05
+checkpoint_interval = 0.05
+TOML
+
+run_case() {  # run_case NAME KEY=VALUE...
+  local name=$1
+  shift
+  local sets=()
+  for kv in "$@"; do sets+=(--set "$kv"); done
+  "$oobleck" run "$tmp/tiny.toml" --out "$tmp/runs/$name" --quiet --force "${sets[@]}" \
+    > "$tmp/$name.log" 2>&1 || { cat "$tmp/$name.log" >&2; fail "oobleck run failed for $name"; }
+  [ -s "$tmp/runs/$name/run.h5" ] || fail "oobleck run wrote no run.h5 for $name"
+}
+run_case phi0.50_rate0.5 flow.shear_rate=0.5
+run_case phi0.50_rate2 flow.shear_rate=2
+run_case phi0.45_rate1 flow.shear_rate=1 system.phi=0.45
+one="$tmp/runs/phi0.50_rate0.5/run.h5"
+two=("$tmp/runs/phi0.50_rate0.5/run.h5" "$tmp/runs/phi0.50_rate2/run.h5")
+
+script() {  # script NAME ARGS...: run ANALYSIS_DIR/NAME
+  local name=$1
+  shift
+  local path="$analysis/$name"
+  [ -f "$path" ] || fail "$path is missing"
+  [ -x "$path" ] || fail "$path is not executable (chmod +x)"
+  head -n 1 "$path" | grep -qx '#!/usr/bin/python3' || fail "$path does not start with #!/usr/bin/python3"
+  "$path" "$@" > "$tmp/script.log" 2>&1 || { cat "$tmp/script.log" >&2; fail "$name $* exited with $?"; }
+}
+
+figure() {  # figure STEM: STEM.png and STEM.pdf exist, are non-empty and look right
+  local stem=$1
+  [ -s "$stem.png" ] || fail "$stem.png missing or empty"
+  [ -s "$stem.pdf" ] || fail "$stem.pdf missing or empty"
+  [ "$(head -c 4 "$stem.png" | tail -c 3)" = "PNG" ] || fail "$stem.png is not a PNG file"
+  [ "$(head -c 4 "$stem.pdf")" = "%PDF" ] || fail "$stem.pdf is not a PDF file"
+}
+
+fig="$tmp/figures"
+# Flow curves, from a folder (recursive search) and from files with the PRL axis.
+script flow_curve.py "$tmp/runs" --out "$fig/flow_curve"
+figure "$fig/flow_curve"
+[ -s "$fig/flow_curve.csv" ] || fail "flow_curve.csv missing"
+rows=$(($(wc -l < "$fig/flow_curve.csv") - 1))
+[ "$rows" -eq 3 ] || fail "flow_curve.csv has $rows rows, expected 3 (one per run)"
+script flow_curve.py "${two[@]}" --prl-axis --out "$fig/flow_curve_prl" --csv "$fig/other.csv"
+figure "$fig/flow_curve_prl"
+[ -s "$fig/other.csv" ] || fail "flow_curve.py --csv did not write the CSV where asked"
+
+# Phase diagram: three non-collinear points (contours), two (scatter only), one, stress axis.
+script phase_diagram.py "$tmp/runs" --out "$fig/phase_diagram"
+figure "$fig/phase_diagram"
+script phase_diagram.py "${two[@]}" --out "$fig/phase_diagram_two"
+figure "$fig/phase_diagram_two"
+script phase_diagram.py "$one" --axis stress --prl-axis --out "$fig/phase_diagram_one"
+figure "$fig/phase_diagram_one"
+
+# Stress eigenvalues: vs strain (one run) and vs rate (several).
+script stress_eigenvalues.py "$one" --out "$fig/eigenvalues_strain"
+figure "$fig/eigenvalues_strain"
+script stress_eigenvalues.py "$tmp/runs" --out "$fig/eigenvalues_rate"
+figure "$fig/eigenvalues_rate"
+
+# Contact network (3-D) and largest cluster, one run and several.
+script contact_network.py "$one" --out "$fig/network_one"
+figure "$fig/network_one_network"
+figure "$fig/network_one_cluster"
+script contact_network.py "$tmp/runs" --snapshot 1 --out "$fig/network_many"
+figure "$fig/network_many_network"
+figure "$fig/network_many_cluster"
+
+# Time series of one run, and of several (one figure each).
+script timeseries.py "$one" --out "$fig/timeseries"
+figure "$fig/timeseries"
+script timeseries.py "${two[@]}" --linear --out "$fig/ts"
+[ "$(ls "$fig"/ts_*.png 2>/dev/null | wc -l)" -eq 2 ] || fail "timeseries.py wrote $(ls "$fig"/ts_*.png 2>/dev/null | wc -l) PNGs for two runs"
+for f in "$fig"/ts_*.png; do figure "${f%.png}"; done
+
+# The module's steady mean agrees with the mean that oobleck itself reports.
+"$oobleck" info "$one" --json > "$tmp/info.json" || fail "oobleck info failed"
+PYTHONPATH="$analysis" "$python" - "$one" "$tmp/info.json" <<'PY' || fail "steady_mean check failed"
+import json, sys
+import numpy as np
+import oobleck_analysis as oa
+run = oa.open_run(sys.argv[1])
+info = json.load(open(sys.argv[2]))
+mean, err = oa.steady_mean(run.series["viscosity"], run.series["strain"])
+ref = info["mean"]["viscosity"]
+assert abs(mean - ref) <= 1e-9 * abs(ref), f"steady_mean {mean} != oobleck info mean {ref}"
+assert np.isfinite(err) and err >= 0, f"bad standard error {err}"
+m, e = oa.steady_mean(np.full(20, 3.0), np.linspace(0, 1, 20))
+assert m == 3.0 and e == 0.0, (m, e)
+m, e = oa.steady_mean([], [])
+assert np.isnan(m) and np.isnan(e)
+x, label = oa.rate_axis([0.1], prl_axis=True)
+assert x[0] == 0.2 and "inferred" in label
+assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
+PY
+
+echo "analysis_scripts_test: OK (all figures written)"
