@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "oobleck/app/commands.hpp"
+#include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
@@ -55,6 +56,13 @@ int main(int argc, char** argv) {
   info_cmd->add_option("run", info.run_file, "run.h5")->required();
   info_cmd->add_flag("--json", info.json, "print JSON");
 
+  ExportOptions exporting;
+  auto* export_cmd = app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
+  export_cmd->add_option("run", exporting.run_file, "run.h5")->required();
+  export_cmd->add_option("--format", exporting.format, "xyz | vtk | both (default xyz)");
+  export_cmd->add_option("--snapshot", exporting.snapshot, "snapshot index (default: all)");
+  export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -75,6 +83,7 @@ int main(int argc, char** argv) {
       return command_restart(restart);
     }
     if (*info_cmd) return command_info(info);
+    if (*export_cmd) return command_export(exporting);
   } catch (const InputError& e) {
     std::fprintf(stderr, "oobleck: %s\n", e.what());
     return 2;

@@ -26,6 +26,8 @@ void NewtonSystem::set_pattern(const BlockSparseMatrix& r) {
     solver_ = make_sparse_solver(backend_, false);
     solver_->analyze(matrix_);
   }
+  fallback_.reset();
+  use_fallback_ = false;
   valid_ = false;
   refactor_next_ = true;  // no factor of this pattern yet
   factor_fresh_ = false;
@@ -36,7 +38,19 @@ void NewtonSystem::set_iterative(double tolerance, int refactor_after) {
   refactor_after_ = refactor_after;
 }
 
+void NewtonSystem::factor_fallback() {
+  ScopedTimer t(costs_.factorization);
+  if (!fallback_) {
+    fallback_ = make_sparse_solver(SolverBackend::umfpack, false);
+    fallback_->analyze(matrix_);
+  }
+  fallback_->factor(matrix_);
+  ++costs_.factorizations;
+  use_fallback_ = true;
+}
+
 void NewtonSystem::factor_preconditioner() {
+  use_fallback_ = false;
   ScopedTimer t(costs_.factorization);
   if (method_ == NewtonMethod::gmres_symmetric) {
     // sym(N) = (N + Nᵀ)/2 on the (symmetric) pattern: average each entry with its mirror.
@@ -44,7 +58,13 @@ void NewtonSystem::factor_preconditioner() {
     const auto& v = matrix_.values();
     auto& sv = symmetric_.values();
     for (std::size_t k = 0; k < v.size(); ++k) sv[k] = 0.5 * (v[k] + v[mirror[k]]);
-    solver_->factor(symmetric_);
+    try {
+      solver_->factor(symmetric_);
+    } catch (const std::runtime_error&) {
+      refactor_next_ = true;  // sym(N) is not positive definite here: factor N itself
+      factor_fallback();
+      return;
+    }
   } else {
     solver_->factor(matrix_);
   }
@@ -53,6 +73,10 @@ void NewtonSystem::factor_preconditioner() {
 }
 
 void NewtonSystem::solve_matrix(const Eigen::VectorXd& f, double* w) {
+  if (use_fallback_) {
+    fallback_->solve(f.data(), w);
+    return;
+  }
   if (factor_fresh_ && method_ == NewtonMethod::direct) {
     solver_->solve(f.data(), w);
     return;
@@ -77,7 +101,10 @@ void NewtonSystem::solve_matrix(const Eigen::VectorXd& f, double* w) {
       solver_->solve(f.data(), w);
       return;
     }
-    throw std::runtime_error("Newton GMRES did not converge");  // recoverable: CVODE retries smaller
+    // GMRES stalled on sym(N): solve this setup exactly with a factorization of N.
+    factor_fallback();
+    fallback_->solve(f.data(), w);
+    return;
   }
   x = xx;
 }
@@ -139,6 +166,7 @@ void NewtonSystem::reassemble(double gamma) {
   valid_ = true;
   const bool reuse = (gmres_tolerance_ > 0 || method_ == NewtonMethod::gmres_symmetric) && !refactor_next_;
   factor_fresh_ = false;
+  use_fallback_ = false;
   if (reuse) return;  // keep the old factor as GMRES's preconditioner
   factor_preconditioner();
   factor_fresh_ = true;

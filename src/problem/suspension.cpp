@@ -118,11 +118,33 @@ void Suspension::hold_modes(double t, const double* y) {
   for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
   const PairList& list = balance_.pairs();
   const double max_gap = settings_.model.lubrication.max_gap;
+  const ContactParameters& contact = settings_.model.contact;
+  // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
+  // the last Newton iterate of the step just taken) are close enough for its sign.
+  const bool have_velocities = velocity_.size() == static_cast<Eigen::Index>(6 * radii_.size());
   bool changed = !held_;
   for (std::size_t s = 0; s < list.size(); ++s) {
     const PairGeometry g =
         make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[list[s].i], radii_[list[s].j]);
-    const ContactMode m = held_mode(g.gap, g.reduced_gap, max_gap);
+    ContactMode m;
+    if (!g.in_contact()) {
+      m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
+    } else {
+      const Vec3 xi(y + layout_.stretch(s));
+      const Vec3 ts = xi - g.normal * g.normal.dot(xi);
+      const double cone = contact.cone(g.gap);
+      if (held_ && modes_[s] == ContactMode::held_slip && have_velocities && ts.norm() > 0) {
+        const Vec12T<double> v = balance_.pair_velocity(s, velocity_);
+        Vec3 relative = v.segment<3>(6) - v.head<3>();
+        relative.x() += shear_rate_ * g.r.z();
+        const Vec3 spin(0, 0.5 * shear_rate_, 0);
+        const Vec3 rotation = g.ai * (v.segment<3>(3) + spin) + g.aj * (v.tail<3>() + spin);
+        const double outward = raw_stretch_rate<double>(g, xi, relative, rotation).dot(ts.normalized());
+        m = outward < 0 ? ContactMode::held_stick : ContactMode::held_slip;  // reversal: sticks again
+      } else {
+        m = ts.norm() > 0 && ts.norm() >= cone ? ContactMode::held_slip : ContactMode::held_stick;
+      }
+    }
     changed |= m != modes_[s];
     modes_[s] = m;
   }
@@ -222,7 +244,7 @@ void Suspension::evaluate(double t, const double* y) {
   }
   evaluated_y_.assign(y, y + n);
   evaluated_t_ = t;
-  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
+  last_signature_ = contact_signature();
 }
 
 void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot) {
@@ -360,7 +382,7 @@ void Suspension::dae_residual(double t, const double* y, const double* yp, const
   Eigen::Map<Eigen::VectorXd>(res_u, m) = ru - balance_.strain_forcing() - balance_.conservative_force();
   rates(y, uu, 1.0, res_y);
   for (std::size_t k = 0; k < layout_.size(); ++k) res_y[k] = yp[k] - res_y[k];
-  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
+  last_signature_ = contact_signature();
   dae_mode_ = true;
   dae_t_ = t;
   dae_y_.assign(y, y + layout_.size());
@@ -373,7 +395,7 @@ void Suspension::dae_setup(double t, const double* y, const double* u, double ga
   velocity_ = Eigen::Map<const Eigen::VectorXd>(u, static_cast<Eigen::Index>(6 * radii_.size()));
   shear_rate_ = 1.0;
   linearize(t, y);
-  last_signature_ = contact_signature(false);  // touching set only: sliding changes barely move the Jacobian
+  last_signature_ = contact_signature();
   try {
     newton_.setup(make_linearization(layout_, balance_, linearization_, 1.0, settings_.model.contact.relaxation_time),
                   gamma, last_signature_);

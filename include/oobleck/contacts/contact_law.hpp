@@ -37,18 +37,14 @@ enum class ContactMode : std::uint8_t {
   slip,              // exact events: touching, on the Coulomb cone
   held_apart_near,   // step-through: apart, within the lubrication range
   held_apart_far,    // step-through: apart, out of range
-  held_touching,     // step-through: touching, friction capped automatically
+  held_stick,        // step-through: touching, stuck (spring uncapped within the step)
+  held_slip,         // step-through: touching, sliding on the cone
 };
 
-// The held state a pair has at this geometry (step-through integration).
-inline ContactMode held_mode(double gap, double reduced_gap, double max_gap) {
-  if (gap < 0) return ContactMode::held_touching;
-  return reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
-}
 // Whether the friction cap is read off the stretch at each evaluation.
-inline bool automatic_friction(ContactMode mode) {
-  return mode == ContactMode::automatic || mode == ContactMode::held_touching;
-}
+inline bool automatic_friction(ContactMode mode) { return mode == ContactMode::automatic; }
+inline bool held_sliding(ContactMode mode) { return mode == ContactMode::slip || mode == ContactMode::held_slip; }
+inline bool held_sticking(ContactMode mode) { return mode == ContactMode::stick || mode == ContactMode::held_stick; }
 
 template <class T>
 struct ContactForceT {
@@ -64,7 +60,8 @@ inline bool touching(ContactMode mode, double gap) {
     case ContactMode::automatic: return gap < 0;
     case ContactMode::stick:
     case ContactMode::slip:
-    case ContactMode::held_touching: return true;
+    case ContactMode::held_stick:
+    case ContactMode::held_slip: return true;
     default: return false;
   }
 }
@@ -91,7 +88,7 @@ ContactForceT<T> contact_force(const PairGeometryT<T>& g, const Vec3T<T>& stretc
   const T ft_norm2 = ft.squaredNorm();
   const T cap = p.mu * c.normal_force;
   const bool over_cap = value_of(ft_norm2) > value_of(cap * cap);
-  if ((automatic_friction(mode) && over_cap) || (mode == ContactMode::slip && value_of(ft_norm2) > 0)) {
+  if ((automatic_friction(mode) && over_cap) || (held_sliding(mode) && value_of(ft_norm2) > 0)) {
     c.sliding = true;
     ft *= cap / sqrt(ft_norm2);
   }
@@ -123,16 +120,16 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
                       ContactMode mode = ContactMode::automatic) {
   using std::sqrt;
   Vec3T<T> rate = raw_stretch_rate(g, stretch, relative_velocity, surface_rotation);
-  if (mode == ContactMode::stick) return rate;  // exact events: stuck until the cone is reached
+  if (held_sticking(mode)) return rate;  // stuck until the cone is reached (decided between steps)
   const Vec3T<T>& n = g.normal;
   const Vec3T<T> ts = stretch - n * n.dot(stretch);
   const T ts_norm = sqrt(ts.squaredNorm());
   const T cone = p.cone(g.gap);
   const bool on_cone = value_of(ts_norm) > 0 && value_of(ts_norm) >= value_of(cone);
-  if (mode == ContactMode::slip ? value_of(ts_norm) > 0 : on_cone) {
+  if (held_sliding(mode) ? value_of(ts_norm) > 0 : on_cone) {
     const Vec3T<T> dir = ts / ts_norm;
     const T outward = rate.dot(dir);
-    if (mode == ContactMode::slip || value_of(outward) > 0) rate -= outward * dir;
+    if (held_sliding(mode) || value_of(outward) > 0) rate -= outward * dir;
     rate -= (ts_norm - cone) / p.relaxation_time * dir;
   }
   return rate;

@@ -69,7 +69,10 @@ class NewtonSystem {
 
   SolverBackend backend_;
   NewtonMethod method_;
-  std::unique_ptr<SparseSolver> solver_;  // factors N (direct) or sym(N) (gmres_symmetric)
+  std::unique_ptr<SparseSolver> solver_;    // factors N (direct) or sym(N) (gmres_symmetric)
+  std::unique_ptr<SparseSolver> fallback_;  // UMFPACK on N when sym(N) is indefinite or GMRES stalls
+  bool use_fallback_ = false;               // the current setup solves with fallback_
+  void factor_fallback();
   BlockSparseMatrix matrix_, symmetric_;
   std::vector<std::array<int, 4>> handles_;  // (ii, ij, ji, jj) per slot
   SystemLinearization lin_;

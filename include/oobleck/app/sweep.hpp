@@ -1,0 +1,192 @@
+// Parameter sweeps: a grid file (TOML: a base case, lists of values for dotted case keys,
+// rules and named variants) expanded into one run per combination, run by K local worker
+// processes (finished runs skipped, interrupted ones resumed, failures recorded), and
+// collected into one CSV table of steady means with block-average error bars.
+// Not the simulation (app/simulation.hpp) nor the figures (analysis/); the studies reuse it.
+#pragma once
+
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/case_file.hpp"
+
+namespace oobleck {
+
+// ---- steady statistics ----------------------------------------------------------------------
+
+struct SteadyMean {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();  // standard error from block means
+  std::size_t samples = 0;                                  // rows averaged
+};
+
+// The same numbers as analysis/oobleck_analysis.py's steady_mean: the first skip_fraction of
+// the strain range (first row to last) is dropped, non-finite values are removed, the rest is
+// cut into min(blocks, rows) (at least 2) contiguous blocks as numpy.array_split does, and the
+// error is std(block means, ddof = 1)/sqrt(blocks). One value: error NaN; none: both NaN.
+SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain,
+                       double skip_fraction = 0.5, int blocks = 8);
+
+// The time-series columns every sweep row reports as mean ± error.
+const std::vector<std::string>& steady_columns();
+
+// Steady statistics of one run file.
+struct RunStatistics {
+  std::string status, diagnosis;
+  std::size_t n = 0, rows = 0;
+  double phi = 0, strain_done = 0, from_strain = 0;  // strain since the run's start
+  std::map<std::string, SteadyMean> means;           // by time-series column (steady_columns())
+  double max_overlap_peak = std::numeric_limits<double>::quiet_NaN();  // over the steady part
+  IntegratorStats stats;
+};
+RunStatistics run_statistics(const RunRecord& record, double skip_fraction = 0.5, int blocks = 8);
+
+// ---- CSV tables -----------------------------------------------------------------------------
+
+// Rows of named cells; columns in first-seen order. Numbers are written in their shortest exact
+// form, NaN as an empty cell (like analysis/oobleck_analysis.py's write_csv).
+class CsvTable {
+ public:
+  void add_row() { rows_.emplace_back(); }
+  void set(const std::string& column, const std::string& text);
+  void set(const std::string& column, double value);
+  void set(const std::string& column, const SteadyMean& value);  // column and column_err
+  std::size_t rows() const { return rows_.size(); }
+  const std::vector<std::string>& columns() const { return columns_; }
+  std::string cell(std::size_t row, const std::string& column) const;
+  void write(const std::filesystem::path& file) const;
+
+ private:
+  std::vector<std::string> columns_;
+  std::vector<std::map<std::string, std::string>> rows_;
+};
+
+// ---- grid files -----------------------------------------------------------------------------
+
+// A test on a case key: any of `values` (TOML value text; numbers compare with relative
+// tolerance 1e-9), or a range min ≤ value ≤ max.
+struct GridCondition {
+  std::string key;
+  std::vector<std::string> values;
+  std::optional<double> min, max;
+};
+
+struct GridRule {  // `set` applies where every condition holds
+  std::vector<GridCondition> where;
+  std::vector<std::pair<std::string, std::string>> set;  // dotted key, TOML value text
+  long line = 0;
+};
+
+struct GridVariant {  // one more copy of the grid, with changes; `where` limits it
+  std::string name;
+  std::vector<GridCondition> where;
+  std::vector<std::pair<std::string, std::string>> set;
+  std::vector<std::pair<std::string, double>> scale;  // key → factor on its resolved value
+};
+
+struct GridAxis {
+  std::string key, label;           // dotted case key; folder-name label (default: last part)
+  std::vector<std::string> values;  // TOML value text, in order
+};
+
+struct Grid {
+  std::filesystem::path file;       // the grid file
+  std::string name;                 // default: the grid file's stem
+  std::filesystem::path base_case;  // absolute
+  std::filesystem::path out;        // default output root (empty: out/<name> in the working folder)
+  std::vector<std::pair<std::string, std::string>> set;  // for every run
+  std::vector<GridAxis> axes;
+  std::vector<GridRule> rules;
+  std::vector<GridVariant> variants;  // empty: no variant column
+};
+
+// Reads and checks a grid file (layout: cases/prl2013/README.md). Every problem is an
+// InputError naming file:line.
+Grid load_grid(const std::filesystem::path& file);
+Grid parse_grid(const std::string& toml_text, const std::filesystem::path& origin);
+
+// One run of a batch: its folder name, its coordinates (axis key, or "variant" → value text)
+// and the --set overrides (in order) that turn the base case into it.
+struct RunPoint {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> coordinates;
+  std::vector<std::string> overrides;
+};
+
+// Every combination of the axes (the last axis varies fastest), for each variant in file
+// order. Overrides: [set], the axis values, the rules whose conditions hold (in order), the
+// variant's set, then its scaled keys. Conditions are tested on the case resolved so far.
+// Each point's case is loaded once, so a bad value fails here (InputError), before any run.
+std::vector<RunPoint> expand_grid(const Grid& grid);
+
+// ---- running a batch of runs ----------------------------------------------------------------
+
+enum class RunAction { start, resume, extend, skip_finished, skip_failed, skip_changed };
+std::string to_string(RunAction a);
+
+struct BatchOptions {
+  std::filesystem::path executable;  // the oobleck binary (empty: this executable)
+  int jobs = 1;                      // worker processes
+  bool retry_failed = false;         // start failed runs again from scratch
+  bool rerun_changed = false;        // start again runs whose stored case differs from the point's
+  bool rerun_all = false;            // start every run from scratch
+  bool progress = true;              // a line on stderr per run started and ended
+};
+
+struct PlannedRun {
+  RunPoint point;
+  std::filesystem::path dir;       // root/name
+  RunAction action = RunAction::start;
+  std::string reason;              // why (for skips and dry runs)
+  double strain = 0;               // the run's total strain as asked
+  std::vector<std::string> command;  // the worker's argv (empty for skips)
+};
+
+// What to do with each point given what is on disk under root.
+std::vector<PlannedRun> plan_batch(const std::filesystem::path& base_case, const std::vector<RunPoint>& points,
+                                   const std::filesystem::path& root, const BatchOptions& options);
+
+struct BatchResult {
+  std::vector<int> exit_codes;  // per planned run: -1 skipped or not started
+  int started = 0, finished = 0, failed = 0, interrupted = 0, skipped = 0, not_started = 0;
+  bool was_interrupted = false;
+};
+
+// Runs the planned runs with options.jobs workers; each run's output goes to DIR/log.txt.
+// Holds an exclusive lock on root/.oobleck-batch.lock while running (a second sweep of the
+// same root is refused with an InputError).
+BatchResult run_batch(const std::vector<PlannedRun>& plan, const std::filesystem::path& root,
+                      const BatchOptions& options);
+
+// ---- the sweep command ----------------------------------------------------------------------
+
+struct SweepCommand {
+  std::filesystem::path grid_file;
+  std::filesystem::path out_root;  // empty: the grid's out, else out/<grid name>
+  int jobs = 0;                    // 0: one per core
+  bool dry_run = false, collect_only = false, json = false;
+  bool retry_failed = false, rerun_changed = false, progress = true;
+  double skip_fraction = 0.5;
+  int blocks = 8;
+  std::filesystem::path executable;  // empty: this executable
+};
+
+// One row per point: coordinates, status, identity, steady means ± errors (steady_columns()),
+// overlap peak, counters. Points without a run file get status "missing".
+CsvTable sweep_table(const std::vector<RunPoint>& points, const std::filesystem::path& root,
+                     double skip_fraction = 0.5, int blocks = 8);
+
+// Expands, runs (unless dry_run or collect_only), writes ROOT/sweep.csv, prints a summary.
+// Exit code: 0 every run finished, 3 some failed, 130 interrupted, 2 bad input.
+int command_sweep(const SweepCommand& c);
+
+// Formats a TOML value for --set / folder names / CSV cells.
+std::string toml_value_text(double v);
+
+}  // namespace oobleck

@@ -1,0 +1,303 @@
+// Steady statistics, CSV tables, and the sweep command.
+#include "oobleck/app/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/util/errors.hpp"
+
+namespace oobleck {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+}
+
+SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
+                       int blocks) {
+  SteadyMean out;
+  const std::size_t m = std::min(values.size(), strain.size());
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
+  if (!(lo <= hi)) return out;
+  const double start = lo + skip_fraction * (hi - lo);
+  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
+  std::vector<double> v;
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k])) v.push_back(values[k]);
+  out.samples = v.size();
+  if (v.empty()) return out;
+  out.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  if (v.size() == 1) return out;
+  const std::size_t nb = std::max<std::size_t>(2, std::min<std::size_t>(static_cast<std::size_t>(std::max(blocks, 1)), v.size()));
+  // numpy.array_split: the first (size % nb) blocks get one more element.
+  const std::size_t base = v.size() / nb, extra = v.size() % nb;
+  std::vector<double> means;
+  std::size_t at = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t len = base + (b < extra ? 1 : 0);
+    means.push_back(std::accumulate(v.begin() + at, v.begin() + at + len, 0.0) / static_cast<double>(len));
+    at += len;
+  }
+  const double mm = std::accumulate(means.begin(), means.end(), 0.0) / static_cast<double>(nb);
+  double ss = 0;
+  for (double x : means) ss += (x - mm) * (x - mm);
+  out.error = std::sqrt(ss / static_cast<double>(nb - 1)) / std::sqrt(static_cast<double>(nb));
+  return out;
+}
+
+const std::vector<std::string>& steady_columns() {
+  static const std::vector<std::string> columns = {
+      "viscosity",          "viscosity_solvent", "viscosity_einstein",    "viscosity_hydro",
+      "viscosity_contact",  "viscosity_dashpot", "viscosity_repulsion",   "shear_rate",
+      "stress",             "N1",                "N2",                    "pressure",
+      "contacts_per_particle", "frictional_contacts_per_particle", "sliding_contacts_per_particle",
+      "max_overlap",        "min_gap",           "largest_cluster"};
+  return columns;
+}
+
+RunStatistics run_statistics(const RunRecord& r, double skip_fraction, int blocks) {
+  RunStatistics s;
+  s.status = r.status;
+  s.diagnosis = r.diagnosis;
+  s.n = r.initial.size();
+  s.phi = r.initial.size() ? r.initial.volume_fraction() : nan;
+  s.stats = r.stats;
+  s.rows = r.series.rows();
+  if (s.rows == 0 || !r.series.has("strain")) return s;
+  const auto& strain = r.series.column("strain");
+  const auto [lo_it, hi_it] = std::minmax_element(strain.begin(), strain.end());
+  const double from = *lo_it + skip_fraction * (*hi_it - *lo_it);
+  s.strain_done = strain.back() - r.start_strain;
+  s.from_strain = from - r.start_strain;
+  for (const auto& c : steady_columns())
+    if (r.series.has(c)) s.means[c] = steady_mean(r.series.column(c), strain, skip_fraction, blocks);
+  if (r.series.has("max_overlap")) {
+    const auto& ov = r.series.column("max_overlap");
+    double peak = nan;
+    for (std::size_t k = 0; k < ov.size(); ++k)
+      if (strain[k] >= from - 1e-12 * std::max(1.0, std::abs(*hi_it)) && std::isfinite(ov[k]))
+        peak = std::isnan(peak) ? ov[k] : std::max(peak, ov[k]);
+    s.max_overlap_peak = peak;
+  }
+  return s;
+}
+
+// --- CSV ----------------------------------------------------------------------------------------
+
+void CsvTable::set(const std::string& column, const std::string& text) {
+  if (rows_.empty()) add_row();
+  if (std::find(columns_.begin(), columns_.end(), column) == columns_.end()) columns_.push_back(column);
+  rows_.back()[column] = text;
+}
+
+void CsvTable::set(const std::string& column, double value) {
+  set(column, std::isnan(value) ? std::string() : toml_value_text(value));
+}
+
+void CsvTable::set(const std::string& column, const SteadyMean& value) {
+  set(column, value.mean);
+  set(column + "_err", value.error);
+}
+
+std::string CsvTable::cell(std::size_t row, const std::string& column) const {
+  const auto it = rows_.at(row).find(column);
+  return it == rows_[row].end() ? std::string() : it->second;
+}
+
+void CsvTable::write(const fs::path& file) const {
+  if (file.has_parent_path()) fs::create_directories(file.parent_path());
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(file, 0, "cannot write the table");
+    auto field = [](const std::string& s) {
+      if (s.find_first_of(",\"\n") == std::string::npos) return s;
+      std::string q = "\"";
+      for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    };
+    for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << field(columns_[c]);
+    out << "\n";
+    for (const auto& row : rows_) {
+      for (std::size_t c = 0; c < columns_.size(); ++c) {
+        const auto it = row.find(columns_[c]);
+        out << (c ? "," : "") << (it == row.end() ? std::string() : field(it->second));
+      }
+      out << "\n";
+    }
+  }
+  fs::rename(tmp, file);
+}
+
+// --- the sweep ----------------------------------------------------------------------------------
+
+namespace {
+
+// The stored case of a run file (its configuration is in the file itself, as for restarts).
+std::optional<CaseParameters> stored_case(const RunRecord& r, const fs::path& file) {
+  try {
+    return parse_case(r.case_toml, file, {"system.configuration=" + fs::absolute(file).string()});
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string unquoted(const std::string& text) {
+  if (text.size() >= 2 && text.front() == '"' && text.back() == '"') return text.substr(1, text.size() - 2);
+  return text;
+}
+
+}  // namespace
+
+CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, double skip_fraction, int blocks) {
+  CsvTable t;
+  for (const RunPoint& p : points) {
+    t.add_row();
+    t.set("run", p.name);
+    for (const auto& [k, v] : p.coordinates) t.set(k, unquoted(v));
+    const fs::path file = root / p.name / "run.h5";
+    if (!fs::exists(file)) {
+      t.set("status", "missing");
+      continue;
+    }
+    RunRecord r;
+    try {
+      r = read_run_file(file);
+    } catch (const std::exception& e) {
+      t.set("status", "unreadable");
+      t.set("diagnosis", e.what());
+      continue;
+    }
+    const RunStatistics s = run_statistics(r, skip_fraction, blocks);
+    t.set("status", s.status);
+    t.set("strain", s.strain_done);
+    t.set("rows", static_cast<double>(s.rows));
+    t.set("from_strain", s.from_strain);
+    t.set("n", static_cast<double>(s.n));
+    t.set("phi", s.phi);
+    const auto c = stored_case(r, file);
+    t.set("mu", c ? c->contact.mu : nan);
+    t.set("kn", c ? c->contact.kn : nan);
+    t.set("kt", c ? c->contact.tangential_stiffness() : nan);
+    t.set("target_rate", c && c->flow.control == FlowControl::rate ? c->flow.shear_rate : nan);
+    t.set("target_stress", c && c->flow.control == FlowControl::stress ? c->flow.stress : nan);
+    t.set("method", c ? c->integrator.method : std::string());
+    for (const auto& col : steady_columns()) t.set(col, s.means.count(col) ? s.means.at(col) : SteadyMean{});
+    t.set("max_overlap_peak", s.max_overlap_peak);
+    t.set("samples", static_cast<double>(s.means.count("viscosity") ? s.means.at("viscosity").samples : 0));
+    t.set("wall_seconds", s.stats.wall_seconds);
+    t.set("steps", static_cast<double>(s.stats.steps));
+    t.set("rhs_evals", static_cast<double>(s.stats.rhs_evals));
+    t.set("diagnosis", s.diagnosis);
+  }
+  return t;
+}
+
+int command_sweep(const SweepCommand& c) {
+  const Grid grid = load_grid(c.grid_file);
+  const std::vector<RunPoint> points = expand_grid(grid);
+  const fs::path root = !c.out_root.empty() ? c.out_root : !grid.out.empty() ? grid.out : fs::path("out") / grid.name;
+  BatchOptions o;
+  o.executable = c.executable;
+  o.jobs = c.jobs > 0 ? c.jobs : std::max(1, available_cores() / std::max(1, solver_threads()));
+  o.retry_failed = c.retry_failed;
+  o.rerun_changed = c.rerun_changed;
+  o.progress = c.progress;
+  const std::vector<PlannedRun> plan = plan_batch(grid.base_case, points, root, o);
+  std::map<RunAction, int> count;
+  for (const auto& p : plan) ++count[p.action];
+  std::ostream& info = c.json ? std::cerr : std::cout;
+  info << fmt::format("sweep {}: {} runs under {} (base case {})\n", grid.name, plan.size(), root.string(),
+                      grid.base_case.string());
+  info << fmt::format("  to start {}, to resume {}, to extend {}; finished {}, failed {} and changed {} (skipped)\n",
+                      count[RunAction::start], count[RunAction::resume], count[RunAction::extend],
+                      count[RunAction::skip_finished], count[RunAction::skip_failed], count[RunAction::skip_changed]);
+  if (c.dry_run) {
+    for (const auto& p : plan) {
+      info << fmt::format("  {:<40} {:<26} {}\n", p.point.name, to_string(p.action), p.reason);
+      if (!p.command.empty()) {
+        std::string line;
+        for (const auto& a : p.command) line += (line.empty() ? "" : " ") + a;
+        info << "      " << line << "\n";
+      }
+    }
+    return 0;
+  }
+  BatchResult result;
+  if (!c.collect_only) {
+    if (o.jobs > available_cores())
+      std::fprintf(stderr, "sweep: %d workers on %d cores: runs will share cores (and their wall times grow)\n", o.jobs,
+                   available_cores());
+    result = run_batch(plan, root, o);
+  }
+  const CsvTable table = sweep_table(points, root, c.skip_fraction, c.blocks);
+  fs::create_directories(root);
+  const fs::path csv = root / "sweep.csv";
+  table.write(csv);
+
+  std::map<std::string, int> statuses;
+  for (std::size_t k = 0; k < table.rows(); ++k) ++statuses[table.cell(k, "status")];
+  info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}\n", "run", "status", "eta_r (mean ± s.e.)", "Z", "overlap");
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    const auto num = [&](const std::string& col) {
+      const std::string s = table.cell(k, col);
+      return s.empty() ? nan : std::stod(s);
+    };
+    info << fmt::format("{:<40} {:<11} {:>22} {:>7} {:>9}\n", table.cell(k, "run"), table.cell(k, "status"),
+                        std::isnan(num("viscosity")) ? "" : fmt::format("{:.4g} ± {:.2g}", num("viscosity"), num("viscosity_err")),
+                        std::isnan(num("contacts_per_particle")) ? "" : fmt::format("{:.2f}", num("contacts_per_particle")),
+                        std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")));
+  }
+  std::string counts;
+  for (const auto& [s, n] : statuses) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, s);
+  info << fmt::format("\n{} runs: {}. Table: {}\n", table.rows(), counts, csv.string());
+  if (!c.collect_only)
+    info << fmt::format("this time: {} started ({} finished, {} failed, {} interrupted), {} skipped, {} not started\n",
+                        result.started, result.finished, result.failed, result.interrupted, result.skipped,
+                        result.not_started);
+  for (std::size_t k = 0; k < table.rows(); ++k)
+    if (table.cell(k, "status") == "failed")
+      info << fmt::format("  failed: {}: {}\n", table.cell(k, "run"), table.cell(k, "diagnosis"));
+
+  if (c.json) {
+    nlohmann::json j;
+    j["name"] = grid.name;
+    j["root"] = fs::absolute(root).string();
+    j["csv"] = fs::absolute(csv).string();
+    j["counts"] = statuses;
+    j["this_time"] = {{"started", result.started},         {"finished", result.finished},
+                      {"failed", result.failed},           {"interrupted", result.interrupted},
+                      {"skipped", result.skipped},         {"not_started", result.not_started}};
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t k = 0; k < table.rows(); ++k) {
+      nlohmann::json row;
+      for (const auto& col : table.columns()) {
+        const std::string s = table.cell(k, col);
+        char* end = nullptr;
+        const double x = s.empty() ? nan : std::strtod(s.c_str(), &end);
+        if (s.empty()) row[col] = nullptr;
+        else if (end && *end == '\0') row[col] = x;
+        else row[col] = s;
+      }
+      rows.push_back(row);
+    }
+    j["runs"] = rows;
+    std::cout << j.dump(2) << std::endl;
+  }
+  if (result.was_interrupted) return 130;
+  if (statuses["failed"] > 0 || result.failed > 0) return 3;
+  return 0;
+}
+
+}  // namespace oobleck

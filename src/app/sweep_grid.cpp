@@ -1,0 +1,463 @@
+// Grid files: parsing (toml++), checking, and expansion into run points.
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "oobleck/app/sweep.hpp"
+#include "oobleck/util/errors.hpp"
+
+namespace oobleck {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+long line_of(const toml::source_region& r) { return static_cast<long>(r.begin.line); }
+
+[[noreturn]] void fail(const fs::path& file, long line, const std::string& message) {
+  throw InputError(file, line, message);
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+// A scalar TOML node as TOML value text (what --set reads back to the same value).
+std::string value_text(const toml::node& node, const fs::path& file, const std::string& key) {
+  if (const auto* v = node.as_integer()) return fmt::format("{}", v->get());
+  if (const auto* v = node.as_floating_point()) return toml_value_text(v->get());
+  if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
+  if (const auto* v = node.as_string()) return quoted(v->get());
+  fail(file, line_of(node.source()), fmt::format("{}: expected a number, a string or a boolean", key));
+}
+
+// Walks a table, flattening nested tables into dotted keys, except tables that have one of
+// `leaf_keys` (generators, conditions), which are handed over whole. Order: file order.
+using Visit = std::function<void(const std::string& key, const toml::node& node, long line)>;
+void walk(const toml::table& table, const std::string& prefix, const std::set<std::string>& leaf_keys,
+          const Visit& visit) {
+  std::vector<std::tuple<long, long, std::string, const toml::node*>> items;
+  for (auto&& [k, node] : table)
+    items.emplace_back(line_of(k.source()), static_cast<long>(k.source().begin.column), std::string(k.str()), &node);
+  std::sort(items.begin(), items.end(), [](const auto& a, const auto& b) {
+    return std::tie(std::get<0>(a), std::get<1>(a)) < std::tie(std::get<0>(b), std::get<1>(b));
+  });
+  for (const auto& [line, column, k, node] : items) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (const auto* t = node->as_table()) {
+      bool leaf = false;
+      for (auto&& [sub, v] : *t) leaf = leaf || leaf_keys.count(std::string(sub.str()));
+      if (!leaf) {
+        walk(*t, key, leaf_keys, visit);
+        continue;
+      }
+    }
+    visit(key, *node, line);
+  }
+}
+
+const toml::table& as_table(const toml::node& node, const fs::path& file, const std::string& what) {
+  const auto* t = node.as_table();
+  if (!t) fail(file, line_of(node.source()), fmt::format("{} must be a table", what));
+  return *t;
+}
+
+double as_number(const toml::node& node, const fs::path& file, const std::string& what) {
+  if (const auto* v = node.as_integer()) return static_cast<double>(v->get());
+  if (const auto* v = node.as_floating_point()) return v->get();
+  fail(file, line_of(node.source()), fmt::format("{} must be a number", what));
+}
+
+double round_significant(double v, int digits) {
+  if (v == 0 || !std::isfinite(v)) return v;
+  return std::stod(fmt::format("{:.{}g}", v, digits));
+}
+
+// [grid] values: a list, one scalar, or a generator {from, to, per_decade | count, spacing, digits}.
+std::vector<std::string> axis_values(const std::string& key, const toml::node& node, const fs::path& file) {
+  std::vector<std::string> out;
+  const long line = line_of(node.source());
+  if (const auto* a = node.as_array()) {
+    for (const auto& v : *a) out.push_back(value_text(v, file, key));
+  } else if (const auto* t = node.as_table()) {
+    double from = 0, to = 0;
+    std::optional<double> per_decade, count;
+    std::string spacing = "linear";
+    int digits = 3;
+    for (auto&& [k, v] : *t) {
+      const std::string name(k.str());
+      if (name == "from") from = as_number(v, file, key + ".from");
+      else if (name == "to") to = as_number(v, file, key + ".to");
+      else if (name == "per_decade") per_decade = as_number(v, file, key + ".per_decade");
+      else if (name == "count") count = as_number(v, file, key + ".count");
+      else if (name == "digits") digits = static_cast<int>(as_number(v, file, key + ".digits"));
+      else if (name == "spacing") {
+        if (!v.is_string() || (*v.value<std::string>() != "log" && *v.value<std::string>() != "linear"))
+          fail(file, line_of(v.source()), fmt::format("{}.spacing must be \"log\" or \"linear\"", key));
+        spacing = *v.value<std::string>();
+      } else {
+        fail(file, line_of(k.source()),
+             fmt::format("{}: unknown generator key '{}' (accepted: from, to, per_decade, count, spacing, digits)", key, name));
+      }
+    }
+    if (!t->contains("from") || !t->contains("to"))
+      fail(file, line, fmt::format("{}: a generator needs from and to", key));
+    if (per_decade.has_value() == count.has_value())
+      fail(file, line, fmt::format("{}: a generator needs exactly one of per_decade (log spacing) and count", key));
+    if (digits < 1 || digits > 17) fail(file, line, fmt::format("{}.digits must be 1 to 17", key));
+    if (per_decade) {
+      if (!(from > 0 && to > 0 && *per_decade >= 1))
+        fail(file, line, fmt::format("{}: per_decade needs from, to > 0 and per_decade >= 1", key));
+      const double decades = std::log10(to / from);
+      const long steps = std::lround(std::abs(decades) * *per_decade);
+      if (std::abs(std::abs(decades) * *per_decade - static_cast<double>(steps)) > 1e-6)
+        fail(file, line, fmt::format("{}: from and to must be a whole number of 1/per_decade decades apart", key));
+      for (long k = 0; k <= steps; ++k)
+        out.push_back(toml_value_text(round_significant(from * std::pow(10.0, decades * k / std::max(1L, steps)), digits)));
+    } else {
+      const long n = std::lround(*count);
+      if (n < 1 || std::abs(*count - static_cast<double>(n)) > 1e-9)
+        fail(file, line, fmt::format("{}.count must be a whole number >= 1", key));
+      if (spacing == "log" && !(from > 0 && to > 0)) fail(file, line, fmt::format("{}: log spacing needs from, to > 0", key));
+      for (long k = 0; k < n; ++k) {
+        const double f = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);
+        const double v = spacing == "log" ? from * std::pow(to / from, f) : from + (to - from) * f;
+        out.push_back(toml_value_text(round_significant(v, digits)));
+      }
+    }
+  } else {
+    out.push_back(value_text(node, file, key));
+  }
+  if (out.empty()) fail(file, line, fmt::format("{}: no values", key));
+  std::set<std::string> seen;
+  for (const auto& v : out)
+    if (!seen.insert(v).second) fail(file, line, fmt::format("{}: the value {} is listed twice", key, v));
+  return out;
+}
+
+std::vector<GridCondition> conditions(const toml::node& node, const fs::path& file, const std::string& what) {
+  std::vector<GridCondition> out;
+  walk(as_table(node, file, what), "", {"min", "max", "values"}, [&](const std::string& key, const toml::node& n, long line) {
+    GridCondition c;
+    c.key = key;
+    if (const auto* t = n.as_table()) {
+      for (auto&& [k, v] : *t) {
+        const std::string name(k.str());
+        if (name == "min") c.min = as_number(v, file, key + ".min");
+        else if (name == "max") c.max = as_number(v, file, key + ".max");
+        else if (name == "values") {
+          const auto* a = v.as_array();
+          if (!a) fail(file, line_of(v.source()), fmt::format("{}.values must be a list", key));
+          for (const auto& x : *a) c.values.push_back(value_text(x, file, key));
+        } else {
+          fail(file, line_of(k.source()), fmt::format("{}: unknown condition key '{}' (accepted: min, max, values)", key, name));
+        }
+      }
+    } else if (const auto* a = n.as_array()) {
+      for (const auto& x : *a) c.values.push_back(value_text(x, file, key));
+    } else {
+      c.values.push_back(value_text(n, file, key));
+    }
+    if (c.values.empty() && !c.min && !c.max) fail(file, line, fmt::format("{}: an empty condition", key));
+    out.push_back(std::move(c));
+  });
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> settings(const toml::node& node, const fs::path& file,
+                                                          const std::string& what) {
+  std::vector<std::pair<std::string, std::string>> out;
+  walk(as_table(node, file, what), "", {}, [&](const std::string& key, const toml::node& n, long) {
+    out.emplace_back(key, value_text(n, file, key));
+  });
+  return out;
+}
+
+// system.configuration and output.dir given in a grid file resolve against its folder.
+std::string resolve_path_value(const std::string& key, const std::string& text, const fs::path& grid_file) {
+  if (key != "system.configuration" && key != "output.dir") return text;
+  toml::table t = toml::parse("v = " + text);
+  const auto s = t["v"].value<std::string>();
+  if (!s || s->empty() || fs::path(*s).is_absolute()) return text;
+  return quoted((fs::absolute(grid_file).parent_path() / *s).lexically_normal().string());
+}
+
+// --- conditions on a resolved case -----------------------------------------------------------
+
+using Resolved = std::map<std::string, ParameterValue>;
+
+Resolved resolve(const fs::path& base, const std::vector<std::string>& overrides) {
+  Resolved r;
+  for (auto& [k, v] : flatten(load_case(base, overrides))) r[k] = v;
+  return r;
+}
+
+std::optional<double> number(const ParameterValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* l = std::get_if<long>(&v)) return static_cast<double>(*l);
+  return std::nullopt;
+}
+
+ParameterValue parse_value(const std::string& text) {
+  toml::table t = toml::parse("v = " + text);
+  const toml::node& n = *t.get("v");
+  if (const auto* v = n.as_integer()) return static_cast<long>(v->get());
+  if (const auto* v = n.as_floating_point()) return v->get();
+  if (const auto* v = n.as_boolean()) return v->get();
+  return std::string(*n.value<std::string>());
+}
+
+bool equal_values(const ParameterValue& a, const ParameterValue& b) {
+  const auto x = number(a), y = number(b);
+  if (x && y) return std::abs(*x - *y) <= 1e-9 * std::max({1e-300, std::abs(*x), std::abs(*y)});
+  if (x || y) return false;
+  return a == b;
+}
+
+bool holds(const GridCondition& c, const Resolved& r) {
+  const auto it = r.find(c.key);
+  if (it == r.end()) return false;
+  if (!c.values.empty()) {
+    bool any = false;
+    for (const auto& v : c.values) any = any || equal_values(parse_value(v), it->second);
+    if (!any) return false;
+  }
+  if (c.min || c.max) {
+    const auto x = number(it->second);
+    if (!x) return false;
+    if (c.min && *x < *c.min * (1 - 1e-12 * (*c.min > 0 ? 1 : -1))) return false;
+    if (c.max && *x > *c.max * (1 + 1e-12 * (*c.max > 0 ? 1 : -1))) return false;
+  }
+  return true;
+}
+
+bool all_hold(const std::vector<GridCondition>& cs, const Resolved& r) {
+  return std::all_of(cs.begin(), cs.end(), [&](const GridCondition& c) { return holds(c, r); });
+}
+
+// A value as it appears in a folder name: numbers compact (%g), strings sanitized.
+std::string name_part(const std::string& text) {
+  const ParameterValue v = parse_value(text);
+  std::string s;
+  if (const auto x = number(v)) s = fmt::format("{:g}", *x);
+  else if (const auto* b = std::get_if<bool>(&v)) s = *b ? "true" : "false";
+  else s = fs::path(std::get<std::string>(v)).stem().string();
+  for (char& ch : s)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '+')) ch = '-';
+  return s;
+}
+
+}  // namespace
+
+std::string toml_value_text(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::string s = fmt::format("{}", v);
+  return s;
+}
+
+Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, origin.string());
+  } catch (const toml::parse_error& e) {
+    fail(origin, line_of(e.source()), fmt::format("TOML syntax error: {}", std::string(e.description())));
+  }
+  Grid g;
+  g.file = fs::absolute(origin).lexically_normal();
+  g.name = origin.stem().string();
+  const fs::path folder = g.file.parent_path();
+  bool has_grid = false;
+  for (auto&& [k, node] : root) {
+    const std::string key(k.str());
+    const long line = line_of(k.source());
+    if (key == "name") {
+      if (!node.is_string()) fail(origin, line, "name must be a string");
+      g.name = *node.value<std::string>();
+    } else if (key == "base") {
+      if (!node.is_string()) fail(origin, line, "base must be a string (the base case file)");
+      const fs::path p = *node.value<std::string>();
+      g.base_case = (p.is_absolute() ? p : folder / p).lexically_normal();
+      if (!fs::exists(g.base_case)) fail(origin, line, fmt::format("base = {}: no such file", g.base_case.string()));
+    } else if (key == "out") {
+      if (!node.is_string()) fail(origin, line, "out must be a string (the output root)");
+      const fs::path p = *node.value<std::string>();
+      g.out = (p.is_absolute() ? p : folder / p).lexically_normal();
+    } else if (key == "set") {
+      for (auto& [sk, sv] : settings(node, origin, "[set]")) g.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
+    } else if (key == "grid") {
+      has_grid = true;
+      walk(as_table(node, origin, "[grid]"), "", {"from", "to", "per_decade", "count"},
+           [&](const std::string& axis_key, const toml::node& n, long) {
+             GridAxis a;
+             a.key = axis_key;
+             a.label = axis_key.substr(axis_key.rfind('.') + 1);
+             for (const auto& v : axis_values(axis_key, n, origin)) a.values.push_back(resolve_path_value(axis_key, v, origin));
+             g.axes.push_back(std::move(a));
+           });
+    } else if (key == "labels") {
+      // handled after [grid] (any order in the file)
+    } else if (key == "rule") {
+      const auto* a = node.as_array();
+      if (!a) fail(origin, line, "rules are written [[rule]] (an array of tables)");
+      for (const auto& item : *a) {
+        const toml::table& t = as_table(item, origin, "[[rule]]");
+        GridRule r;
+        r.line = line_of(t.source());
+        for (auto&& [rk, rv] : t) {
+          const std::string name(rk.str());
+          if (name == "where") r.where = conditions(rv, origin, "[[rule]] where");
+          else if (name == "set") {
+            for (auto& [sk, sv] : settings(rv, origin, "[[rule]] set")) r.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
+          } else if (name != "comment") {
+            fail(origin, line_of(rk.source()), fmt::format("[[rule]]: unknown key '{}' (accepted: where, set, comment)", name));
+          }
+        }
+        if (r.set.empty()) fail(origin, r.line, "[[rule]] needs set = { \"KEY\" = VALUE, ... }");
+        g.rules.push_back(std::move(r));
+      }
+    } else if (key == "variant") {
+      std::vector<std::pair<long, GridVariant>> variants;
+      for (auto&& [vk, vn] : as_table(node, origin, "[variant]")) {
+        GridVariant v;
+        v.name = std::string(vk.str());
+        for (char ch : v.name)
+          if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.'))
+            fail(origin, line_of(vk.source()),
+                 fmt::format("variant name '{}': use letters, digits, '-' and '.' (it goes into folder names)", v.name));
+        for (auto&& [fk, fv] : as_table(vn, origin, "[variant." + v.name + "]")) {
+          const std::string name(fk.str());
+          if (name == "where") v.where = conditions(fv, origin, "[variant." + v.name + "] where");
+          else if (name == "set") {
+            for (auto& [sk, sv] : settings(fv, origin, "set")) v.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
+          } else if (name == "scale") {
+            walk(as_table(fv, origin, "scale"), "", {}, [&](const std::string& sk, const toml::node& sn, long) {
+              v.scale.emplace_back(sk, as_number(sn, origin, "scale." + sk));
+            });
+          } else if (name != "comment") {
+            fail(origin, line_of(fk.source()),
+                 fmt::format("[variant.{}]: unknown key '{}' (accepted: where, set, scale, comment)", v.name, name));
+          }
+        }
+        variants.emplace_back(line_of(vk.source()), std::move(v));
+      }
+      std::sort(variants.begin(), variants.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto& [l, v] : variants) g.variants.push_back(std::move(v));
+    } else {
+      fail(origin, line,
+           fmt::format("unknown key '{}' (accepted: name, base, out, [set], [grid], [labels], [[rule]], [variant.NAME])", key));
+    }
+  }
+  if (g.base_case.empty()) fail(origin, 0, "base = \"CASE.toml\" (the base case) is missing");
+  if (!has_grid) fail(origin, 0, "[grid] (lists of values for dotted case keys) is missing");
+  if (const auto* labels = root.get("labels")) {
+    for (auto& [lk, lv] : settings(*labels, origin, "[labels]")) {
+      auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == lk; });
+      if (it == g.axes.end()) fail(origin, line_of(labels->source()), fmt::format("[labels]: {} is not a [grid] key", lk));
+      it->label = std::get<std::string>(parse_value(lv));
+    }
+  }
+  std::set<std::string> keys;
+  for (const auto& a : g.axes)
+    if (!keys.insert(a.key).second) fail(origin, 0, fmt::format("[grid]: {} is given twice", a.key));
+  return g;
+}
+
+Grid load_grid(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, 0, "cannot open the grid file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_grid(text.str(), file);
+}
+
+std::vector<RunPoint> expand_grid(const Grid& g) {
+  std::vector<RunPoint> points;
+  std::vector<const GridVariant*> variants;
+  for (const auto& v : g.variants) variants.push_back(&v);
+  if (variants.empty()) variants.push_back(nullptr);
+  std::map<std::string, std::string> names;  // name → description of its first point
+  for (const GridVariant* variant : variants) {
+    std::vector<std::size_t> index(g.axes.size(), 0);
+    for (bool more = true; more;) {
+      RunPoint p;
+      std::vector<std::string> parts;
+      for (const auto& [k, v] : g.set) p.overrides.push_back(k + "=" + v);
+      for (std::size_t a = 0; a < g.axes.size(); ++a) {
+        const GridAxis& axis = g.axes[a];
+        const std::string& value = axis.values[index[a]];
+        p.overrides.push_back(axis.key + "=" + value);
+        p.coordinates.emplace_back(axis.key, value);
+        parts.push_back(axis.label + name_part(value));
+      }
+      const std::string where = fmt::format("grid point {}", fmt::join(parts, ", "));
+      try {
+        Resolved r = resolve(g.base_case, p.overrides);
+        for (const GridRule& rule : g.rules)
+          if (all_hold(rule.where, r)) {
+            for (const auto& [k, v] : rule.set) p.overrides.push_back(k + "=" + v);
+            r = resolve(g.base_case, p.overrides);
+          }
+        bool keep = true;
+        if (variant) {
+          keep = all_hold(variant->where, r);
+          if (keep) {
+            for (const auto& [k, v] : variant->set) p.overrides.push_back(k + "=" + v);
+            if (!variant->set.empty()) r = resolve(g.base_case, p.overrides);
+            std::vector<std::string> scaled;
+            for (const auto& [k, factor] : variant->scale) {
+              const auto it = r.find(k);
+              const auto x = it == r.end() ? std::nullopt : number(it->second);
+              if (!x) throw InputError(g.file, 0, fmt::format("[variant.{}] scale: {} has no numeric value to scale", variant->name, k));
+              scaled.push_back(k + "=" + toml_value_text(*x * factor));
+            }
+            p.overrides.insert(p.overrides.end(), scaled.begin(), scaled.end());
+            p.coordinates.emplace_back("variant", variant->name);
+            parts.push_back(variant->name);
+          }
+        }
+        if (keep) {
+          p.name = fmt::format("{}", fmt::join(parts, "_"));
+          if (p.name.empty()) p.name = "run";
+          p.overrides.push_back("name=" + quoted(p.name));
+          resolve(g.base_case, p.overrides);  // validates the complete point
+          if (names.count(p.name))
+            throw InputError(g.file, 0, fmt::format("two grid points get the folder name '{}': give [labels] or values that "
+                                                    "differ in their first 6 significant digits", p.name));
+          names[p.name] = where;
+          points.push_back(std::move(p));
+        }
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}: {}", g.file.string(), where, e.what()));
+      }
+      // Next combination: the last axis varies fastest.
+      more = false;
+      for (std::size_t a = g.axes.size(); a-- > 0;) {
+        if (++index[a] < g.axes[a].values.size()) {
+          more = true;
+          break;
+        }
+        index[a] = 0;
+      }
+    }
+  }
+  return points;
+}
+
+}  // namespace oobleck
