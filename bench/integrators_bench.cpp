@@ -1,0 +1,182 @@
+// Benchmark: every integrator on the n = 256, φ = 0.56 LF_DEM configuration (μ = 1,
+// kn = 1e5, kt = 5e4, λ_D = 0.05) at Γ̇ = 0.02 and Γ̇ = 1, over strain 0.05 from a
+// pre-sheared state (Γ̇ = 1: thickened, ~4 contacts per particle).
+//
+// Each method restarts from the same checkpoint of a pre-shear run (cached in the output
+// folder), so all see the same state including contact stretches. Printed per method:
+// steps, RHS evaluations, Newton iterations, error-test failures, setups, wall seconds
+// per unit strain, and the error of the η_r series (max relative deviation over the rows,
+// every 0.001 strain) against BDF at rtol 1e-8.
+//
+// usage: integrators_bench [OUT_DIR] [--rates 0.02,1] [--preshear 0.5] [--window 0.05]
+//        [--quick]   (quick: fewer methods, for a smoke test)
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "oobleck/app/simulation.hpp"
+#include "oobleck/io/case_file.hpp"
+#include "oobleck/linalg/sparse_solver.hpp"
+
+using namespace oobleck;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Variant {
+  std::string label;
+  std::vector<std::string> sets;
+};
+
+std::string base_case(double rate, double preshear) {
+  return fmt::format(R"(name = "bench256"
+[system]
+configuration = "{}/lfdem/D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat"
+[flow]
+shear_rate = {}
+[contact]
+kn = 1e5
+kt = 5e4
+mu = 1.0
+[repulsion]
+length = 0.05
+[integrator]
+method = "bdf"
+rtol = 1e-4
+atol = 1e-7
+[run]
+strain = {}
+output_interval = 0.001
+snapshot_interval = 0.05
+checkpoint_interval = 0.05
+)",
+                     OOBLECK_SHARED_DATA_DIR, rate, preshear);
+}
+
+struct Outcome {
+  IntegratorStats stats;
+  std::vector<double> eta;
+  double strain = 0, wall = 0;
+  int code = 0;
+};
+
+Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, const std::vector<std::string>& sets) {
+  fs::copy_file(prepared, scratch, fs::copy_options::overwrite_existing);
+  SimulationOptions o;
+  o.progress = false;
+  auto sim = Simulation::resume(scratch, total, o, sets);
+  const IntegratorStats before = sim->record().checkpoint->stats;
+  const double from = sim->record().checkpoint->strain;
+  Outcome out;
+  out.code = sim->run();
+  const RunRecord& r = sim->record();
+  out.stats = r.stats;
+  // Counters of this segment only.
+  out.stats.steps -= before.steps;
+  out.stats.rhs_evals -= before.rhs_evals;
+  out.stats.newton_iters -= before.newton_iters;
+  out.stats.error_test_fails -= before.error_test_fails;
+  out.stats.nonlinear_fails -= before.nonlinear_fails;
+  out.stats.linear_setups -= before.linear_setups;
+  out.stats.root_events -= before.root_events;
+  out.wall = out.stats.wall_seconds - before.wall_seconds;
+  const auto& s = r.series.column("strain");
+  const auto& v = r.series.column("viscosity");
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (s[k] >= from - 1e-12) out.eta.push_back(v[k]);  // the window: rows from the checkpoint on
+  out.strain = s.back();
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cap_solver_threads(solver_threads());
+  fs::path out = "bench-out/integrators";
+  std::vector<double> rates = {0.02, 1.0};
+  double preshear = 0.5, window = 0.05;
+  bool quick = false;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--quick") quick = true;
+    else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
+    else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
+    else if (a == "--rates" && k + 1 < argc) {
+      rates.clear();
+      std::string s = argv[++k];
+      for (std::size_t p = 0; p < s.size();) {
+        const std::size_t q = s.find(',', p);
+        rates.push_back(std::atof(s.substr(p, q - p).c_str()));
+        p = q == std::string::npos ? s.size() : q + 1;
+      }
+    } else out = a;
+  }
+  if (!fs::exists(fs::path(OOBLECK_SHARED_DATA_DIR) / "lfdem")) {
+    std::puts("../shared/data/lfdem is absent: nothing to benchmark");
+    return 0;
+  }
+  fs::create_directories(out);
+  std::vector<Variant> variants = {{"reference bdf rtol 1e-8", {"integrator.rtol=1e-8", "integrator.atol=1e-11"}}};
+  for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6}) {
+    variants.push_back({fmt::format("bdf rtol {:.0e} step-through", rtol),
+                        {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3)}});
+    if (!quick || rtol == 1e-4)
+      variants.push_back({fmt::format("bdf rtol {:.0e} exact events", rtol),
+                          {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3),
+                           "integrator.events=exact"}});
+  }
+  variants.push_back({"bdf-dae rtol 1e-4", {"integrator.method=bdf-dae", "integrator.rtol=1e-4", "integrator.atol=1e-7"}});
+  variants.push_back({"predictor-corrector disp_max 1e-3", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}});
+  variants.push_back({"euler disp_max 1e-3", {"integrator.method=euler", "integrator.disp_max=1e-3"}});
+  variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
+
+  std::printf("integrators benchmark: n = 256, phi = 0.56, strain window %.3g after %.3g of pre-shear\n", window, preshear);
+  for (double rate : rates) {
+    const fs::path dir = out / fmt::format("rate{}", rate);
+    fs::create_directories(dir);
+    const fs::path prepared = dir / "preshear.h5";
+    if (!fs::exists(prepared)) {
+      const fs::path case_file = dir / "case.toml";
+      std::FILE* f = std::fopen(case_file.c_str(), "w");
+      std::fputs(base_case(rate, preshear).c_str(), f);
+      std::fclose(f);
+      SimulationOptions o;
+      o.run_file = prepared;
+      o.progress = true;
+      Simulation pre(load_case(case_file), o);
+      if (pre.run() != 0) {
+        std::printf("pre-shear at rate %g failed: %s\n", rate, pre.record().diagnosis.c_str());
+        continue;
+      }
+    }
+    const double total = preshear + window;
+    std::map<std::string, Outcome> results;
+    std::printf("\nshear rate %g\n%-36s %7s %8s %8s %6s %7s %6s %10s %10s %6s\n", rate, "method", "steps", "rhs", "newton",
+                "etf", "setups", "events", "s/strain", "eta err", "Z");
+    std::vector<double> reference;
+    for (const auto& v : variants) {
+      Outcome o;
+      try {
+        o = resume(prepared, dir / "scratch.h5", total, v.sets);
+      } catch (const std::exception& e) {
+        std::printf("%-36s failed: %s\n", v.label.c_str(), e.what());
+        continue;
+      }
+      if (reference.empty()) reference = o.eta;
+      double err = 0;
+      const std::size_t m = std::min(reference.size(), o.eta.size());
+      for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
+      const RunRecord r = read_run_file(dir / "scratch.h5");
+      const double z = r.series.mean_since("contacts_per_particle", preshear);
+      std::printf("%-36s %7ld %8ld %8ld %6ld %7ld %6ld %10.1f %10.2e %6.2f%s\n", v.label.c_str(), o.stats.steps,
+                  o.stats.rhs_evals, o.stats.newton_iters, o.stats.error_test_fails, o.stats.linear_setups,
+                  o.stats.root_events, o.wall / window, err, z, o.code ? "  (failed)" : "");
+      std::fflush(stdout);
+    }
+  }
+}
