@@ -68,6 +68,8 @@ void write_stats(hdf5::Group& g, const IntegratorStats& s) {
   g.write_attribute("newton_setup_seconds", s.newton_setup_seconds);
   g.write_attribute("newton_factorization_seconds", s.newton_factorization_seconds);
   g.write_attribute("newton_solve_seconds", s.newton_solve_seconds);
+  g.write_attribute("newton_factorizations", s.newton_factorizations);
+  g.write_attribute("gmres_iterations", s.gmres_iterations);
 }
 
 IntegratorStats read_stats(const hdf5::Group& g) {
@@ -93,6 +95,8 @@ IntegratorStats read_stats(const hdf5::Group& g) {
   s.newton_setup_seconds = real("newton_setup_seconds");
   s.newton_factorization_seconds = real("newton_factorization_seconds");
   s.newton_solve_seconds = real("newton_solve_seconds");
+  s.newton_factorizations = get("newton_factorizations");
+  s.gmres_iterations = get("gmres_iterations");
   return s;
 }
 

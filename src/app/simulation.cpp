@@ -331,7 +331,9 @@ nlohmann::json stats_json(const IntegratorStats& s) {
             {"pcg_iterations", s.pcg_iterations},
             {"newton_setup_seconds", s.newton_setup_seconds},
             {"newton_factorization_seconds", s.newton_factorization_seconds},
-            {"newton_solve_seconds", s.newton_solve_seconds}}}};
+            {"newton_solve_seconds", s.newton_solve_seconds},
+            {"newton_factorizations", s.newton_factorizations},
+            {"gmres_iterations", s.gmres_iterations}}}};
 }
 const char* kSummaryKeys[] = {"viscosity", "N1", "N2", "pressure", "contacts_per_particle",
                               "frictional_contacts_per_particle", "sliding_contacts_per_particle", "max_overlap",

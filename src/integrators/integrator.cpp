@@ -28,6 +28,8 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   newton_setup_seconds += o.newton_setup_seconds;
   newton_factorization_seconds += o.newton_factorization_seconds;
   newton_solve_seconds += o.newton_solve_seconds;
+  newton_factorizations += o.newton_factorizations;
+  gmres_iterations += o.gmres_iterations;
   return *this;
 }
 

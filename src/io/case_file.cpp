@@ -207,6 +207,10 @@ const std::vector<KeySpec>& specs() {
         "contact", "relaxation_time", above(0), "normal dashpot, strain units",
         [](auto& p) -> auto& { return p.contact.relaxation_time; }));
     t.push_back(real(
+        "contact", "dashpot_onset", from_to(0, 0.1),
+        "overlap (reduced gap) over which the squeeze passes from lubrication to the dashpot; 0: at h = 0",
+        [](auto& p) -> auto& { return p.contact.dashpot_onset; }));
+    t.push_back(real(
         "repulsion", "length", above(0), "Debye length / a1", [](auto& p) -> auto& { return p.repulsion.length; }));
     t.push_back(choice(
         "integrator", "method", {"bdf", "bdf-dae", "euler", "predictor-corrector", "backward-euler"}, "",

@@ -13,7 +13,7 @@ namespace oobleck {
 SuspensionSettings settings_from_case(const CaseParameters& c) {
   SuspensionSettings s;
   s.model.lubrication = {parse_lubrication_model(c.hydrodynamics.lubrication), c.hydrodynamics.regularization,
-                         c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width};
+                         c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width, c.contact.dashpot_onset};
   s.model.stokes_drag = c.hydrodynamics.stokes_drag;
   s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
   s.reference_rate = c.flow.reference_rate();
@@ -305,11 +305,33 @@ SlotInputs Suspension::slot_inputs(std::size_t s) const {
   return in;
 }
 
+std::uint8_t Suspension::slot_state(std::size_t s) const {
+  const auto& t = balance_.terms()[s];
+  return static_cast<std::uint8_t>((t.touching ? 1 : 0) | (t.contact.sliding ? 2 : 0) | (t.interacting ? 4 : 0));
+}
+
 void Suspension::linearize(double, const double*) {
   ScopedTimer timer(newton_.costs().assembly);
   const auto& terms = balance_.terms();
-  for (std::size_t s = 0; s < terms.size(); ++s)
+  linearized_state_.resize(terms.size());
+  for (std::size_t s = 0; s < terms.size(); ++s) {
     if (terms[s].interacting) linearization_[s] = linearize_slot(slot_inputs(s), settings_.model);
+    linearized_state_[s] = slot_state(s);
+  }
+}
+
+std::size_t Suspension::linearize_changed() {
+  ScopedTimer timer(newton_.costs().assembly);
+  const auto& terms = balance_.terms();
+  std::size_t changed = 0;
+  for (std::size_t s = 0; s < terms.size(); ++s) {
+    const std::uint8_t state = slot_state(s);
+    if (state == linearized_state_[s]) continue;
+    if (terms[s].interacting) linearization_[s] = linearize_slot(slot_inputs(s), settings_.model);
+    linearized_state_[s] = state;
+    ++changed;
+  }
+  return changed;
 }
 
 namespace {
@@ -361,8 +383,22 @@ void Suspension::newton_refresh() {
     return;
   }
   if (evaluated_y_.size() != layout_.size()) return;
-  const std::vector<double> y = evaluated_y_;
-  newton_setup(evaluated_t_, y.data(), newton_.gamma());
+  if (!linearization_valid_) {
+    const std::vector<double> y = evaluated_y_;
+    newton_setup(evaluated_t_, y.data(), newton_.gamma());
+    return;
+  }
+  // The contact set changed under the iteration: update the slots that switched (at the
+  // current iterate) and take R as now assembled; the rest of the linearization stands.
+  linearize_changed();
+  linearization_signature_ = last_signature_;
+  try {
+    newton_.setup(make_linearization(layout_, balance_, linearization_, shear_rate_,
+                                     settings_.model.contact.relaxation_time),
+                  newton_.gamma(), last_signature_);
+  } catch (const std::runtime_error& e) {
+    throw RecoverableFailure{e.what()};
+  }
 }
 
 void Suspension::algebraic_state(double t, const double* y, double* u) {
@@ -427,7 +463,15 @@ void Suspension::roots(double t, const double* y, double* g) {
   for (std::size_t s = 0; s < pairs.size(); ++s) {
     const PairGeometry geo =
         make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[pairs[s].i], radii_[pairs[s].j]);
-    g[2 * s] = geo.gap / geo.mean_radius();
+    // Hysteresis of kEventHysteresis (reduced units) on the gap root: contact starts at
+    // h = −εā and ends at h = +εā. Without it, right after a switch the new mode's gap
+    // root sat at round-off noise around 0 (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of
+    // strain after a separation): CVODE reported a spurious crossing there, then stopped
+    // with CV_ILL_INPUT "Root found at and very near t" (two-sphere collision test,
+    // tests/integrators). Now the new root starts 2ε away from zero. ε is far above the
+    // round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
+    constexpr double kEventHysteresis = 1e-10;
+    g[2 * s] = geo.gap / geo.mean_radius() + (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
     const Vec3 xi(y + layout_.stretch(s));
     const Vec3 ts = xi - geo.normal * geo.normal.dot(xi);
     switch (modes_[s]) {
@@ -550,6 +594,8 @@ IntegratorStats Suspension::costs() const {
   s.newton_setup_seconds = n.assembly;
   s.newton_factorization_seconds = n.factorization;
   s.newton_solve_seconds = n.solves;
+  s.newton_factorizations = n.factorizations;
+  s.gmres_iterations = n.iterative_iterations;
   return s;
 }
 

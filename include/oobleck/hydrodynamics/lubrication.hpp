@@ -26,6 +26,9 @@ struct LubricationParameters {
   double regularization = 1e-3;  // δ, reduced-gap units
   double max_gap = 0.5;          // lubrication acts for ξ < max_gap
   double cutoff_width = 0.05;    // C² taper to zero over [max_gap − width, max_gap]; 0: sharp (LF_DEM)
+  // Overlap (reduced gap) over which, in contact, the squeeze resistance passes smoothly
+  // from its lubrication value at h = 0 to the dashpot; 0: switch at h = 0 (LF_DEM).
+  double dashpot_onset = 0.0;
 };
 
 // Smooth range cut-off: 1 below max_gap − width, 0 beyond max_gap, quintic smootherstep
@@ -124,7 +127,17 @@ PairResistanceT<T> pair_resistance(const PairGeometryT<T>& g, const LubricationP
   log_gap *= taper;
   // 6πμ = 1 in these units: πμ = 1/6, 4πμ = 2/3, 8πμ = 4/3.
   if (contact) {
-    c.dashpot = T(dashpot_coefficient);
+    // Within the onset band the squeeze keeps part of its value at contact, so the
+    // velocities do not jump when a contact forms (C² in the overlap).
+    T lubricated = T(0);
+    if (p.dashpot_onset > 0 && value_of(g.reduced_gap) > -p.dashpot_onset) {
+      const T s = 1.0 + g.reduced_gap / p.dashpot_onset;
+      lubricated = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    }
+    c.dashpot = (1.0 - lubricated) * dashpot_coefficient;
+    c.squeeze = lubricated * (ai * jo::xa11(l) / p.regularization);
+    c.stresslet_squeeze_i = lubricated * (2.0 / 3 * ai * ai * jo::xg11(l) / p.regularization);
+    c.stresslet_squeeze_j = lubricated * (2.0 / 3 * aj * aj * jo::xg11(il) / p.regularization);
   } else {
     c.squeeze = ai * jo::xa11(l) * inv_gap;
     c.stresslet_squeeze_i = 2.0 / 3 * ai * ai * jo::xg11(l) * inv_gap;

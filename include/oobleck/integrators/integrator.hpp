@@ -19,6 +19,7 @@ struct IntegratorStats {
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0;
   long factorizations = 0, pcg_iterations = 0;
   double newton_setup_seconds = 0, newton_factorization_seconds = 0, newton_solve_seconds = 0;
+  long newton_factorizations = 0, gmres_iterations = 0;
   IntegratorStats& operator+=(const IntegratorStats& o);
 };
 

@@ -6,6 +6,7 @@
 // Stress control: γ̇/γ̇_ref follows from σ_xz = σ_target at every evaluation.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -115,6 +116,10 @@ class Suspension final : public OdeProblem {
              double time);
   void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
+  // Re-differentiates only the slots whose discrete state changed since the last
+  // linearization; returns how many.
+  std::size_t linearize_changed();
+  std::uint8_t slot_state(std::size_t s) const;
   std::size_t contact_signature(bool with_sliding = true) const;
   void modes_from_geometry(double strain, const double* x, const double* stretches);
   bool uses_modes() const { return settings_.exact_events || held_; }
@@ -136,6 +141,7 @@ class Suspension final : public OdeProblem {
   NewtonSystem newton_;
   std::vector<PairLinearization> linearization_;
   bool linearization_valid_ = false;
+  std::vector<std::uint8_t> linearized_state_;  // per slot: touching | sliding << 1 | interacting << 2
   std::size_t linearization_signature_ = 0;
   // Cache of the last evaluation.
   std::vector<double> evaluated_y_;
