@@ -508,6 +508,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "contact.kt",
       "contact.mu",
       "contact.relaxation_time",
+      "contact.dashpot_onset",
       "repulsion.length",
       "integrator.method",
       "integrator.rtol",
