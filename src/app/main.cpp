@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "oobleck/app/commands.hpp"
+#include "oobleck/app/study.hpp"
+#include "oobleck/app/sweep.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
@@ -63,6 +65,65 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--snapshot", exporting.snapshot, "snapshot index (default: all)");
   export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
 
+  SweepCommand sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of cases with K worker processes; writes ROOT/sweep.csv");
+  sweep_cmd->add_option("grid", sweep.grid_file, "grid file (TOML: base case, [grid] lists of values; cases/prl2013/README.md)")
+      ->required();
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "worker processes (default: one per core)");
+  sweep_cmd->add_option("--out", sweep.out_root, "output root (default: the grid's out, else out/<grid name>)");
+  sweep_cmd->add_flag("--dry-run", sweep.dry_run, "list the runs and what would be done; run nothing");
+  sweep_cmd->add_flag("--collect-only", sweep.collect_only, "run nothing; collect ROOT/sweep.csv from the run files present");
+  sweep_cmd->add_flag("--retry-failed", sweep.retry_failed, "start failed runs again from scratch");
+  sweep_cmd->add_flag("--rerun-changed", sweep.rerun_changed, "start again runs whose stored case differs from the grid's");
+  sweep_cmd->add_option("--skip-fraction", sweep.skip_fraction, "transient fraction dropped from the means (default 0.5)");
+  sweep_cmd->add_option("--blocks", sweep.blocks, "blocks for the standard errors (default 8)");
+  sweep_cmd->add_flag("--json", sweep.json, "print the table as JSON on stdout (the summary goes to stderr)");
+  sweep_cmd->add_flag("--quiet", quiet, "no line per run on stderr");
+
+  auto* study_cmd = app.add_subcommand("study", "studies: convergence, stiffness, crosscheck (table, figure, conclusion)");
+  study_cmd->require_subcommand(1);
+  auto study_options = [&](CLI::App* cmd, StudyOptions& o) {
+    cmd->add_option("case", o.case_file, "case file (TOML)")->required();
+    cmd->add_option("--set", o.overrides, "override a case key for every run");
+    cmd->add_option("--out", o.out_dir, "output folder (default: out/study-<kind>-<case name>)");
+    cmd->add_option("--jobs,-j", o.jobs, "worker processes (default 1; timings are fair with jobs <= cores)");
+    cmd->add_option("--strain", o.strain, "strain window (default: the case's run.strain)");
+    cmd->add_option("--initial", o.initial_run, "start every run from this run.h5's last snapshot (e.g. a thickened state)");
+    cmd->add_option("--skip-fraction", o.skip_fraction, "transient fraction dropped from steady means (default 0.5)");
+    cmd->add_option("--blocks", o.blocks, "blocks for the standard errors (default 8)");
+    cmd->add_flag("--rerun", o.rerun, "run everything again (default: reuse finished runs of the same case)");
+    cmd->add_flag("--no-plot", [&o](std::int64_t) { o.plot = false; }, "no figure (no Python)");
+    cmd->add_flag("--json", o.json, "print the result as one JSON object on stdout (the summary goes to stderr)");
+    cmd->add_flag("--quiet", quiet, "no line per run on stderr");
+  };
+  ConvergenceStudy convergence;
+  auto* convergence_cmd = study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
+  study_options(convergence_cmd, convergence.options);
+  convergence_cmd->add_option("--methods", convergence.methods, "comma-separated (default bdf,bdf-dae,predictor-corrector,euler,backward-euler)")
+      ->delimiter(',');
+  convergence_cmd->add_option("--rtol", convergence.rtol, "adaptive tolerances: a:b every decade from a to b, or a list (default 1e-3:1e-8)");
+  convergence_cmd->add_option("--dt", convergence.dt, "fixed steps: a:b halving from a to b, or a list (default 4e-4:2.5e-5)");
+  convergence_cmd->add_option("--reference-rtol", convergence.reference_rtol, "reference BDF rtol (default: smallest rtol / 100)");
+  convergence_cmd->add_option("--atol-ratio", convergence.atol_ratio, "atol = ratio x rtol (default: the case's atol/rtol)");
+  convergence_cmd->add_option("--rows", convergence.rows, "rows of the eta_r series over the window (default 20)");
+  convergence_cmd->add_option("--target-errors", convergence.target_errors, "eta_r errors for the cost table (default 0.01,0.001)")
+      ->delimiter(',');
+  StiffnessStudy stiffness;
+  auto* stiffness_cmd = study_cmd->add_subcommand("stiffness", "steady state against k_n (k_t scaled with it)");
+  study_options(stiffness_cmd, stiffness.options);
+  stiffness_cmd->add_option("--kn-scale", stiffness.kn_scale, "factors on k_n and k_t (default 0.5,1,1.5,2,4)");
+  stiffness_cmd->add_option("--snapshots", stiffness.snapshots, "snapshots over the window, for contact overlaps (default 20)");
+  CrosscheckStudy crosscheck;
+  auto* crosscheck_cmd = study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
+  study_options(crosscheck_cmd, crosscheck.options);
+  crosscheck_cmd->add_option("--reference", crosscheck.reference, "reference method (default bdf)");
+  crosscheck_cmd->add_option("--against", crosscheck.against, "method checked (default predictor-corrector)");
+  crosscheck_cmd->add_option("--disp-max", crosscheck.disp_max, "LF_DEM adaptive step rule for the fixed-step method");
+  crosscheck_cmd->add_option("--dt", crosscheck.dt, "fixed step for the fixed-step method");
+  crosscheck_cmd->add_option("--rtol", crosscheck.rtol, "rtol for the adaptive method(s)");
+  crosscheck_cmd->add_option("--snapshots", crosscheck.snapshots, "strains at which positions are compared (default 50)");
+  crosscheck_cmd->add_option("--sigmas", crosscheck.agreement_sigmas, "agreement threshold in standard errors (default 2)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +145,22 @@ int main(int argc, char** argv) {
     }
     if (*info_cmd) return command_info(info);
     if (*export_cmd) return command_export(exporting);
+    if (*sweep_cmd) {
+      sweep.progress = !quiet;
+      return command_sweep(sweep);
+    }
+    if (*convergence_cmd) {
+      convergence.options.progress = !quiet;
+      return command_study_convergence(convergence);
+    }
+    if (*stiffness_cmd) {
+      stiffness.options.progress = !quiet;
+      return command_study_stiffness(stiffness);
+    }
+    if (*crosscheck_cmd) {
+      crosscheck.options.progress = !quiet;
+      return command_study_crosscheck(crosscheck);
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "oobleck: %s\n", e.what());
     return 2;

@@ -228,7 +228,10 @@ int command_sweep(const SweepCommand& c) {
       info << fmt::format("  {:<40} {:<26} {}\n", p.point.name, to_string(p.action), p.reason);
       if (!p.command.empty()) {
         std::string line;
-        for (const auto& a : p.command) line += (line.empty() ? "" : " ") + a;
+        for (const auto& a : p.command) {
+          if (!line.empty()) line += ' ';
+          line += a;
+        }
         info << "      " << line << "\n";
       }
     }

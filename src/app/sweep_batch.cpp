@@ -33,7 +33,10 @@ std::string shell_quoted(const std::string& s) {
 
 std::string command_line(const std::vector<std::string>& argv) {
   std::string s;
-  for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quoted(a);
+  for (const auto& a : argv) {
+    if (!s.empty()) s += ' ';
+    s += shell_quoted(a);
+  }
   return s;
 }
 
@@ -76,7 +79,10 @@ std::string differences(const CaseParameters& stored, const CaseParameters& want
     if (!b.count(k) && k != "name" && k != "output.dir" && k != "run.strain")
       out.push_back(fmt::format("{} ({} → absent)", k, shown(v)));
   std::string s;
-  for (std::size_t k = 0; k < out.size() && k < 3; ++k) s += (k ? ", " : "") + out[k];
+  for (std::size_t k = 0; k < out.size() && k < 3; ++k) {
+    if (k) s += ", ";
+    s += out[k];
+  }
   if (out.size() > 3) s += fmt::format(" and {} more", out.size() - 3);
   return s;
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/util/errors.hpp"
@@ -25,7 +26,7 @@ long line_of(const toml::source_region& r) { return static_cast<long>(r.begin.li
   throw InputError(file, line, message);
 }
 
-std::string quoted(const std::string& s) {
+std::string toml_quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -43,7 +44,7 @@ std::string value_text(const toml::node& node, const fs::path& file, const std::
   if (const auto* v = node.as_integer()) return fmt::format("{}", v->get());
   if (const auto* v = node.as_floating_point()) return toml_value_text(v->get());
   if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
-  if (const auto* v = node.as_string()) return quoted(v->get());
+  if (const auto* v = node.as_string()) return toml_quoted(v->get());
   fail(file, line_of(node.source()), fmt::format("{}: expected a number, a string or a boolean", key));
 }
 
@@ -195,7 +196,7 @@ std::string resolve_path_value(const std::string& key, const std::string& text, 
   toml::table t = toml::parse("v = " + text);
   const auto s = t["v"].value<std::string>();
   if (!s || s->empty() || fs::path(*s).is_absolute()) return text;
-  return quoted((fs::absolute(grid_file).parent_path() / *s).lexically_normal().string());
+  return toml_quoted((fs::absolute(grid_file).parent_path() / *s).lexically_normal().string());
 }
 
 // --- conditions on a resolved case -----------------------------------------------------------
@@ -435,7 +436,13 @@ std::vector<RunPoint> expand_grid(const Grid& g) {
         if (keep) {
           p.name = fmt::format("{}", fmt::join(parts, "_"));
           if (p.name.empty()) p.name = "run";
-          p.overrides.push_back("name=" + quoted(p.name));
+          p.overrides.push_back("name=" + toml_quoted(p.name));
+          // One override per key: the last value given wins (as it would on the command line).
+          std::vector<std::string> unique;
+          std::set<std::string> seen;
+          for (auto it = p.overrides.rbegin(); it != p.overrides.rend(); ++it)
+            if (seen.insert(it->substr(0, it->find('='))).second) unique.push_back(*it);
+          p.overrides.assign(unique.rbegin(), unique.rend());
           resolve(g.base_case, p.overrides);  // validates the complete point
           if (names.count(p.name))
             throw InputError(g.file, 0, fmt::format("two grid points get the folder name '{}': give [labels] or values that "

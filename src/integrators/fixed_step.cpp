@@ -34,6 +34,10 @@ void ExplicitStepper::advance(double t_out) {
   };
   while (t_ < t_out) {
     check_interrupt();
+    // The same discrete pair states as the implicit methods: decided at the step start
+    // (stick/slip with the slip-reversal test) and held over the step, so every method
+    // integrates one model and the cross-checks compare integrators, not friction rules.
+    problem_.hold_modes(t_, y_.data());
     eval(t_, y_, f0_);
     double dt = params_.dt ? *params_.dt
                            : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));

@@ -21,6 +21,7 @@ struct StudyOptions {
   std::filesystem::path out_dir;       // empty: out/study-<kind>-<case name>
   int jobs = 1;                        // worker processes (timings are fair only with jobs ≤ cores)
   std::optional<double> strain;        // strain window (default: the case's run.strain)
+  std::filesystem::path initial_run;   // start from this run file's last snapshot (stretches start at zero)
   bool json = false;                   // print the result object on stdout (the summary goes to stderr)
   bool rerun = false;                  // run everything again (default: reuse finished runs with the same case)
   bool plot = true;                    // make study.png/.pdf with /usr/bin/python3

@@ -1,0 +1,62 @@
+// Shared set-ups for the integrator tests: a case from inline TOML, a suspension and an
+// integrator built from it on a hand-made configuration, and pair-state read-outs.
+// Not test cases.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "oobleck/integrators/integrator.hpp"
+#include "oobleck/io/case_file.hpp"
+#include "oobleck/problem/suspension.hpp"
+
+namespace oobleck::integration_testing {
+
+// Case keys from TOML text plus --set style overrides. [system] is filled with a dummy
+// generated system when absent: the tests hand their own configuration to the problem.
+inline CaseParameters case_from(const std::string& toml, const std::vector<std::string>& overrides = {}) {
+  const bool has_system = toml.find("[system]") != std::string::npos;
+  const std::string text = has_system ? toml : "[system]\nn = 2\nphi = 0.01\n" + toml;
+  return parse_case(text, "integrator_test.toml", overrides);
+}
+
+// A suspension and an integrator for the case, started on `initial` at its strain.
+struct Integration {
+  std::unique_ptr<Suspension> problem;
+  std::unique_ptr<Integrator> integrator;
+
+  Integration(const Configuration& initial, const CaseParameters& c)
+      : problem(std::make_unique<Suspension>(initial, settings_from_case(c))),
+        integrator(make_integrator(c.integrator, *problem, initial.strain)) {}
+
+  double time() const { return integrator->time(); }
+  const std::vector<double>& state() const { return integrator->state(); }
+  // Observables (and the pair terms in problem->force_balance()) at the current state.
+  Observation observe() { return problem->observe(integrator->time(), integrator->state().data()); }
+  // Wrapped configuration at the current state.
+  Configuration configuration() const { return problem->configuration(integrator->time(), integrator->state().data()); }
+};
+
+// Largest distance between corresponding particles of two configurations at the same
+// strain (minimum image, so wrapping and rebuild history do not matter).
+inline double max_position_difference(const Configuration& a, const Configuration& b) {
+  double d = 0;
+  for (std::size_t p = 0; p < a.size(); ++p)
+    d = std::max(d, a.box.minimum_image(a.positions[p] - b.positions[p], a.strain).norm());
+  return d;
+}
+
+// Least-squares slope of log(e) against log(h).
+inline double log_log_slope(const std::vector<double>& h, const std::vector<double>& e) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const double x = std::log(h[k]), y = std::log(e[k]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace oobleck::integration_testing
