@@ -14,7 +14,7 @@
 namespace oobleck {
 
 BackwardEuler::BackwardEuler(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+    : SundialsIntegrator(problem, p, t0) {
   if (!p.dt) throw InputError("integrator.method = backward-euler needs integrator.dt (a fixed strain step)");
   dt_ = *p.dt;
   create();
@@ -31,27 +31,15 @@ void BackwardEuler::create() {
   fscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
   mem_ = KINCreate(ctx_);
   if (!mem_) throw SolverError("KINCreate failed");
-  KINSetErrHandlerFn(mem_, error_callback, this);
+  KINSetErrHandlerFn(mem_, error_callback, handler_data());
   if (KINInit(mem_, residual_callback, w_->get()) < 0) throw SolverError("KINInit failed");
   KINSetUserData(mem_, this);
-  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this](const double* b, double* x) {
-    try {
-      if (problem_.newton_stale()) {
-        problem_.newton_refresh();
-        ++refreshes_;
-      }
-      const std::size_t ny = y_.size();
-      // J_BE = diag(dt, 1) · J_DAE(α = 1/dt): rescale the state rows.
-      std::vector<double> by(b, b + ny);
-      for (double& v : by) v /= dt_;
-      problem_.dae_solve(by.data(), b + ny, x, x + ny);
-      return 0;
-    } catch (const RecoverableFailure&) {
-      return 1;
-    } catch (...) {
-      pending_ = std::current_exception();
-      return -1;
-    }
+  make_newton_solver([this](const double* b, double* x) {
+    const std::size_t ny = y_.size();
+    // J_BE = diag(dt, 1) · J_DAE(α = 1/dt): rescale the state rows.
+    std::vector<double> by(b, b + ny);
+    for (double& v : by) v /= dt_;
+    problem_.dae_solve(by.data(), b + ny, x, x + ny);
   });
   KINSetLinearSolver(mem_, ls_->solver(), ls_->matrix());
   KINSetJacFn(mem_, jacobian_callback);
@@ -68,21 +56,12 @@ void BackwardEuler::destroy() {
 }
 
 IntegratorStats BackwardEuler::stats() const {
-  IntegratorStats s = stats_;
+  IntegratorStats s = done_;
   s.newton_iters = iterations_done_;
   s.linear_setups = setups_done_ + refreshes_;
   s.newton_refreshes = refreshes_;
 
   return s;
-}
-
-void BackwardEuler::restart() {
-  problem_.restart(t_, y_.data());
-  y_ = problem_.state();
-  destroy();
-  create();
-  ++stats_.rebuilds;
-  ++stats_.reinits;
 }
 
 void BackwardEuler::step(double dt) {
@@ -92,7 +71,7 @@ void BackwardEuler::step(double dt) {
   // Explicit predictor from the converged (y_n, u_n): y* = y_n + dt g(y_n, u_n).
   std::vector<double> ry(ny), ru(nu), zero(ny, 0.0);
   problem_.dae_residual(t_, y_.data(), zero.data(), u_.data(), ry.data(), ru.data());
-  ++stats_.rhs_evals;
+  ++done_.rhs_evals;
   double* w = w_->data();
   for (std::size_t k = 0; k < ny; ++k) w[k] = y_[k] - dt * ry[k];
   std::copy(u_.begin(), u_.end(), w + ny);
@@ -119,17 +98,13 @@ void BackwardEuler::step(double dt) {
   long iterations = 0;
   KINGetNumNonlinSolvIters(mem_, &iterations);  // per KINSol call
   iterations_done_ += iterations;
-  if (pending_) {
-    auto e = pending_;
-    pending_ = nullptr;
-    std::rethrow_exception(e);
-  }
+  rethrow_pending();
   if (flag < 0)
     throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}): {}", t_, KINGetReturnFlagName(flag), last_message_));
   std::copy(w, w + ny, y_.begin());
   std::copy(w + ny, w + ny + nu, u_.begin());
   last_step_ = dt;
-  ++stats_.steps;
+  ++done_.steps;
 }
 
 void BackwardEuler::advance(double t_out) {
@@ -145,12 +120,12 @@ void BackwardEuler::advance(double t_out) {
     problem_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
     if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
   }
-  stats_.wall_seconds += timer.seconds();
+  done_.wall_seconds += timer.seconds();
 }
 
 int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
   auto* self = static_cast<BackwardEuler*>(self_ptr);
-  try {
+  return self->guarded([&] {
     const std::size_t ny = self->y_.size();
     const double* w = N_VGetArrayPointer(wv);
     double* g = N_VGetArrayPointer(gv);
@@ -158,33 +133,17 @@ int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
     for (std::size_t k = 0; k < ny; ++k) yp[k] = (w[k] - self->y_old_[k]) / self->dt_;
     self->problem_.dae_residual(self->t_, w, yp.data(), w + ny, g, g + ny);
     for (std::size_t k = 0; k < ny; ++k) g[k] *= self->dt_;
-    ++self->stats_.rhs_evals;
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
+    ++self->done_.rhs_evals;
+  });
 }
 
 int BackwardEuler::jacobian_callback(N_Vector wv, N_Vector, SUNMatrix, void* self_ptr, N_Vector, N_Vector) {
   auto* self = static_cast<BackwardEuler*>(self_ptr);
-  try {
+  return self->guarded([&] {
     const double* w = N_VGetArrayPointer(wv);
     self->problem_.dae_setup(self->t_, w, w + self->y_.size(), self->dt_);
     ++self->setups_done_;
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
-}
-
-void BackwardEuler::error_callback(int, const char* module, const char* function, char* msg, void* self_ptr) {
-  static_cast<BackwardEuler*>(self_ptr)->last_message_ = fmt::format("{} {}: {}", module, function, msg);
+  });
 }
 
 }  // namespace oobleck

@@ -14,7 +14,7 @@
 namespace oobleck {
 
 CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+    : SundialsIntegrator(problem, p, t0) {
   debug_steps_ = std::getenv("OOBLECK_DEBUG_STEPS") != nullptr;  // per-step trace on stderr
   create();
 }
@@ -34,7 +34,7 @@ void CvodeBdf::create() {
   problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
   mem_ = CVodeCreate(CV_BDF, ctx_);
   if (!mem_) throw SolverError("CVodeCreate failed");
-  check(CVodeSetErrHandlerFn(mem_, error_callback, this), "SetErrHandlerFn");
+  check(CVodeSetErrHandlerFn(mem_, error_callback, handler_data()), "SetErrHandlerFn");
   check(CVodeInit(mem_, rhs_callback, t_, y_vec_->get()), "Init");
   check(CVodeSetUserData(mem_, this), "SetUserData");
   check(CVodeSVtolerances(mem_, params_.rtol, atol_vec_->get()), "SVtolerances");
@@ -43,22 +43,7 @@ void CvodeBdf::create() {
   check(CVodeSetMaxConvFails(mem_, 50), "SetMaxConvFails");
   check(CVodeSetMaxNonlinIters(mem_, params_.max_newton_iterations), "SetMaxNonlinIters");
   check(CVodeSetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
-  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this](const double* b, double* x) {
-    try {
-      // The contact set changed since the setup: re-linearize at the current iterate.
-      if (problem_.newton_stale()) {
-        problem_.newton_refresh();
-        ++refreshes_;
-      }
-      problem_.newton_solve(b, x);
-      return 0;
-    } catch (const RecoverableFailure&) {
-      return 1;
-    } catch (...) {
-      pending_ = std::current_exception();
-      return -1;
-    }
-  });
+  make_newton_solver([this](const double* b, double* x) { problem_.newton_solve(b, x); });
   check(CVodeSetLinearSolver(mem_, ls_->solver(), ls_->matrix()), "SetLinearSolver");
   check(CVodeSetLinSysFn(mem_, linsys_callback), "SetLinSysFn");
   if (problem_.root_count() > 0) check(CVodeRootInit(mem_, problem_.root_count(), root_callback), "RootInit");
@@ -91,15 +76,6 @@ IntegratorStats CvodeBdf::stats() const {
   return s;
 }
 
-void CvodeBdf::restart() {
-  problem_.restart(t_, y_.data());
-  y_ = problem_.state();
-  destroy();
-  create();  // a fresh CVODE: the state length may have changed (ReInit does not check it)
-  ++done_.reinits;
-  ++done_.rebuilds;
-}
-
 void CvodeBdf::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
@@ -107,11 +83,7 @@ void CvodeBdf::advance(double t_out) {
     check(CVodeSetStopTime(mem_, t_out), "SetStopTime");  // set per segment: there is no ClearStopTime
     double t_reached = t_;
     const int flag = CVode(mem_, t_out, y_vec_->get(), &t_reached, CV_ONE_STEP);
-    if (pending_) {
-      auto e = pending_;
-      pending_ = nullptr;
-      std::rethrow_exception(e);
-    }
+    rethrow_pending();
     check(flag, "step");
     CVodeGetLastStep(mem_, &last_step_);
     if (debug_steps_) {
@@ -132,12 +104,7 @@ void CvodeBdf::advance(double t_out) {
       CVodeGetRootInfo(mem_, which.data());
       ++done_.root_events;
       if (problem_.handle_roots(t_, y_.data(), which.data()) > 0) {
-        // The contact state switched (and stretches may have jumped): start afresh.
-        problem_.restart(t_, y_.data());
-        y_ = problem_.state();
-        destroy();
-        create();
-        ++done_.reinits;
+        reinitialize();  // the contact state switched (and stretches may have jumped): start afresh
       }
       continue;
     }
@@ -152,31 +119,17 @@ void CvodeBdf::advance(double t_out) {
 
 int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) {
   auto* self = static_cast<CvodeBdf*>(self_ptr);
-  try {
-    self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
+  return self->guarded([&] { self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
 }
 
 int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, booleantype jok, booleantype* jcur,
                               double gamma, void* self_ptr, N_Vector, N_Vector, N_Vector) {
   auto* self = static_cast<CvodeBdf*>(self_ptr);
-  try {
+  return self->guarded([&] {
     // A fresh linearization unless CVODE says the Jacobian is still good and the contact
     // set is unchanged (then only γ is new).
     *jcur = self->problem_.newton_setup(t, N_VGetArrayPointer(y), gamma, jok == SUNTRUE) ? SUNTRUE : SUNFALSE;
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
+  });
 }
 
 int CvodeBdf::root_callback(double t, N_Vector y, double* g, void* self_ptr) {
@@ -184,15 +137,10 @@ int CvodeBdf::root_callback(double t, N_Vector y, double* g, void* self_ptr) {
   try {
     self->problem_.roots(t, N_VGetArrayPointer(y), g);
     return 0;
-  } catch (...) {
+  } catch (...) {  // CVODE has no recoverable root-function failure: every one is rethrown
     self->pending_ = std::current_exception();
     return -1;
   }
-}
-
-void CvodeBdf::error_callback(int, const char* module, const char* function, char* msg, void* self_ptr) {
-  auto* self = static_cast<CvodeBdf*>(self_ptr);
-  self->last_message_ = fmt::format("{} {}: {}", module, function, msg);
 }
 
 }  // namespace oobleck

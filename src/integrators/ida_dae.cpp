@@ -11,7 +11,7 @@
 namespace oobleck {
 
 IdaDae::IdaDae(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {
+    : SundialsIntegrator(problem, p, t0) {
   if (problem.root_count() > 0) throw InputError("integrator.events = exact needs integrator.method = bdf");
   create();
 }
@@ -43,7 +43,7 @@ void IdaDae::create() {
   std::fill(id_->data() + ny, id_->data() + n, 0.0);
   mem_ = IDACreate(ctx_);
   if (!mem_) throw SolverError("IDACreate failed");
-  check(IDASetErrHandlerFn(mem_, error_callback, this), "SetErrHandlerFn");
+  check(IDASetErrHandlerFn(mem_, error_callback, handler_data()), "SetErrHandlerFn");
   check(IDAInit(mem_, residual_callback, t_, yy_->get(), yp_->get()), "Init");
   check(IDASetUserData(mem_, this), "SetUserData");
   check(IDASVtolerances(mem_, params_.rtol, atol_->get()), "SVtolerances");
@@ -54,21 +54,7 @@ void IdaDae::create() {
   check(IDASetMaxConvFails(mem_, 50), "SetMaxConvFails");
   check(IDASetMaxNonlinIters(mem_, params_.max_newton_iterations), "SetMaxNonlinIters");
   check(IDASetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
-  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this, ny](const double* b, double* x) {
-    try {
-      if (problem_.newton_stale()) {
-        problem_.newton_refresh();
-        ++refreshes_;
-      }
-      problem_.dae_solve(b, b + ny, x, x + ny);
-      return 0;
-    } catch (const RecoverableFailure&) {
-      return 1;
-    } catch (...) {
-      pending_ = std::current_exception();
-      return -1;
-    }
-  });
+  make_newton_solver([this, ny](const double* b, double* x) { problem_.dae_solve(b, b + ny, x, x + ny); });
   check(IDASetLinearSolver(mem_, ls_->solver(), ls_->matrix()), "SetLinearSolver");
   check(IDASetJacFn(mem_, jacobian_callback), "SetJacFn");
 }
@@ -100,15 +86,6 @@ IntegratorStats IdaDae::stats() const {
   return s;
 }
 
-void IdaDae::restart() {
-  problem_.restart(t_, y_.data());
-  y_ = problem_.state();
-  destroy();
-  create();
-  ++done_.reinits;
-  ++done_.rebuilds;
-}
-
 void IdaDae::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
@@ -116,11 +93,7 @@ void IdaDae::advance(double t_out) {
     check(IDASetStopTime(mem_, t_out), "SetStopTime");
     double t_reached = t_;
     const int flag = IDASolve(mem_, t_out, &t_reached, yy_->get(), yp_->get(), IDA_ONE_STEP);
-    if (pending_) {
-      auto e = pending_;
-      pending_ = nullptr;
-      std::rethrow_exception(e);
-    }
+    rethrow_pending();
     check(flag, "step");
     IDAGetLastStep(mem_, &last_step_);
     t_ = t_reached;
@@ -136,37 +109,21 @@ void IdaDae::advance(double t_out) {
 
 int IdaDae::residual_callback(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* self_ptr) {
   auto* self = static_cast<IdaDae*>(self_ptr);
-  try {
+  return self->guarded([&] {
     const std::size_t ny = self->y_.size();
     const double* y = N_VGetArrayPointer(yy);
     double* r = N_VGetArrayPointer(rr);
     self->problem_.dae_residual(t, y, N_VGetArrayPointer(yp), y + ny, r, r + ny);
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
+  });
 }
 
 int IdaDae::jacobian_callback(double t, double cj, N_Vector yy, N_Vector, N_Vector, SUNMatrix, void* self_ptr,
                               N_Vector, N_Vector, N_Vector) {
   auto* self = static_cast<IdaDae*>(self_ptr);
-  try {
+  return self->guarded([&] {
     const double* y = N_VGetArrayPointer(yy);
     self->problem_.dae_setup(t, y, y + self->y_.size(), 1.0 / cj);
-    return 0;
-  } catch (const RecoverableFailure&) {
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
-}
-
-void IdaDae::error_callback(int, const char* module, const char* function, char* msg, void* self_ptr) {
-  static_cast<IdaDae*>(self_ptr)->last_message_ = fmt::format("{} {}: {}", module, function, msg);
+  });
 }
 
 }  // namespace oobleck
