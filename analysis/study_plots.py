@@ -133,7 +133,7 @@ def convergence(folder, rows, result):
             ax.legend(fontsize=8)
     ref = result.get("reference", {})
     fig.suptitle(f"Convergence: {os.path.basename(result.get('case', ''))}, n = {result.get('n')}, "
-                 f"strain window {result.get('strain_window')}; reference BDF rtol {ref.get('rtol')}"
+                 f"strain window {result.get('strain_window')}; reference BDF rtol {ref.get('rtol', float('nan')):.3g}"
                  f" ({'confirmed' if result.get('reference_confirmed') else 'not confirmed'} by Richardson)",
                  fontsize=10)
     for ax, tag in zip(axes.flat, "abcd"):

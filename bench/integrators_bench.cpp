@@ -9,6 +9,7 @@
 // every 0.001 strain) against BDF at rtol 1e-8.
 //
 // usage: integrators_bench [OUT_DIR] [--rates 0.02,1] [--preshear 0.5] [--window 0.05]
+//        [--reference-rtol 1e-8] [--preshear-rtol 1e-3]
 //        [--quick]   (quick: fewer methods, for a smoke test)
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,7 @@ struct Variant {
   std::vector<std::string> sets;
 };
 
-std::string base_case(double rate, double preshear) {
+std::string base_case(double rate, double preshear, double preshear_rtol) {
   return fmt::format(R"(name = "bench256"
 [system]
 configuration = "{}/lfdem/D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat"
@@ -47,15 +48,15 @@ mu = 1.0
 length = 0.05
 [integrator]
 method = "bdf"
-rtol = 1e-4
-atol = 1e-7
+rtol = {}
+atol = {}
 [run]
 strain = {}
 output_interval = 0.001
 snapshot_interval = 0.05
 checkpoint_interval = 0.05
 )",
-                     OOBLECK_SHARED_DATA_DIR, rate, preshear);
+                     OOBLECK_SHARED_DATA_DIR, rate, preshear_rtol, preshear_rtol * 1e-3, preshear);
 }
 
 struct Outcome {
@@ -99,13 +100,15 @@ int main(int argc, char** argv) {
   cap_solver_threads(solver_threads());
   fs::path out = "bench-out/integrators";
   std::vector<double> rates = {0.02, 1.0};
-  double preshear = 0.5, window = 0.05;
+  double preshear = 0.5, window = 0.05, reference_rtol = 1e-8, preshear_rtol = 1e-3;
   bool quick = false;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--quick") quick = true;
     else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
     else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
+    else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
+    else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
     else if (a == "--rates" && k + 1 < argc) {
       rates.clear();
       std::string s = argv[++k];
@@ -121,7 +124,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   fs::create_directories(out);
-  std::vector<Variant> variants = {{"reference bdf rtol 1e-8", {"integrator.rtol=1e-8", "integrator.atol=1e-11"}}};
+  std::vector<Variant> variants = {{fmt::format("reference bdf rtol {:.0e}", reference_rtol),
+                                    {fmt::format("integrator.rtol={}", reference_rtol),
+                                     fmt::format("integrator.atol={}", reference_rtol * 1e-3)}}};
   for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6}) {
     variants.push_back({fmt::format("bdf rtol {:.0e} step-through", rtol),
                         {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3)}});
@@ -143,7 +148,7 @@ int main(int argc, char** argv) {
     if (!fs::exists(prepared)) {
       const fs::path case_file = dir / "case.toml";
       std::FILE* f = std::fopen(case_file.c_str(), "w");
-      std::fputs(base_case(rate, preshear).c_str(), f);
+      std::fputs(base_case(rate, preshear, preshear_rtol).c_str(), f);
       std::fclose(f);
       SimulationOptions o;
       o.run_file = prepared;
