@@ -22,6 +22,13 @@ inline CaseParameters case_from(const std::string& toml, const std::vector<std::
   return parse_case(text, "integrator_test.toml", overrides);
 }
 
+// Two spheres in a large box sheared hard (repulsion 1/Γ̇ = 0.001 negligible), δ = 0.05 so
+// the gap can close, soft springs k_n = 1e4, k_t = 5e3 and friction μ: the pair-contact cases.
+inline std::string sheared_pair_case(double mu) {
+  return "[flow]\nshear_rate = 1000\n[hydrodynamics]\nregularization = 0.05\n[contact]\nkn = 1e4\nkt = 5e3\nmu = " +
+         std::to_string(mu) + "\nrelaxation_time = 1e-3\n[integrator]\nskin = 1.0\n";
+}
+
 // A suspension and an integrator for the case, started on `initial` at its strain.
 struct Integration {
   std::unique_ptr<Suspension> problem;

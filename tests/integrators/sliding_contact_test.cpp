@@ -32,19 +32,7 @@ Configuration pressed_pair() {
   return c;
 }
 
-const char* kSlidingCase = R"(
-[flow]
-shear_rate = 1000
-[hydrodynamics]
-regularization = 0.05
-[contact]
-kn = 1e4
-kt = 5e3
-mu = 0.1
-relaxation_time = 1e-3
-[integrator]
-skin = 1.0
-)";
+const std::string kSlidingCase = sheared_pair_case(kMu);
 
 struct ContactRow {
   double strain = 0;

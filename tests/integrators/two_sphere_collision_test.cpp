@@ -30,19 +30,7 @@ Configuration colliding_pair() {
   return c;
 }
 
-const char* kCollisionCase = R"(
-[flow]
-shear_rate = 1000
-[hydrodynamics]
-regularization = 0.05
-[contact]
-kn = 1e4
-kt = 5e3
-mu = 1
-relaxation_time = 1e-3
-[integrator]
-skin = 1.0
-)";
+const std::string kCollisionCase = sheared_pair_case(1.0);
 
 constexpr double kEndStrain = 6.0;
 constexpr double kRowInterval = 0.005;  // fine rows: the peak and the contact interval are sampled at 0.005
