@@ -9,14 +9,20 @@
 // every 0.001 strain) against BDF at rtol 1e-8.
 //
 // usage: integrators_bench [OUT_DIR] [--rates 0.02,1] [--preshear 0.5] [--window 0.05]
-//        [--reference-rtol 1e-8] [--preshear-rtol 1e-3]
+//        [--reference-rtol 1e-8] [--preshear-rtol 1e-3] [--rtols 1e-3,1e-4,1e-5,1e-6]
+//        [--exact-rtols 1e-3,1e-4,1e-5,1e-6] [--methods bdf-dae,predictor-corrector,euler,backward-euler]
+//   The reference η_r series is cached in OUT_DIR/rateR/reference-rtolX.txt, so several
+//   processes (one per core) can share it and split the variants between them.
 //        [--quick]   (quick: fewer methods, for a smoke test)
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -33,6 +39,16 @@ struct Variant {
   std::string label;
   std::vector<std::string> sets;
 };
+
+std::vector<double> number_list(const std::string& s) {
+  std::vector<double> out;
+  for (std::size_t p = 0; p < s.size();) {
+    const std::size_t q = s.find(',', p);
+    out.push_back(std::atof(s.substr(p, q - p).c_str()));
+    p = q == std::string::npos ? s.size() : q + 1;
+  }
+  return out;
+}
 
 std::string base_case(double rate, double preshear, double preshear_rtol) {
   return fmt::format(R"(name = "bench256"
@@ -102,6 +118,8 @@ int main(int argc, char** argv) {
   std::vector<double> rates = {0.02, 1.0};
   double preshear = 0.5, window = 0.05, reference_rtol = 1e-8, preshear_rtol = 1e-3;
   bool quick = false;
+  std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6}, exact_rtols = rtols;
+  std::string methods = "bdf-dae,predictor-corrector,euler,backward-euler";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--quick") quick = true;
@@ -109,36 +127,37 @@ int main(int argc, char** argv) {
     else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
     else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
     else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
-    else if (a == "--rates" && k + 1 < argc) {
-      rates.clear();
-      std::string s = argv[++k];
-      for (std::size_t p = 0; p < s.size();) {
-        const std::size_t q = s.find(',', p);
-        rates.push_back(std::atof(s.substr(p, q - p).c_str()));
-        p = q == std::string::npos ? s.size() : q + 1;
-      }
-    } else out = a;
+    else if (a == "--rates" && k + 1 < argc) rates = number_list(argv[++k]);
+    else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k]);
+    else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k]);
+    else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
+    else out = a;
   }
   if (!fs::exists(fs::path(OOBLECK_SHARED_DATA_DIR) / "lfdem")) {
     std::puts("../shared/data/lfdem is absent: nothing to benchmark");
     return 0;
   }
   fs::create_directories(out);
-  std::vector<Variant> variants = {{fmt::format("reference bdf rtol {:.0e}", reference_rtol),
-                                    {fmt::format("integrator.rtol={}", reference_rtol),
-                                     fmt::format("integrator.atol={}", reference_rtol * 1e-3)}}};
-  for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6}) {
+  const Variant reference_variant{fmt::format("reference bdf rtol {:.0e}", reference_rtol),
+                                  {fmt::format("integrator.rtol={}", reference_rtol),
+                                   fmt::format("integrator.atol={}", reference_rtol * 1e-3)}};
+  std::vector<Variant> variants;
+  for (double rtol : rtols)
     variants.push_back({fmt::format("bdf rtol {:.0e} step-through", rtol),
                         {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3)}});
+  for (double rtol : exact_rtols)
     if (!quick || rtol == 1e-4)
       variants.push_back({fmt::format("bdf rtol {:.0e} exact events", rtol),
                           {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3),
                            "integrator.events=exact"}});
-  }
-  variants.push_back({"bdf-dae rtol 1e-4", {"integrator.method=bdf-dae", "integrator.rtol=1e-4", "integrator.atol=1e-7"}});
-  variants.push_back({"predictor-corrector disp_max 1e-3", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}});
-  variants.push_back({"euler disp_max 1e-3", {"integrator.method=euler", "integrator.disp_max=1e-3"}});
-  variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
+  auto wanted = [&](const std::string& m) { return ("," + methods + ",").find("," + m + ",") != std::string::npos; };
+  if (wanted("bdf-dae"))
+    variants.push_back({"bdf-dae rtol 1e-4", {"integrator.method=bdf-dae", "integrator.rtol=1e-4", "integrator.atol=1e-7"}});
+  if (wanted("predictor-corrector"))
+    variants.push_back({"predictor-corrector disp_max 1e-3", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}});
+  if (wanted("euler")) variants.push_back({"euler disp_max 1e-3", {"integrator.method=euler", "integrator.disp_max=1e-3"}});
+  if (wanted("backward-euler"))
+    variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
 
   std::printf("integrators benchmark: n = 256, phi = 0.56, strain window %.3g after %.3g of pre-shear\n", window, preshear);
   for (double rate : rates) {
@@ -163,20 +182,34 @@ int main(int argc, char** argv) {
     std::map<std::string, Outcome> results;
     std::printf("\nshear rate %g\n%-36s %7s %8s %8s %6s %7s %6s %10s %10s %6s\n", rate, "method", "steps", "rhs", "newton",
                 "etf", "setups", "events", "s/strain", "eta err", "Z");
+    // The reference series: computed once per rate and tolerance, then read from its cache.
     std::vector<double> reference;
-    for (const auto& v : variants) {
+    const fs::path cache = dir / fmt::format("reference-rtol{:.0e}-window{}.txt", reference_rtol, window);
+    if (std::ifstream in(cache); in) {
+      for (double v; in >> v;) reference.push_back(v);
+      std::printf("%-36s (cached in %s)\n", reference_variant.label.c_str(), cache.c_str());
+    }
+    const fs::path scratch = dir / fmt::format("scratch-{}.h5", ::getpid());  // one per process
+    std::vector<Variant> todo = variants;
+    if (reference.empty()) todo.insert(todo.begin(), reference_variant);
+    for (const auto& v : todo) {
       Outcome o;
       try {
-        o = resume(prepared, dir / "scratch.h5", total, v.sets);
+        o = resume(prepared, scratch, total, v.sets);
       } catch (const std::exception& e) {
         std::printf("%-36s failed: %s\n", v.label.c_str(), e.what());
         continue;
       }
-      if (reference.empty()) reference = o.eta;
+      if (reference.empty()) {
+        reference = o.eta;
+        std::ofstream c(cache);
+        c.precision(17);
+        for (double e : reference) c << e << "\n";
+      }
       double err = 0;
       const std::size_t m = std::min(reference.size(), o.eta.size());
       for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
-      const RunRecord r = read_run_file(dir / "scratch.h5");
+      const RunRecord r = read_run_file(scratch);
       const double z = r.series.mean_since("contacts_per_particle", preshear);
       std::printf("%-36s %7ld %8ld %8ld %6ld %7ld %6ld %10.1f %10.2e %6.2f%s\n", v.label.c_str(), o.stats.steps,
                   o.stats.rhs_evals, o.stats.newton_iters, o.stats.error_test_fails, o.stats.linear_setups,
