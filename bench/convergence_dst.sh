@@ -13,7 +13,10 @@
 #
 # Usage: bench/convergence_dst.sh [BUILD_DIR] [extra `oobleck study convergence` options]
 #   BUILD_DIR defaults to build/. Environment: STRAIN (default 0.02), OUT (default
-#   out/bench-convergence-dst), JOBS (default 1: timings are fair only with one run per core).
+#   out/bench-convergence-dst), JOBS (default 1: timings are fair only with one run per core),
+#   RTOL (default 1e-2:1e-8), DT (default 4e-3:3.125e-5), REFERENCE_RTOL (default 1e-10),
+#   INITIAL (a run.h5 to start from, e.g. a thickened state from integrators_bench's
+#   pre-shear; default: the LF_DEM configuration itself).
 #   Finished runs are reused: delete OUT (or pass --rerun) to measure again.
 # Cost measured on this project's 2-core machine: see bench/README.md.
 set -euo pipefail
@@ -46,6 +49,8 @@ atol = 1e-8
 strain = $strain
 TOML
 # Fixed-step runs land on every row: 5 rows (every 0.004 of strain) let steps up to 4e-3 act.
+initial=()
+[ -n "${INITIAL:-}" ] && initial=(--initial "$INITIAL")
 exec "$oobleck" study convergence "$case_file" --out "$out" --jobs "${JOBS:-1}" --strain "$strain" \
-  --methods bdf,bdf-dae,predictor-corrector,euler,backward-euler \
-  --rtol 1e-2:1e-8 --dt 4e-3:3.125e-5 --reference-rtol 1e-10 --rows 5 "$@"
+  --methods bdf,bdf-dae,predictor-corrector,euler,backward-euler "${initial[@]}" \
+  --rtol "${RTOL:-1e-2:1e-8}" --dt "${DT:-4e-3:3.125e-5}" --reference-rtol "${REFERENCE_RTOL:-1e-10}" --rows 5 "$@"
