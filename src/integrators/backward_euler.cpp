@@ -88,6 +88,8 @@ void BackwardEuler::step(double dt) {
   problem_.hold_modes(t_, y_.data());
   t_ += dt;  // the residual is evaluated at the new time
   const int flag = KINSol(mem_, w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
+  long iterations = 0;
+  KINGetNumNonlinSolvIters(mem_, &iterations);  // per KINSol call
   // The modes stay held after the step (as in the BDF integrators): the next hold_modes
   // then sees that a contact was sliding and keeps it sliding unless its slip reversed.
   // Releasing them here made hold_modes re-decide from the geometry alone, and a sliding
@@ -95,12 +97,14 @@ void BackwardEuler::step(double dt) {
   // uncapped) every other step: a sliding pair (tests/integrators/sliding_contact_test.cpp)
   // rotated 0.6° behind the converged path at strain 0.9 with dt = 1e-4, converging like
   // dt^0.7; now 0.002°, first order, like explicit Euler.
-  long iterations = 0;
-  KINGetNumNonlinSolvIters(mem_, &iterations);  // per KINSol call
   iterations_done_ += iterations;
   rethrow_pending();
-  if (flag < 0)
-    throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}): {}", t_, KINGetReturnFlagName(flag), last_message_));
+  if (flag < 0) {
+    double fnorm = 0;
+    KINGetFuncNorm(mem_, &fnorm);
+    throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}; scaled residual {:.3g} after {} iterations, tolerance 1): {}",
+                                  t_, KINGetReturnFlagName(flag), fnorm, iterations, last_message_));
+  }
   std::copy(w, w + ny, y_.begin());
   std::copy(w + ny, w + ny + nu, u_.begin());
   last_step_ = dt;
