@@ -11,6 +11,7 @@
 // usage: integrators_bench [OUT_DIR] [--rates 0.02,1] [--preshear 0.5] [--window 0.05]
 //        [--reference-rtol 1e-8] [--preshear-rtol 1e-3] [--rtols 1e-3,1e-4,1e-5,1e-6]
 //        [--exact-rtols 1e-3,1e-4,1e-5,1e-6] [--methods bdf-dae,predictor-corrector,euler,backward-euler]
+//        [--disp-maxes 1e-3]  (LF_DEM step rule for predictor-corrector and euler)
 //   The reference η_r series is cached in OUT_DIR/rateR/reference-rtolX.txt, so several
 //   processes (one per core) can share it and split the variants between them.
 //        [--quick]   (quick: fewer methods, for a smoke test)
@@ -120,6 +121,7 @@ int main(int argc, char** argv) {
   bool quick = false;
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6}, exact_rtols = rtols;
   std::string methods = "bdf-dae,predictor-corrector,euler,backward-euler";
+  std::vector<double> disp_maxes = {1e-3};
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--quick") quick = true;
@@ -131,6 +133,7 @@ int main(int argc, char** argv) {
     else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k]);
     else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k]);
     else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
+    else if (a == "--disp-maxes" && k + 1 < argc) disp_maxes = number_list(argv[++k]);
     else out = a;
   }
   if (!fs::exists(fs::path(OOBLECK_SHARED_DATA_DIR) / "lfdem")) {
@@ -153,9 +156,11 @@ int main(int argc, char** argv) {
   auto wanted = [&](const std::string& m) { return ("," + methods + ",").find("," + m + ",") != std::string::npos; };
   if (wanted("bdf-dae"))
     variants.push_back({"bdf-dae rtol 1e-4", {"integrator.method=bdf-dae", "integrator.rtol=1e-4", "integrator.atol=1e-7"}});
-  if (wanted("predictor-corrector"))
-    variants.push_back({"predictor-corrector disp_max 1e-3", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}});
-  if (wanted("euler")) variants.push_back({"euler disp_max 1e-3", {"integrator.method=euler", "integrator.disp_max=1e-3"}});
+  for (const char* m : {"predictor-corrector", "euler"})
+    if (wanted(m))
+      for (double d : disp_maxes)
+        variants.push_back({fmt::format("{} disp_max {:.0e}", m, d),
+                            {fmt::format("integrator.method={}", m), fmt::format("integrator.disp_max={}", d)}});
   if (wanted("backward-euler"))
     variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
 
