@@ -82,7 +82,9 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
   s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.stretches, c.time);
-  s->problem_->set_modes(c.modes);
+  // Held event modes come from an exact-events checkpoint; a step-through checkpoint has
+  // none, and the modes then stay as the geometry says (touching pairs stay in contact).
+  if (!c.modes.empty()) s->problem_->set_modes(c.modes);
   s->integrator_ = make_integrator(r.parameters.integrator, *s->problem_, c.strain);
   s->base_stats_ = c.stats;
   s->next_output_ = c.next_output;
