@@ -199,14 +199,27 @@ nlohmann::json run_convergence_study(const ConvergenceStudy& s) {
     std::vector<Point*> pts;
     for (auto& t : table)
       if (t.method == m) pts.push_back(&t);
+    // The fit uses the asymptotic range only: a run whose η_r series is off by more than
+    // kAsymptoticError (an unstable explicit step, a tolerance too loose to follow the
+    // contacts) would fit the stability cliff, not the order.
+    constexpr double kAsymptoticError = 0.1;
     std::vector<double> x, e, p;
-    for (const Point* t : pts) x.push_back(t->parameter), e.push_back(t->eta_error), p.push_back(t->position_rms);
+    int excluded = 0;
+    for (const Point* t : pts) {
+      if (!(t->eta_error <= kAsymptoticError)) {
+        excluded += std::isfinite(t->eta_error) ? 1 : 0;
+        continue;
+      }
+      x.push_back(t->parameter), e.push_back(t->eta_error), p.push_back(t->position_rms);
+    }
     const double slope = log_log_slope(x, e), pslope = log_log_slope(x, p);
     orders[m] = std::isfinite(slope) ? nlohmann::json(slope) : nlohmann::json(nullptr);
     position_orders[m] = std::isfinite(pslope) ? nlohmann::json(pslope) : nlohmann::json(nullptr);
     for (std::size_t k = 1; k < pts.size(); ++k)
       pts[k]->local_order = log_log_slope({pts[k - 1]->parameter, pts[k]->parameter}, {pts[k - 1]->eta_error, pts[k]->eta_error});
-    order_text.push_back(fmt::format("{} {}{}", m, number(slope, 3), is_adaptive(m) ? " (error ∝ rtol^slope)" : ""));
+    order_text.push_back(fmt::format("{} {}{}{}", m, number(slope, 3), is_adaptive(m) ? " (error ∝ rtol^slope)" : "",
+                                     excluded ? fmt::format(" ({} run(s) with η_r error > 10 % left out of the fit)", excluded)
+                                              : std::string()));
 
     // Richardson extrapolation from the two finest finished fixed-step runs of the method.
     if (is_adaptive(m) || !have_reference) continue;
