@@ -64,17 +64,19 @@ IntegratorStats BackwardEuler::stats() const {
   return s;
 }
 
-void BackwardEuler::step(double dt) {
+void BackwardEuler::step(double dt, int halvings) {
   const std::size_t ny = y_.size(), nu = u_.size();
   dt_ = dt;
   y_old_ = y_;
-  // Explicit predictor from the converged (y_n, u_n): y* = y_n + dt g(y_n, u_n).
+  // Newton starts from the explicit predictor y_n + dt g(y_n, u_n), and if that fails from
+  // (y_n, u_n): beyond the explicit stability limit (stiff contacts) the predictor starts
+  // far off (measured: KINSOL failed in the first step of the n = 256 thickened state at
+  // dt = 1e-4 from the predictor, after 42 steps from y_n), while in smooth stretches with
+  // a tight atol y_n is too far for KINSOL's step-length limit.
   std::vector<double> ry(ny), ru(nu), zero(ny, 0.0);
   problem_.dae_residual(t_, y_.data(), zero.data(), u_.data(), ry.data(), ru.data());
   ++done_.rhs_evals;
   double* w = w_->data();
-  for (std::size_t k = 0; k < ny; ++k) w[k] = y_[k] - dt * ry[k];
-  std::copy(u_.begin(), u_.end(), w + ny);
   // Scales: state rows in units of atol; force rows so that a residual r moves the state
   // by about dt·r (R ≥ drag ~ 1): their floor is stiffness × round-off, far below this.
   const double force_scale = problem_.algebraic_scale();
@@ -87,9 +89,17 @@ void BackwardEuler::step(double dt) {
   // the step's nonlinear system is then smooth and Newton converges.
   problem_.hold_modes(t_, y_.data());
   t_ += dt;  // the residual is evaluated at the new time
-  const int flag = KINSol(mem_, w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
+  int flag = 0;
   long iterations = 0;
-  KINGetNumNonlinSolvIters(mem_, &iterations);  // per KINSol call
+  for (const bool predicted : {true, false}) {
+    for (std::size_t k = 0; k < ny; ++k) w[k] = predicted ? y_[k] - dt * ry[k] : y_[k];
+    std::copy(u_.begin(), u_.end(), w + ny);
+    flag = KINSol(mem_, w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
+    long more = 0;
+    KINGetNumNonlinSolvIters(mem_, &more);  // per KINSol call
+    iterations += more;
+    if (flag >= 0 || pending_) break;
+  }
   // The modes stay held after the step (as in the BDF integrators): the next hold_modes
   // then sees that a contact was sliding and keeps it sliding unless its slip reversed.
   // Releasing them here made hold_modes re-decide from the geometry alone, and a sliding
@@ -99,11 +109,23 @@ void BackwardEuler::step(double dt) {
   // dt^0.7; now 0.002°, first order, like explicit Euler.
   iterations_done_ += iterations;
   rethrow_pending();
+  if (flag < 0 && halvings < kMaxHalvings) {
+    // Newton did not converge: the step is redone as two half steps (counted as a
+    // nonlinear failure), so a fixed-step run survives the odd hard contact event.
+    t_ -= dt;
+    ++done_.nonlinear_fails;
+    step(0.5 * dt, halvings + 1);
+    problem_.project(t_, y_.data());
+    problem_.algebraic_state(t_, y_.data(), u_.data());
+    step(0.5 * dt, halvings + 1);
+    return;
+  }
   if (flag < 0) {
     double fnorm = 0;
     KINGetFuncNorm(mem_, &fnorm);
-    throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}; scaled residual {:.3g} after {} iterations, tolerance 1): {}",
-                                  t_, KINGetReturnFlagName(flag), fnorm, iterations, last_message_));
+    throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}; scaled residual {:.3g} after {} iterations, tolerance 1; "
+                                  "step already halved {} times): {}",
+                                  t_, KINGetReturnFlagName(flag), fnorm, iterations, halvings, last_message_));
   }
   std::copy(w, w + ny, y_.begin());
   std::copy(w + ny, w + ny + nu, u_.begin());

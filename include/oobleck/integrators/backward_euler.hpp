@@ -21,7 +21,8 @@ class BackwardEuler final : public SundialsIntegrator {
  private:
   void create() override;
   void destroy() override;
-  void step(double dt);
+  static constexpr int kMaxHalvings = 6;  // a failed step is retried as halves, at most this deep
+  void step(double dt, int halvings = 0);
   static int residual_callback(N_Vector w, N_Vector g, void* self);
   static int jacobian_callback(N_Vector w, N_Vector g, SUNMatrix, void* self, N_Vector, N_Vector);
 
