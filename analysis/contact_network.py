@@ -27,7 +27,6 @@ How to read it
     the chosen snapshot gives an empty box, labelled as such.
 """
 
-import argparse
 import sys
 
 import numpy as np
@@ -170,21 +169,14 @@ def plot_clusters(runs, rows, prl_axis=False):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
-    p.add_argument("--out", default="contact_network",
-                   help="output stem: STEM_network.{png,pdf} and STEM_cluster.{png,pdf}")
+    p = oa.script_parser(__doc__, "contact_network",
+                         "output stem: STEM_network.{png,pdf} and STEM_cluster.{png,pdf}")
     p.add_argument("--snapshot", type=int, default=-1,
                    help="snapshot index for the 3-D network (default -1: the last)")
     p.add_argument("--network-run", type=int, default=0,
                    help="which run (index in sorted order) to draw in 3-D (default 0)")
     oa.add_common_arguments(p)
-    a = p.parse_args(argv)
-    try:
-        files = oa.find_runs(a.paths)
-    except FileNotFoundError as e:
-        p.error(str(e))
+    a, files, stem = oa.parse_script_arguments(p, argv)
     runs = []
     for f in files:
         try:
@@ -194,7 +186,6 @@ def main(argv=None):
     if not runs:
         print("contact_network: no readable runs", file=sys.stderr)
         return 2
-    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
     pick = min(max(a.network_run, 0), len(runs) - 1)
     written = oa.save_figure(plot_network(runs[pick], a.snapshot), stem + "_network")
     rows = [oa.run_row(r, a.skip_fraction, a.blocks) for r in runs if len(r.strain)]

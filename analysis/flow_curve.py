@@ -24,7 +24,6 @@ How to read it
     established): compare with the PRL only on that axis, and keep the caveat in mind.
 """
 
-import argparse
 import sys
 
 import numpy as np
@@ -82,23 +81,16 @@ def plot_flow_curves(rows, prl_axis=False):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
-    p.add_argument("--out", default="flow_curve", help="output stem: STEM.png, STEM.pdf, STEM.csv")
+    p = oa.script_parser(__doc__, "flow_curve",
+                         "output stem: STEM.png, STEM.pdf, STEM.csv")
     p.add_argument("--csv", default=None, help="CSV path (default STEM.csv)")
     oa.add_common_arguments(p)
-    a = p.parse_args(argv)
-    try:
-        files = oa.find_runs(a.paths)
-    except FileNotFoundError as e:
-        p.error(str(e))
+    a, files, stem = oa.parse_script_arguments(p, argv)
     rows = oa.collect_rows(files, a.skip_fraction, a.blocks)
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
     fig = plot_flow_curves(rows, a.prl_axis)
-    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))

@@ -19,6 +19,7 @@ are used; run with /usr/bin/python3. The matplotlib backend is forced to Agg
     oa.write_csv(rows, "flow_curve.csv")
 """
 
+import argparse
 import csv
 import math
 import os
@@ -449,6 +450,28 @@ def write_csv(rows, path):
         for r in rows:
             w.writerow({k: _csv_value(r.get(k, "")) for k in fields})
     return path
+
+
+def script_parser(doc, out_default, out_help):
+    """The parser every figure script starts from: its doc's first paragraph as description,
+    the run paths and --out STEM."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
+    parser.add_argument("--out", default=out_default, help=out_help)
+    return parser
+
+
+def parse_script_arguments(parser, argv=None):
+    """Parsed arguments, the run files their paths name (a missing path is a usage error,
+    exit 2) and the output stem (--out without a .png/.pdf suffix)."""
+    args = parser.parse_args(argv)
+    try:
+        files = find_runs(args.paths)
+    except FileNotFoundError as e:
+        parser.error(str(e))
+    stem = args.out[:-4] if args.out.lower().endswith((".png", ".pdf")) else args.out
+    return args, files, stem
 
 
 def add_common_arguments(parser, prl=True):

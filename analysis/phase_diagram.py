@@ -30,7 +30,6 @@ How to read it
     three non-collinear points only the scatter is drawn.
 """
 
-import argparse
 import math
 import sys
 
@@ -194,21 +193,15 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
-    p.add_argument("--out", default="phase_diagram", help="output stem (STEM.png, STEM.pdf)")
+    p = oa.script_parser(__doc__, "phase_diagram",
+                         "output stem (STEM.png, STEM.pdf)")
     p.add_argument("--axis", choices=("rate", "stress"), default="rate",
                    help="vertical axis: Γ̇ (default) or σ̃")
     p.add_argument("--mu", type=float, action="append", default=None,
                    help="only runs with this friction coefficient (repeatable); "
                         "default: one panel per μ found")
     oa.add_common_arguments(p)
-    a = p.parse_args(argv)
-    try:
-        files = oa.find_runs(a.paths)
-    except FileNotFoundError as e:
-        p.error(str(e))
+    a, files, stem = oa.parse_script_arguments(p, argv)
     rows = oa.collect_rows(files, a.skip_fraction, a.blocks)
     if a.mu is not None:
         rows = [r for r in rows if any(abs(r["mu"] - m) < 1e-9 for m in a.mu)]
@@ -232,7 +225,6 @@ def main(argv=None):
     fig.tight_layout()
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label=r"steady $\eta_r$", pad=0.02)
-    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(intervals, stem + "_exponents.csv"))
     print("\n".join(written))

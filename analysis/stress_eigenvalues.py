@@ -27,7 +27,6 @@ How to read it
     contact-stress ratio (written as 0 by oobleck), so a contact curve starting at 0 is that.
 """
 
-import argparse
 import sys
 
 import numpy as np
@@ -98,18 +97,12 @@ def plot_vs_rate(rows, prl_axis=False):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
-    p.add_argument("--out", default="stress_eigenvalues", help="output stem (STEM.png, STEM.pdf)")
+    p = oa.script_parser(__doc__, "stress_eigenvalues",
+                         "output stem (STEM.png, STEM.pdf)")
     p.add_argument("--vs", choices=("auto", "strain", "rate"), default="auto",
                    help="auto (default): strain for one run, rate for several")
     oa.add_common_arguments(p)
-    a = p.parse_args(argv)
-    try:
-        files = oa.find_runs(a.paths)
-    except FileNotFoundError as e:
-        p.error(str(e))
+    a, files, stem = oa.parse_script_arguments(p, argv)
     if not files:
         print("stress_eigenvalues: no run.h5 found", file=sys.stderr)
         return 2
@@ -125,7 +118,6 @@ def main(argv=None):
             print("stress_eigenvalues: no readable runs", file=sys.stderr)
             return 2
         fig = plot_vs_rate(rows, a.prl_axis)
-    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
     print("\n".join(oa.save_figure(fig, stem)))
     return 0
 

@@ -26,7 +26,6 @@ How to read it
     small).
 """
 
-import argparse
 import re
 import sys
 
@@ -106,22 +105,14 @@ def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("paths", nargs="+", help="run.h5 files or folders searched for run.h5")
-    p.add_argument("--out", default="timeseries",
-                   help="output stem (STEM.png/pdf; with several runs STEM_<k>_<name>)")
+    p = oa.script_parser(__doc__, "timeseries",
+                         "output stem (STEM.png/pdf; with several runs STEM_<k>_<name>)")
     p.add_argument("--linear", action="store_true", help="linear viscosity axis")
     oa.add_common_arguments(p, prl=False)
-    a = p.parse_args(argv)
-    try:
-        files = oa.find_runs(a.paths)
-    except FileNotFoundError as e:
-        p.error(str(e))
+    a, files, stem = oa.parse_script_arguments(p, argv)
     if not files:
         print("timeseries: no run.h5 found", file=sys.stderr)
         return 2
-    stem = a.out[:-4] if a.out.lower().endswith((".png", ".pdf")) else a.out
     written = []
     for k, f in enumerate(files):
         try:
