@@ -28,8 +28,10 @@
 #include <fmt/format.h>
 
 #include "oobleck/app/simulation.hpp"
+#include "oobleck/app/study.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/util/errors.hpp"
 
 using namespace oobleck;
 namespace fs = std::filesystem;
@@ -41,14 +43,9 @@ struct Variant {
   std::vector<std::string> sets;
 };
 
-std::vector<double> number_list(const std::string& s) {
-  std::vector<double> out;
-  for (std::size_t p = 0; p < s.size();) {
-    const std::size_t q = s.find(',', p);
-    out.push_back(std::atof(s.substr(p, q - p).c_str()));
-    p = q == std::string::npos ? s.size() : q + 1;
-  }
-  return out;
+// A comma list of positive numbers (the study commands' parser); an empty one means none.
+std::vector<double> number_list(const std::string& s, const char* option) {
+  return s.empty() ? std::vector<double>{} : parse_number_list(s, option);
 }
 
 std::string base_case(double rate, double preshear, double preshear_rtol) {
@@ -122,19 +119,24 @@ int main(int argc, char** argv) {
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6}, exact_rtols = rtols;
   std::string methods = "bdf-dae,predictor-corrector,euler,backward-euler";
   std::vector<double> disp_maxes = {1e-3};
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--quick") quick = true;
-    else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
-    else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
-    else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
-    else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
-    else if (a == "--rates" && k + 1 < argc) rates = number_list(argv[++k]);
-    else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k]);
-    else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k]);
-    else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
-    else if (a == "--disp-maxes" && k + 1 < argc) disp_maxes = number_list(argv[++k]);
-    else out = a;
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "--quick") quick = true;
+      else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
+      else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
+      else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
+      else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
+      else if (a == "--rates" && k + 1 < argc) rates = number_list(argv[++k], "--rates");
+      else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k], "--rtols");
+      else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k], "--exact-rtols");
+      else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
+      else if (a == "--disp-maxes" && k + 1 < argc) disp_maxes = number_list(argv[++k], "--disp-maxes");
+      else out = a;
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "integrators_bench: %s\n", e.what());
+    return 2;
   }
   if (!fs::exists(fs::path(OOBLECK_SHARED_DATA_DIR) / "lfdem")) {
     std::puts("../shared/data/lfdem is absent: nothing to benchmark");

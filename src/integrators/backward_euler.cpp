@@ -115,8 +115,7 @@ void BackwardEuler::step(double dt, int halvings) {
     t_ -= dt;
     ++done_.nonlinear_fails;
     step(0.5 * dt, halvings + 1);
-    problem_.project(t_, y_.data());
-    problem_.algebraic_state(t_, y_.data(), u_.data());
+    settle();
     step(0.5 * dt, halvings + 1);
     return;
   }
@@ -133,6 +132,11 @@ void BackwardEuler::step(double dt, int halvings) {
   ++done_.steps;
 }
 
+void BackwardEuler::settle() {
+  problem_.project(t_, y_.data());
+  problem_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
+}
+
 void BackwardEuler::advance(double t_out) {
   WallTimer timer;
   while (t_ < t_out) {
@@ -142,8 +146,7 @@ void BackwardEuler::advance(double t_out) {
     if (last) dt = t_out - t_;
     step(dt);
     if (last) t_ = t_out;
-    problem_.project(t_, y_.data());
-    problem_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
+    settle();
     if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
   }
   done_.wall_seconds += timer.seconds();

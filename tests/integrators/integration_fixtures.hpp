@@ -55,15 +55,4 @@ inline double max_position_difference(const Configuration& a, const Configuratio
   return d;
 }
 
-// Least-squares slope of log(e) against log(h).
-inline double log_log_slope(const std::vector<double>& h, const std::vector<double>& e) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    const double x = std::log(h[k]), y = std::log(e[k]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
 }  // namespace oobleck::integration_testing

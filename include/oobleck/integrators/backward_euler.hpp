@@ -23,6 +23,7 @@ class BackwardEuler final : public SundialsIntegrator {
   void destroy() override;
   static constexpr int kMaxHalvings = 6;  // a failed step is retried as halves, at most this deep
   void step(double dt, int halvings = 0);
+  void settle();  // Coulomb projection after a step, then the velocities of the projected state
   static int residual_callback(N_Vector w, N_Vector g, void* self);
   static int jacobian_callback(N_Vector w, N_Vector g, SUNMatrix, void* self, N_Vector, N_Vector);
 
