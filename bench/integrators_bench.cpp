@@ -6,14 +6,15 @@
 // folder), so all see the same state including contact stretches. Printed per method:
 // steps, RHS evaluations, Newton iterations, error-test failures, setups, wall seconds
 // per unit strain, and the error of the η_r series (max relative deviation over the rows,
-// every 0.001 strain) against BDF at rtol 1e-8.
+// every 0.001 strain) against BDF at the reference tolerance (--reference-rtol).
 //
 // usage: integrators_bench [OUT_DIR] [--rates 0.02,1] [--preshear 0.5] [--window 0.05]
 //        [--reference-rtol 1e-8] [--preshear-rtol 1e-3] [--rtols 1e-3,1e-4,1e-5,1e-6]
 //        [--exact-rtols 1e-3,1e-4,1e-5,1e-6] [--methods bdf-dae,predictor-corrector,euler,backward-euler]
-//        [--disp-maxes 1e-3]  (LF_DEM step rule for predictor-corrector and euler)
+//        [--dae-rtols 1e-4] [--disp-maxes 1e-3]  (LF_DEM step rule for predictor-corrector and euler)
 //   The reference η_r series is cached in OUT_DIR/rateR/reference-rtolX.txt, so several
 //   processes (one per core) can share it and split the variants between them.
+//        [--max-wall S]  (stop any one run after S wall seconds and report its cost so far)
 //        [--quick]   (quick: fewer methods, for a smoke test)
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include <csignal>
 
 #include <unistd.h>
 
@@ -32,6 +35,7 @@
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/interrupt.hpp"
 
 using namespace oobleck;
 namespace fs = std::filesystem;
@@ -80,7 +84,11 @@ struct Outcome {
   int code = 0;
 };
 
-Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, const std::vector<std::string>& sets) {
+// The wall cap: SIGALRM asks the run to stop as SIGINT would (checkpoint, exit code 130).
+void on_alarm(int) { request_interrupt(); }
+
+Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, const std::vector<std::string>& sets,
+               unsigned max_wall) {
   fs::copy_file(prepared, scratch, fs::copy_options::overwrite_existing);
   SimulationOptions o;
   o.progress = false;
@@ -88,7 +96,11 @@ Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, 
   const IntegratorStats before = sim->record().checkpoint->stats;
   const double from = sim->record().checkpoint->strain;
   Outcome out;
+  clear_interrupt();
+  if (max_wall > 0) alarm(max_wall);
   out.code = sim->run();
+  alarm(0);
+  clear_interrupt();
   const RunRecord& r = sim->record();
   out.stats = r.stats;
   // Counters of this segment only.
@@ -104,7 +116,8 @@ Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, 
   const auto& v = r.series.column("viscosity");
   for (std::size_t k = 0; k < s.size(); ++k)
     if (s[k] >= from - 1e-12) out.eta.push_back(v[k]);  // the window: rows from the checkpoint on
-  out.strain = s.back();
+  // The strain this segment covered (a stopped run: up to its last row or checkpoint).
+  out.strain = std::max(r.checkpoint ? r.checkpoint->strain : 0.0, s.back()) - from;
   return out;
 }
 
@@ -116,14 +129,16 @@ int main(int argc, char** argv) {
   std::vector<double> rates = {0.02, 1.0};
   double preshear = 0.5, window = 0.05, reference_rtol = 1e-8, preshear_rtol = 1e-3;
   bool quick = false;
+  unsigned max_wall = 0;
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6}, exact_rtols = rtols;
   std::string methods = "bdf-dae,predictor-corrector,euler,backward-euler";
-  std::vector<double> disp_maxes = {1e-3};
+  std::vector<double> disp_maxes = {1e-3}, dae_rtols = {1e-4};
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string a = argv[k];
       if (a == "--quick") quick = true;
       else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
+      else if (a == "--max-wall" && k + 1 < argc) max_wall = static_cast<unsigned>(std::atof(argv[++k]));
       else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
       else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
       else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
@@ -131,6 +146,7 @@ int main(int argc, char** argv) {
       else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k], "--rtols");
       else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k], "--exact-rtols");
       else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
+      else if (a == "--dae-rtols" && k + 1 < argc) dae_rtols = number_list(argv[++k], "--dae-rtols");
       else if (a == "--disp-maxes" && k + 1 < argc) disp_maxes = number_list(argv[++k], "--disp-maxes");
       else out = a;
     }
@@ -138,6 +154,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "integrators_bench: %s\n", e.what());
     return 2;
   }
+  std::signal(SIGALRM, on_alarm);
   if (!fs::exists(fs::path(OOBLECK_SHARED_DATA_DIR) / "lfdem")) {
     std::puts("../shared/data/lfdem is absent: nothing to benchmark");
     return 0;
@@ -157,7 +174,10 @@ int main(int argc, char** argv) {
                            "integrator.events=exact"}});
   auto wanted = [&](const std::string& m) { return ("," + methods + ",").find("," + m + ",") != std::string::npos; };
   if (wanted("bdf-dae"))
-    variants.push_back({"bdf-dae rtol 1e-4", {"integrator.method=bdf-dae", "integrator.rtol=1e-4", "integrator.atol=1e-7"}});
+    for (double rtol : dae_rtols)
+      variants.push_back({fmt::format("bdf-dae rtol {:.0e}", rtol),
+                          {"integrator.method=bdf-dae", fmt::format("integrator.rtol={}", rtol),
+                           fmt::format("integrator.atol={}", rtol * 1e-3)}});
   for (const char* m : {"predictor-corrector", "euler"})
     if (wanted(m))
       for (double d : disp_maxes)
@@ -202,7 +222,7 @@ int main(int argc, char** argv) {
     for (const auto& v : todo) {
       Outcome o;
       try {
-        o = resume(prepared, scratch, total, v.sets);
+        o = resume(prepared, scratch, total, v.sets, reference.empty() ? 0 : max_wall);
       } catch (const std::exception& e) {
         std::printf("%-36s failed: %s\n", v.label.c_str(), e.what());
         continue;
@@ -218,9 +238,12 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
       const RunRecord r = read_run_file(scratch);
       const double z = r.series.mean_since("contacts_per_particle", preshear);
+      const std::string note = o.code == 130 ? fmt::format("  (stopped at the wall cap after strain {:.4f})", o.strain)
+                               : o.code    ? std::string("  (failed)")
+                                           : std::string();
       std::printf("%-36s %7ld %8ld %8ld %6ld %7ld %6ld %10.1f %10.2e %6.2f%s\n", v.label.c_str(), o.stats.steps,
                   o.stats.rhs_evals, o.stats.newton_iters, o.stats.error_test_fails, o.stats.linear_setups,
-                  o.stats.root_events, o.wall / window, err, z, o.code ? "  (failed)" : "");
+                  o.stats.root_events, o.wall / std::max(o.strain, 1e-12), err, z, note.c_str());
       std::fflush(stdout);
     }
   }
