@@ -2,6 +2,7 @@
 
 #include <cvode/cvode.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -94,8 +95,17 @@ void CvodeBdf::advance(double t_out) {
       CVodeGetNumErrTestFails(mem_, &netf);
       CVodeGetNumNonlinSolvIters(mem_, &nni);
       CVodeGetNumLinSolvSetups(mem_, &nsetups);
-      std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld\n", t_reached,
-                   last_step_, order, nni, ncf, netf, nsetups, refreshes_);
+      // The component with the largest weighted local error estimate: what limits h.
+      sundials::Vector ele(y_.size(), ctx_), ewt(y_.size(), ctx_);
+      CVodeGetEstLocalErrors(mem_, ele.get());
+      CVodeGetErrWeights(mem_, ewt.get());
+      std::size_t worst = 0;
+      double worst_error = -1;
+      for (std::size_t k = 0; k < y_.size(); ++k)
+        if (const double e = std::abs(ele.data()[k] * ewt.data()[k]); e > worst_error) worst_error = e, worst = k;
+      std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld err=%.2f at %s\n",
+                   t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, worst_error,
+                   problem_.component_name(worst).c_str());
     }
     t_ = t_reached;
     std::copy(y_vec_->data(), y_vec_->data() + y_.size(), y_.begin());

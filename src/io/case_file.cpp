@@ -221,6 +221,9 @@ const std::vector<KeySpec>& specs() {
     t.push_back(real(
         "integrator", "atol", above(0), "bdf, bdf-dae: positions (a1)",
         [](auto& p) -> auto& { return p.integrator.atol; }));
+    t.push_back(real(
+        "integrator", "stretch_atol_scale", above(0), "bdf, bdf-dae: stretches' absolute tolerance over atol",
+        [](auto& p) -> auto& { return p.integrator.stretch_atol_scale; }));
     t.push_back(choice(
         "integrator", "events", {"step-through", "exact"}, "bdf",
         [](auto& p) -> auto& { return p.integrator.events; }));

@@ -76,6 +76,9 @@ class OdeProblem {
 
   // Post-step projection for fixed-step methods (Coulomb cone, dropped stretches).
   virtual void project(double t, double* y) { (void)t, (void)y; }
+  // What component k of the state is, for diagnostics ("which component limits the step").
+  virtual std::string component_name(std::size_t k) const { return "y[" + std::to_string(k) + "]"; }
+
   // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
   virtual double max_relative_speed() const { return 0.0; }
 };

@@ -53,6 +53,7 @@ struct IntegratorParameters {
   std::string method = "bdf";      // bdf | bdf-dae | euler | predictor-corrector | backward-euler
   double rtol = 1e-5;              // bdf, bdf-dae: (1e-14, 0.1]
   double atol = 1e-8;              // bdf, bdf-dae: positions (a1); stretches scale with it, > 0
+  double stretch_atol_scale = 1;   // bdf, bdf-dae: absolute tolerance of the stretches over atol, > 0
   std::string events = "step-through";  // step-through | exact (bdf)
   std::optional<double> dt;        // fixed-step methods: strain step, > 0
   double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0

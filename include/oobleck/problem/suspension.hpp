@@ -33,6 +33,7 @@ struct SuspensionSettings {
   double reference_rate = 1;  // Γ̇ (rate control) or σ̃ (stress control), case units
   double rhs_tolerance = 1e-8;     // PCG on a stale factor for the RHS solves (0: always refactor)
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
+  double stretch_atol_scale = 1;   // absolute tolerance of stretches over that of displacements
 };
 
 // Model parameters in hydrodynamic units from a case (k_n per reference rate, F_R* = 1/rate).
@@ -57,6 +58,7 @@ class Suspension final : public OdeProblem {
 
   // OdeProblem
   std::size_t size() const override { return layout_.size(); }
+  std::string component_name(std::size_t k) const override;
   std::vector<double> state() const override { return state_; }
   void rhs(double t, const double* y, double* ydot) override;
   void absolute_tolerances(double atol, double* out) const override;
