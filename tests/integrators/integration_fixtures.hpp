@@ -29,6 +29,15 @@ inline std::string sheared_pair_case(double mu) {
          std::to_string(mu) + "\nrelaxation_time = 1e-3\n[integrator]\nskin = 1.0\n";
 }
 
+// Two spheres of radii a1, a2 at p1, p2 in a 20³ box: the pair-contact configurations.
+inline Configuration pair_in_box(double a1, double a2, const Vec3& p1, const Vec3& p2) {
+  Configuration c;
+  c.box = Box(20, 20, 20);
+  c.radii = {a1, a2};
+  c.positions = {p1, p2};
+  return c;
+}
+
 // A suspension and an integrator for the case, started on `initial` at its strain.
 struct Integration {
   std::unique_ptr<Suspension> problem;

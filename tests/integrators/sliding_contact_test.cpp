@@ -24,12 +24,8 @@ constexpr double kEndStrain = 2.5;
 // Surface gap 0.002, line of centres in the flow-gradient plane at 160° from the flow axis
 // (compressional quadrant): the shear closes the gap at once and presses the pair.
 Configuration pressed_pair() {
-  Configuration c;
-  c.box = Box(20, 20, 20);
-  c.radii = {1.0, 1.4};
   const double distance = 2.4 + 0.002, angle = 160.0 * std::numbers::pi / 180.0;
-  c.positions = {Vec3(10, 10, 10), Vec3(10 + distance * std::cos(angle), 10, 10 + distance * std::sin(angle))};
-  return c;
+  return pair_in_box(1.0, 1.4, Vec3(10, 10, 10), Vec3(10 + distance * std::cos(angle), 10, 10 + distance * std::sin(angle)));
 }
 
 const std::string kSlidingCase = sheared_pair_case(kMu);

@@ -16,13 +16,7 @@ using namespace oobleck::integration_testing;
 namespace {
 
 // Two touching spheres: one pair slot, so the state has 6 displacements and 3 stretches.
-Configuration touching_pair() {
-  Configuration c;
-  c.box = Box(20, 20, 20);
-  c.radii = {1.0, 1.0};
-  c.positions = {Vec3(10, 10, 10), Vec3(11.999, 10, 10)};
-  return c;
-}
+Configuration touching_pair() { return pair_in_box(1.0, 1.0, Vec3(10, 10, 10), Vec3(11.999, 10, 10)); }
 
 std::vector<double> tolerances(const std::vector<std::string>& overrides, bool stress_control = false) {
   std::string text = sheared_pair_case(1.0);

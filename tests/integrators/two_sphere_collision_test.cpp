@@ -22,13 +22,7 @@ namespace {
 // The shear presses it into contact at strain ≈ 1.62 (regularization 0.05 lets the gap
 // close), the contact sticks, starts sliding at ≈ 2.63 and opens at ≈ 2.98 in the
 // extensional quadrant; the pair then drifts apart. Repulsion 1/Γ̇ = 0.001 is negligible.
-Configuration colliding_pair() {
-  Configuration c;
-  c.box = Box(20, 20, 20);
-  c.radii = {1.0, 1.4};
-  c.positions = {Vec3(10, 10, 10), Vec3(7.2, 10.1, 10.8)};
-  return c;
-}
+Configuration colliding_pair() { return pair_in_box(1.0, 1.4, Vec3(10, 10, 10), Vec3(7.2, 10.1, 10.8)); }
 
 const std::string kCollisionCase = sheared_pair_case(1.0);
 
