@@ -3,7 +3,7 @@
 # fixed-step code of the field (60-72 ms per predictor-corrector step, 1000-1800 s per unit
 # strain on this case and machine class).
 #
-# What it does: pre-shears the LF_DEM n = 512, φ = 0.56 configuration
+# What it does: pre-shears bench/dst512.toml, the LF_DEM n = 512, φ = 0.56 configuration
 # (../shared/data/lfdem/D3N512VF0.56Bidi1.4_0.5Cubic_1_.dat; μ = 1, k_n = 1e5, k_t = 5e4,
 # λ_D = 0.05, Γ̇ = 1) with BDF rtol 1e-3 to PRESHEAR, then continues that checkpoint over
 # WINDOW with BDF (rtol 1e-3) and with predictor-corrector (LF_DEM's rule, disp_max 1e-3),
@@ -19,37 +19,14 @@ build=${1:-$here/../build}
 oobleck=$build/oobleck
 python=/usr/bin/python3
 [ -x "$oobleck" ] || { echo "fixed_step_comparison_512: $oobleck not found (build first, or give BUILD_DIR)" >&2; exit 2; }
-conf=$here/../../shared/data/lfdem/D3N512VF0.56Bidi1.4_0.5Cubic_1_.dat
+conf=$here/../../shared/data/lfdem/D3N512VF0.56Bidi1.4_0.5Cubic_1_.dat  # the case bench/dst512.toml reads
 [ -f "$conf" ] || { echo "fixed_step_comparison_512: $conf not found (../shared/data is needed)" >&2; exit 2; }
 out=${OUT:-out/bench-512}
 preshear=${PRESHEAR:-0.25}
 window=${WINDOW:-0.02}
 mkdir -p "$out"
-cat > "$out/case.toml" <<TOML
-# LF_DEM's n = 512, phi = 0.56 configuration at the thickened rate.
-name = "bench512"
-[system]
-configuration = "$(cd "$(dirname "$conf")" && pwd)/$(basename "$conf")"
-[flow]
-shear_rate = 1
-[contact]
-kn = 1e5
-kt = 5e4
-mu = 1.0
-[repulsion]
-length = 0.05
-[integrator]
-method = "bdf"
-rtol = 1e-3
-atol = 1e-6
-[run]
-strain = $preshear
-output_interval = 0.001
-snapshot_interval = 0.05
-checkpoint_interval = 0.05
-TOML
 if [ ! -f "$out/preshear/run.h5" ]; then
-  "$oobleck" run "$out/case.toml" --out "$out/preshear" --quiet --force
+  "$oobleck" run "$here/dst512.toml" --set run.strain="$preshear" --out "$out/preshear" --quiet --force
 fi
 end=$("$python" -c "print($preshear + $window)")
 cp "$out/preshear/run.h5" "$out/bdf.h5"
