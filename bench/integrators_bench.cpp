@@ -17,14 +17,13 @@
 //        [--max-wall S]  (stop any one run after S wall seconds and report its cost so far)
 //        [--quick]   (quick: fewer methods, for a smoke test)
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <csignal>
 
 #include <unistd.h>
 

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include <cstdlib>
-
 #include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
@@ -291,8 +289,8 @@ void Suspension::rhs(double t, const double* y, double* ydot) {
 }
 
 void Suspension::absolute_tolerances(double atol, double* out) const {
-  // Displacements and stretches are both lengths in a1, but a stretch error costs only
-  // k_t/k_n of the force error of the same gap error: its tolerance may be looser.
+  // Displacements and stretches are both lengths in a1; the stretches' atol may be scaled
+  // (measured not to pay at equal η_r error: docs/numerics.md). The time row keeps atol.
   std::fill(out, out + layout_.stretch_begin(), atol);
   std::fill(out + layout_.stretch_begin(), out + layout_.size(), atol * settings_.stretch_atol_scale);
   if (layout_.has_time()) out[layout_.time()] = atol;
@@ -302,9 +300,9 @@ std::string Suspension::component_name(std::size_t k) const {
   static const char axis[] = {'x', 'y', 'z'};
   if (layout_.has_time() && k == layout_.time()) return "time";
   if (k < layout_.stretch_begin()) return fmt::format("displacement {}{}", k / 3, axis[k % 3]);
-  const std::size_t s = (k - layout_.stretch_begin()) / 3;
+  const std::size_t offset = k - layout_.stretch_begin(), s = offset / 3;
   const auto& t = balance_.terms()[s];
-  return fmt::format("stretch {}{} of pair {}-{} ({}{})", s, axis[(k - layout_.stretch_begin()) % 3],
+  return fmt::format("stretch {}{} of pair {}-{} ({}{})", s, axis[offset % 3],
                      balance_.pairs()[s].i, balance_.pairs()[s].j, t.touching ? "touching" : "apart",
                      t.contact.sliding ? ", sliding" : "");
 }
