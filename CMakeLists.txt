@@ -15,7 +15,7 @@ option(OOBLECK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OOBLECK_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
-  COMPONENTS cvode ida kinsol nvecserial sunmatrixsparse sunlinsolklu)
+  COMPONENTS cvode ida kinsol nvecserial sunmatrixsparse sunlinsolklu sunlinsolpcg sunlinsolspgmr)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED CONFIG)

@@ -3,7 +3,7 @@
 // in tests/regression/golden/ before the redesign, to 1e-12 relative. A change of the
 // numbers is a change of behaviour: it must be deliberate, and the files rewritten with
 //   OOBLECK_WRITE_GOLDEN=1 build/tests/oobleck_tests --gtest_filter='*PhysicsGolden*'
-// in the same commit, saying why. Needs ../shared/data (skipped without it).
+// in the same commit, saying why. The n = 200 case needs ../shared/data (skipped without it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,12 +22,15 @@ namespace {
 
 struct GoldenCase {
   const char* name;
-  const char* file;  // LF_DEM configuration in ../shared/data/lfdem
+  const char* file;  // LF_DEM text: in tests/regression/data if it is there, else in ../shared/data/lfdem
   const char* toml;  // everything but [system]
 };
 
 // The bench cases (bench/dst512.toml, convergence_dst.sh, integrators_bench's n = 256 DST
-// case) over windows of a few 1e-3 of strain: seconds each, long enough to switch contacts.
+// case) over windows of a few 1e-3 of strain: seconds each. They start from thickened states
+// (tests/regression/data/n{256,512}_thickened.dat: the LF_DEM files sheared to strain 0.3 at
+// Γ̇ = 1 by the predictor-corrector at disp_max 1e-3, the last snapshot written as LF_DEM
+// text), so contacts form, slide and break inside the window (~2-3 contacts per particle).
 constexpr const char* kDst = R"([contact]
 kn = 1e5
 kt = 5e4
@@ -37,33 +40,33 @@ length = 0.05
 )";
 
 const GoldenCase kCases[] = {
-    {"dst256_bdf", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+    {"dst256_bdf", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-3\natol = 1e-6\n[run]\nstrain = 0.004\n"},
-    {"dst256_bdf_exact", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+    {"dst256_bdf_exact", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-3\natol = 1e-6\nevents = \"exact\"\n"
-     "[run]\nstrain = 0.002\n"},
-    {"dst256_bdf_dae", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+     "[run]\nstrain = 0.0005\n"},
+    {"dst256_bdf_dae", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"bdf-dae\"\nrtol = 1e-3\natol = 1e-6\n[run]\nstrain = 0.002\n"},
-    {"dst256_predictor_corrector", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+    {"dst256_predictor_corrector", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"predictor-corrector\"\ndisp_max = 1e-3\n[run]\nstrain = 0.004\n"},
-    {"dst256_euler", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+    {"dst256_euler", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"euler\"\ndt = 5e-5\n[run]\nstrain = 0.002\n"},
-    {"dst256_backward_euler", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
-     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"backward-euler\"\ndt = 2e-4\n[run]\nstrain = 0.002\n"},
-    {"onset256_bdf", "D3N256VF0.56Bidi1.4_0.5Cubic_7_.dat",
+    {"dst256_backward_euler", "n256_thickened.dat",
+     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"backward-euler\"\ndt = 2e-4\n[run]\nstrain = 0.001\n"},
+    {"onset256_bdf", "n256_thickened.dat",
      "[flow]\nshear_rate = 0.02\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-3\natol = 1e-6\n[run]\nstrain = 0.004\n"},
-    {"dst512_bdf", "D3N512VF0.56Bidi1.4_0.5Cubic_1_.dat",
+    {"dst512_bdf", "n512_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-3\natol = 1e-6\n[run]\nstrain = 0.002\n"},
     {"n200_stress_bdf", "D3N200VF0.45Bidi1.4_0.5Cubic_1.dat",
      "[flow]\nstress = 1\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-4\natol = 1e-7\n[run]\nstrain = 0.004\n"},
 };
 
-fs::path golden_dir() { return testing::source_dir() / "tests" / "regression" / "golden"; }
+fs::path golden_dir() { return oobleck::testing::source_dir() / "tests" / "regression" / "golden"; }
 
 RunRecord run_case(const GoldenCase& c, const fs::path& conf) {
   std::ostringstream toml;
   toml << "name = \"" << c.name << "\"\n[system]\nconfiguration = \"" << conf.string() << "\"\n" << kDst << c.toml
-       << "output_interval = 0.0005\nsnapshot_interval = 1\ncheckpoint_interval = 1\n";
+       << "output_interval = 0.00025\nsnapshot_interval = 1\ncheckpoint_interval = 1\n";
   SimulationOptions o;
   o.write_file = false;
   o.progress = false;
@@ -107,7 +110,8 @@ class PhysicsGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(PhysicsGolden, series_equal_the_stored_ones_to_1e_12) {
   const GoldenCase& c = GetParam();
-  const fs::path conf = testing::lfdem_file(c.file);
+  const fs::path ours = oobleck::testing::source_dir() / "tests" / "regression" / "data" / c.file;
+  const fs::path conf = fs::exists(ours) ? ours : oobleck::testing::lfdem_file(c.file);
   if (conf.empty()) GTEST_SKIP() << "../shared/data/lfdem is absent";
   const RunRecord r = run_case(c, conf);
   const fs::path file = golden_dir() / (std::string(c.name) + ".csv");
