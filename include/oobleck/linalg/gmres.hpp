@@ -1,5 +1,6 @@
 // Restarted GMRES with right preconditioning (for the nonsymmetric Newton matrix, with a
 // stale direct factorization as the preconditioner). Not a general Krylov library.
+// Written by hand, not SUNDIALS' SPGMR: same iterations, 2-10 % faster (bench/krylov_bench.cpp).
 #pragma once
 
 #include <functional>

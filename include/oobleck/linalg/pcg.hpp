@@ -1,5 +1,6 @@
 // Preconditioned conjugate gradients for the SPD resistance system, preconditioned by
 // a (possibly stale) direct factorization. Not a general Krylov library.
+// Written by hand, not SUNDIALS' PCG: same iterations, 1-3 % faster (bench/krylov_bench.cpp).
 #pragma once
 
 #include <functional>

@@ -104,6 +104,7 @@ class Suspension final : public OdeProblem {
   const Eigen::VectorXd& last_velocities() const { return velocity_; }
   double last_shear_rate() const { return shear_rate_; }
   const CostBreakdown& newton_costs() const { return newton_.costs(); }
+  const NewtonSystem& newton_system() const { return newton_; }  // benchmarks
   long rebuilds() const { return rebuilds_; }
   // Cost counters of the force balance and the Newton system since construction.
   IntegratorStats costs() const;
