@@ -13,6 +13,7 @@ endif()
 option(OOBLECK_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(OOBLECK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OOBLECK_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(OOBLECK_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; address and undefined sanitizers)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
   COMPONENTS cvode ida kinsol nvecserial sunmatrixsparse sunlinsolklu sunlinsolpcg sunlinsolspgmr)
@@ -40,6 +41,15 @@ if(OOBLECK_SANITIZE)
   target_compile_options(oobleck_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(oobleck_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(OOBLECK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OOBLECK_FUZZ needs clang (libFuzzer): use the 'fuzz' preset")
+  endif()
+  # Undefined behaviour aborts (no recovery), so the fuzzer sees it as a crash.
+  target_compile_options(oobleck_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(oobleck_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 # The physics and numerics library: everything but main().
 file(GLOB_RECURSE OOBLECK_SOURCES CONFIGURE_DEPENDS src/*.cpp)
@@ -65,4 +75,7 @@ if(OOBLECK_BUILD_TESTS)
 endif()
 if(OOBLECK_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(OOBLECK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -121,8 +121,8 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
     f.write_attribute("end_strain", r.end_strain);
     if (!r.diagnosis.empty()) f.write_attribute("diagnosis", r.diagnosis);
     hdf5::Group params = f.group("parameters");
-    for (const auto& [key, value] : flatten(r.parameters))
-      std::visit([&](const auto& v) { params.write_attribute(key, v); }, value);
+    for (const auto& entry : flatten(r.parameters))  // clang 14 cannot capture structured bindings
+      std::visit([&](const auto& v) { params.write_attribute(entry.first, v); }, entry.second);
     params.write_attribute("case_toml", r.case_toml);
     hdf5::Group initial = f.group("initial");
     write_configuration(initial, r.initial);

@@ -369,7 +369,8 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
   if (!has_grid) fail(origin, 0, "[grid] (lists of values for dotted case keys) is missing");
   if (const auto* labels = root.get("labels")) {
     for (auto& [lk, lv] : settings(*labels, origin, "[labels]")) {
-      auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == lk; });
+      const std::string& key = lk;  // clang 14 cannot capture structured bindings
+      auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == key; });
       if (it == g.axes.end()) fail(origin, line_of(labels->source()), fmt::format("[labels]: {} is not a [grid] key", lk));
       it->label = std::get<std::string>(parse_value(lv));
     }

@@ -132,8 +132,12 @@ Configuration read_lfdem(const fs::path& file) {
   Configuration configuration;
   configuration.box = Box(header[3], header[4], header[5]);
   configuration.strain = header[8] / header[5];  // disp is the Lees-Edwards shift strain · lz
-  configuration.positions.reserve(expected_count);
-  configuration.radii.reserve(expected_count);
+  // A header may claim more particles than the file can hold (≥ 8 bytes a line): reserve no more.
+  std::error_code size_error;
+  const std::uintmax_t bytes = fs::file_size(file, size_error);
+  const std::size_t reservable = size_error ? 0 : static_cast<std::size_t>(bytes / 8);
+  configuration.positions.reserve(std::min(expected_count, reservable));
+  configuration.radii.reserve(std::min(expected_count, reservable));
   while (reader.next(line)) {
     if (is_blank(line)) continue;
     const long at = reader.number();

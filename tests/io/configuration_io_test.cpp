@@ -165,6 +165,15 @@ TEST(ConfigurationIo, malformed_lfdem_files_name_the_line) {
   }
 }
 
+// Found by tests/fuzz/lfdem_fuzz: the header's count was reserved before any line was read,
+// so "# 188 616622628600 ..." asked for ~100 GB and died of bad_alloc (ASan: out of memory).
+TEST(ConfigurationIo, a_header_claiming_more_particles_than_the_file_holds_is_an_input_error) {
+  const fs::path dir = support::temp_dir("huge_count");
+  const fs::path file = dir / "huge.dat";
+  write_text(file, lfdem_header + "# 188 616622628600 0.2 16 16 16 0.1 0.1 0\n1 2 3 1\n");
+  expect_input_error([&] { read_configuration(file); }, {file.string() + ":2", "header says np1 + np2 = 616622628788"});
+}
+
 TEST(ConfigurationIo, missing_file_is_an_input_error_naming_it) {
   const fs::path dir = support::temp_dir("missing");
   for (const char* name : {"absent.dat", "absent.h5"})

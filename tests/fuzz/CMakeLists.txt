@@ -1,0 +1,9 @@
+# libFuzzer harnesses (OOBLECK_FUZZ=ON, the "fuzz" preset): one executable per *_fuzz.cpp.
+# Run by scripts/fuzz (a bounded pass in CI, ≥ 1e5 inputs per harness in bench/fuzz).
+file(GLOB OOBLECK_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+foreach(src ${OOBLECK_FUZZ_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE oobleck_core oobleck_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
