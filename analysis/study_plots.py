@@ -13,9 +13,12 @@ What it is not: a source of numbers; --json of the command never depends on Pyth
 
 How to read the figures:
   convergence  (a) η_r-series error (solid) and final-position error (dashed) against the
-               fixed step dt, with guide slopes 1 and 2: a straight line of slope p is
-               order p. (b) the same against rtol for the adaptive methods (slope 1 is an
-               error proportional to the tolerance). (c), (d) work-precision: error against
+               fixed step dt, with guide slopes at the methods' formal orders: a straight
+               line of slope p is order p. (b) the same against rtol for the adaptive
+               methods (slope 1 is an error proportional to the tolerance). Which methods
+               are adaptive, their orders and colours come from study.json's "integrators"
+               (the table `oobleck methods --json` prints): no method is named here.
+               (c), (d) work-precision: error against
                wall seconds and against RHS evaluations, one curve per method; lower left
                is better; dotted lines mark the target errors of the cost table.
   stiffness    (a) steady η_r (and its contact part) against k_n, log-log, with error bars:
@@ -42,8 +45,19 @@ import oobleck_analysis as oa  # noqa: E402  (after the path is set)
 
 plt = oa.plt
 
-COLOURS = {"bdf": "C0", "bdf-dae": "C1", "predictor-corrector": "C2", "euler": "C3",
-           "backward-euler": "C4", "reference": "k"}
+
+
+def integrator_rows(result):
+    """The integrator table the study wrote (`oobleck methods --json`): name -> row, in table order."""
+    return {row["name"]: row for row in result.get("integrators", [])}
+
+
+def colour_of(method, rows):
+    """One colour per table row (its position in the table); the reference run is black."""
+    if method == "reference":
+        return "k"
+    names = list(rows)
+    return f"C{names.index(method) % 10}" if method in names else None
 
 
 def read_csv(path):
@@ -83,6 +97,7 @@ def guide(ax, xs, ys, slope, label):
 def convergence(folder, rows, result):
     fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
     (a, b), (c, d) = axes
+    table = integrator_rows(result)
     orders = result.get("orders", {})
     methods = [m for m in dict.fromkeys(r["method"] for r in rows) if m != "reference"]
     targets = [t["target_error"] for m in result.get("cost_at_error", {}).values() for t in m]
@@ -95,8 +110,10 @@ def convergence(folder, rows, result):
         p = [r["position_error_rms"] for r in pts]
         order = orders.get(m)
         label = f"{m} (slope {order:.2f})" if isinstance(order, (int, float)) else m
-        ax = a if pts and pts[0]["kind"] == "dt" else b
-        colour = COLOURS.get(m)
+        # The table's kind decides the panel; a study.json without the table falls back to the rows' kind.
+        adaptive = table[m]["adaptive"] if m in table else not (pts and pts[0]["kind"] == "dt")
+        ax = b if adaptive else a
+        colour = colour_of(m, table)
         xe, ye = positive(x, e)
         ax.loglog(xe, ye, "o-", color=colour, label=label)
         xp, yp = positive(x, p)
@@ -112,8 +129,8 @@ def convergence(folder, rows, result):
             pairs = sorted(zip(w, e))
             xw, yw = positive([q[0] for q in pairs], [q[1] for q in pairs])
             ax2.loglog(xw, yw, "o-", color=colour, label=m)
-    guide(a, fixed_x, fixed_y, 1, "slope 1")
-    guide(a, fixed_x, fixed_y, 2, "slope 2")
+    for order in sorted({table[m]["order"] for m in methods if m in table and not table[m]["adaptive"]} or {1, 2}):
+        guide(a, fixed_x, fixed_y, order, f"slope {order}")
     guide(b, adapt_x, adapt_y, 1, "slope 1")
     a.set_xlabel("fixed strain step dt")
     b.set_xlabel("relative tolerance rtol")

@@ -6,8 +6,10 @@
 #include <CLI/CLI.hpp>
 
 #include "oobleck/app/commands.hpp"
+#include "oobleck/app/methods_command.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/sweep.hpp"
+#include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
@@ -18,6 +20,8 @@ int main(int argc, char** argv) {
   CLI::App app{"oobleck: dense frictional suspensions in simple shear (Seto, Mari, Morris & Denn 2013)"};
   app.set_version_flag("--version", OOBLECK_VERSION);
   app.require_subcommand(1);
+  app.footer("Integrators (integrator.method = NAME; kind, step keys, events, form):\n" + integrator_table_text());
+  const std::string every_method = integrator_names_where([](const IntegratorRow&) { return true; });
 
   RunCommand run;
   auto* run_cmd = app.add_subcommand("run", "integrate a case; writes DIR/run.h5");
@@ -57,6 +61,10 @@ int main(int argc, char** argv) {
   auto* info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
   info_cmd->add_option("run", info.run_file, "run.h5")->required();
   info_cmd->add_flag("--json", info.json, "print JSON");
+
+  bool methods_json = false;
+  auto* methods_cmd = app.add_subcommand("methods", "the integrators: name, kind, step keys, events, form, description");
+  methods_cmd->add_flag("--json", methods_json, "print the table as a JSON array (what study.json's \"integrators\" holds)");
 
   ExportOptions exporting;
   auto* export_cmd = app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
@@ -99,7 +107,7 @@ int main(int argc, char** argv) {
   ConvergenceStudy convergence;
   auto* convergence_cmd = study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
   study_options(convergence_cmd, convergence.options);
-  convergence_cmd->add_option("--methods", convergence.methods, "comma-separated (default bdf,bdf-dae,predictor-corrector,euler,backward-euler)")
+  convergence_cmd->add_option("--methods", convergence.methods, "comma-separated (default: every one, " + every_method + ")")
       ->delimiter(',');
   convergence_cmd->add_option("--rtol", convergence.rtol, "adaptive tolerances: a:b every decade from a to b, or a list (default 1e-3:1e-8)");
   convergence_cmd->add_option("--dt", convergence.dt, "fixed steps: a:b halving from a to b, or a list (default 4e-4:2.5e-5)");
@@ -116,7 +124,7 @@ int main(int argc, char** argv) {
   CrosscheckStudy crosscheck;
   auto* crosscheck_cmd = study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
   study_options(crosscheck_cmd, crosscheck.options);
-  crosscheck_cmd->add_option("--reference", crosscheck.reference, "reference method (default bdf)");
+  crosscheck_cmd->add_option("--reference", crosscheck.reference, "reference method (default bdf; one of " + every_method + ")");
   crosscheck_cmd->add_option("--against", crosscheck.against, "method checked (default predictor-corrector)");
   crosscheck_cmd->add_option("--disp-max", crosscheck.disp_max, "LF_DEM adaptive step rule for the fixed-step method");
   crosscheck_cmd->add_option("--dt", crosscheck.dt, "fixed step for the fixed-step method");
@@ -145,6 +153,7 @@ int main(int argc, char** argv) {
     }
     if (*info_cmd) return command_info(info);
     if (*export_cmd) return command_export(exporting);
+    if (*methods_cmd) return command_methods(methods_json);
     if (*sweep_cmd) {
       sweep.progress = !quiet;
       return command_sweep(sweep);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/app/job_pool.hpp"
+#include "oobleck/app/methods_command.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
@@ -219,6 +220,7 @@ void write_outputs(const StudyContext& c, const StudyOptions& o, const CsvTable&
   table.write(c.out_dir / "study.csv");
   for (const auto& [name, t] : extra_tables) t.write(c.out_dir / name);
   result["summary"] = summary;
+  result["integrators"] = integrator_rows_json();  // the plots read each method's kind and order here
   result["out_dir"] = c.out_dir.string();
   result["csv"] = (c.out_dir / "study.csv").string();
   std::ofstream(c.out_dir / "summary.txt") << summary << "\n";

@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "oobleck/app/study.hpp"
+#include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 #include "study_support.hpp"
 
@@ -22,8 +23,10 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-bool is_adaptive(const std::string& m) { return m == "bdf" || m == "bdf-dae"; }
-int nominal_order(const std::string& m) { return m == "predictor-corrector" ? 2 : 1; }
+// The integrator table says which methods are swept by rtol and which by dt, and the order
+// Richardson extrapolation of a fixed-step method assumes.
+bool is_adaptive(const std::string& m) { return integrator_named(m, "--methods").adaptive(); }
+int nominal_order(const std::string& m) { return integrator_named(m, "--methods").order; }
 
 struct Point {
   std::string method, kind;  // kind: rtol | dt | reference
@@ -99,13 +102,16 @@ nlohmann::json cost_at(std::vector<const Point*> pts, double target, double stra
 
 }  // namespace
 
+std::vector<std::string> every_integrator_name() {
+  std::vector<std::string> out;
+  for (const IntegratorRow& row : integrator_table()) out.emplace_back(row.name);
+  return out;
+}
+
 nlohmann::json run_convergence_study(const ConvergenceStudy& s) {
   const StudyOptions& o = s.options;
   if (s.methods.empty()) throw InputError("--methods: no method given");
-  for (const auto& m : s.methods)
-    if (m != "bdf" && m != "bdf-dae" && m != "euler" && m != "predictor-corrector" && m != "backward-euler")
-      throw InputError(fmt::format("--methods: '{}' is not a method (accepted: bdf, bdf-dae, predictor-corrector, euler, "
-                                   "backward-euler)", m));
+  for (const auto& m : s.methods) integrator_named(m, "--methods");  // a row, or InputError listing the rows
   const std::vector<double> rtols = parse_decades(s.rtol, "--rtol");
   const std::vector<double> dts = parse_halvings(s.dt, "--dt");
   if (s.rows < 1) throw InputError("--rows must be >= 1");

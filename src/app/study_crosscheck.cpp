@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "oobleck/app/study.hpp"
+#include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 #include "study_support.hpp"
 
@@ -19,13 +20,10 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-bool is_adaptive(const std::string& m) { return m == "bdf" || m == "bdf-dae"; }
+// Adaptive rows (integrators/registry.hpp) take --rtol, fixed-step rows --dt and --disp-max.
+bool is_adaptive(const std::string& m) { return integrator_named(m).adaptive(); }
 
-void check_method(const std::string& m, const char* option) {
-  if (m != "bdf" && m != "bdf-dae" && m != "euler" && m != "predictor-corrector" && m != "backward-euler")
-    throw InputError(fmt::format("{} {}: not a method (accepted: bdf, bdf-dae, predictor-corrector, euler, backward-euler)",
-                                 option, m));
-}
+void check_method(const std::string& m, const char* option) { integrator_named(m, option); }
 
 }  // namespace
 

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -212,28 +213,36 @@ const std::vector<KeySpec>& specs() {
         [](auto& p) -> auto& { return p.contact.dashpot_onset; }));
     t.push_back(real(
         "repulsion", "length", above(0), "Debye length / a1", [](auto& p) -> auto& { return p.repulsion.length; }));
+    // The integrator keys say which methods read them, from the table of integrators/registry.hpp.
+    static std::list<std::string> notes;  // owns the generated notes (KeySpec holds string_views)
+    const auto note = [](std::string text) -> std::string_view { return notes.emplace_back(std::move(text)); };
+    const std::string adaptive = integrator_names_where([](const IntegratorRow& r) { return r.adaptive(); });
+    const std::string fixed_step = integrator_names_where([](const IntegratorRow& r) { return !r.adaptive(); });
+    const std::string locating = integrator_names_where([](const IntegratorRow& r) { return r.exact_events; });
+    const std::string disp_max_rule =
+        integrator_names_where([](const IntegratorRow& r) { return r.step_control == StepControl::dt_or_disp_max; });
     t.push_back(choice(
-        "integrator", "method", {"bdf", "bdf-dae", "euler", "predictor-corrector", "backward-euler"}, "",
+        "integrator", "method", integrator_names(), note("`oobleck methods` describes each"),
         [](auto& p) -> auto& { return p.integrator.method; }));
     t.push_back(real(
-        "integrator", "rtol", above_up_to(1e-14, 0.1), "bdf, bdf-dae",
+        "integrator", "rtol", above_up_to(1e-14, 0.1), note(adaptive),
         [](auto& p) -> auto& { return p.integrator.rtol; }));
     t.push_back(real(
-        "integrator", "atol", above(0), "bdf, bdf-dae: positions (a1)",
+        "integrator", "atol", above(0), note(adaptive + ": positions (a1)"),
         [](auto& p) -> auto& { return p.integrator.atol; }));
     t.push_back(real(
-        "integrator", "stretch_atol_scale", above(0), "bdf, bdf-dae: stretches' absolute tolerance over atol",
+        "integrator", "stretch_atol_scale", above(0), note(adaptive + ": stretches' absolute tolerance over atol"),
         [](auto& p) -> auto& { return p.integrator.stretch_atol_scale; }));
     t.push_back(choice(
-        "integrator", "events", {"step-through", "exact"}, "bdf",
+        "integrator", "events", {"step-through", "exact"}, note("exact: " + locating),
         [](auto& p) -> auto& { return p.integrator.events; }));
     KeySpec dt = real(
-        "integrator", "dt", above(0), "fixed-step methods: strain step; absent: disp_max rule",
+        "integrator", "dt", above(0), note(fixed_step + ": strain step; absent: disp_max rule"),
         [](auto& p) -> auto& { return p.integrator.dt; });
     dt.given = [](const CaseParameters& p) { return p.integrator.dt.has_value(); };
     t.push_back(dt);
     t.push_back(real(
-        "integrator", "disp_max", above(0), "adaptive fixed-step rule when dt is absent",
+        "integrator", "disp_max", above(0), note(disp_max_rule + ": dt = disp_max / max speed when dt is absent"),
         [](auto& p) -> auto& { return p.integrator.disp_max; }));
     t.push_back(real(
         "integrator", "skin", above(0), "pair-list skin, a1 units",
@@ -254,9 +263,9 @@ const std::vector<KeySpec>& specs() {
         "GMRES relative residual on the Newton matrix with a stale factor; 0: factor at every setup",
         [](auto& p) -> auto& { return p.integrator.newton_tolerance; }));
     t.push_back(integer(
-        "integrator", "max_order", from_to(1, 5), "bdf", [](auto& p) -> auto& { return p.integrator.max_order; }));
+        "integrator", "max_order", from_to(1, 5), note(adaptive), [](auto& p) -> auto& { return p.integrator.max_order; }));
     t.push_back(integer(
-        "integrator", "max_newton_iterations", from_to(1, 20), "bdf, bdf-dae: Newton iterations per step attempt",
+        "integrator", "max_newton_iterations", from_to(1, 20), note(adaptive + ": Newton iterations per step attempt"),
         [](auto& p) -> auto& { return p.integrator.max_newton_iterations; }));
     t.push_back(integer(
         "integrator", "max_steps", above(0), "per run segment",
@@ -691,6 +700,8 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
       fail(where, fmt::format("system.configuration = {}: {} is a folder, not a file", toml_string(written.string()),
                               p.system.configuration.string()));
   }
+  if (const auto conflict = integrator_key_conflict(p.integrator, p.flow.control == FlowControl::rate))
+    fail(given(conflict->key) ? where_of(conflict->key) : section_or_file("integrator"), conflict->message);
   if (given("output.dir")) p.output.dir = resolve(p.output.dir, where_of("output.dir"), case_folder);
   return p;
 }

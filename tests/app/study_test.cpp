@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
+#include "oobleck/app/methods_command.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
@@ -42,6 +43,7 @@ void expect_outputs(const fs::path& dir, const nlohmann::json& result, bool plot
     EXPECT_GT(fs::file_size(dir / f), 0u) << f;
   }
   EXPECT_FALSE(result.value("summary", std::string()).empty());
+  EXPECT_EQ(result.at("integrators"), integrator_rows_json()) << "study.json carries the integrator table for the plots";
   if (plot && have_python()) {
     EXPECT_TRUE(result.contains("figure")) << result.value("figure_problem", std::string());
     EXPECT_GT(fs::file_size(dir / "study.png"), 1000u);

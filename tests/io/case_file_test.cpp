@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 
@@ -54,6 +55,11 @@ std::string minimal_with(const std::string& section, const std::string& line) {
   return std::string(kMinimal) + "[" + section + "]\n" + line + "\n";
 }
 constexpr int kAppendedLine = 8;  // the line number of `line` in minimal_with
+
+// The rows of the integrator table, as the accepted values of integrator.method list them.
+std::string every_method() {
+  return integrator_names_where([](const IntegratorRow&) { return true; });
+}
 
 const ParameterValue* find(const std::vector<std::pair<std::string, ParameterValue>>& flat, const std::string& k) {
   for (const auto& [name, value] : flat)
@@ -297,8 +303,7 @@ TEST(CaseFile, enumerations_list_accepted_values) {
   EXPECT_EQ(enum_error("hydrodynamics", "lubrication = \"full\""),
             "case.toml:8: hydrodynamics.lubrication = \"full\" is not accepted (accepted: tangential, normal, none)");
   EXPECT_EQ(enum_error("integrator", "method = \"rk4\""),
-            "case.toml:8: integrator.method = \"rk4\" is not accepted (accepted: bdf, bdf-dae, euler, "
-            "predictor-corrector, backward-euler)");
+            "case.toml:8: integrator.method = \"rk4\" is not accepted (accepted: " + every_method() + ")");
   EXPECT_EQ(enum_error("integrator", "events = \"roughly\""),
             "case.toml:8: integrator.events = \"roughly\" is not accepted (accepted: step-through, exact)");
   EXPECT_EQ(enum_error("integrator", "linear_solver = \"lu\""),
@@ -308,10 +313,11 @@ TEST(CaseFile, enumerations_list_accepted_values) {
   EXPECT_EQ(parse_error("[system]\nn = 16\nphi = 0.3\nbox = \"sphere\"\n[flow]\nshear_rate = 1\n"),
             "case.toml:4: system.box = \"sphere\" is not accepted (accepted: cubic, slab)");
   // Every accepted value is accepted.
-  for (const char* method : {"bdf", "bdf-dae", "euler", "predictor-corrector", "backward-euler"})
-    EXPECT_EQ(
-        parse_case(minimal_with("integrator", std::string("method = \"") + method + "\""), "c.toml").integrator.method,
-        method);
+  for (const IntegratorRow& row : integrator_table()) {  // a row that needs dt gets one
+    const std::string method = std::string("method = \"") + std::string(row.name) + "\"";
+    const std::string lines = row.step_control == StepControl::dt ? method + "\ndt = 1e-4" : method;
+    EXPECT_EQ(parse_case(minimal_with("integrator", lines), "c.toml").integrator.method, row.name);
+  }
   for (const char* law : {"tangential", "normal", "none"})
     EXPECT_EQ(parse_case(minimal_with("hydrodynamics", std::string("lubrication = \"") + law + "\""), "c.toml")
                   .hydrodynamics.lubrication,
@@ -343,7 +349,7 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
   const CaseParameters p =
       parse_case(kMinimal, "case.toml",
                  {"flow.shear_rate=0.5", "integrator.method=euler", "name=foo", "integrator.dt = 2e-4",
-                  "hydrodynamics.stokes_drag=false", "contact.kn=20000", "system.n=32", "integrator.events=\"exact\"",
+                  "hydrodynamics.stokes_drag=false", "contact.kn=20000", "system.n=32", "integrator.linear_solver=\"klu\"",
                   "hydrodynamics.lubrication='normal'"});
   EXPECT_DOUBLE_EQ(p.flow.shear_rate, 0.5);
   EXPECT_EQ(p.integrator.method, "euler");
@@ -352,7 +358,7 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
   EXPECT_FALSE(p.hydrodynamics.stokes_drag);
   EXPECT_DOUBLE_EQ(p.contact.kn, 2e4);  // [contact] absent from the file: created
   EXPECT_EQ(p.system.n, 32);
-  EXPECT_EQ(p.integrator.events, "exact");
+  EXPECT_EQ(p.integrator.linear_solver, "klu");
   EXPECT_EQ(p.hydrodynamics.lubrication, "normal");
 
   // Quoted and bare strings agree; a string key keeps a numeric-looking value as text.
@@ -367,8 +373,8 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
   EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rate=-1"}),
             "--set flow.shear_rate=-1: flow.shear_rate = -1 is out of range (accepted: > 0)");
   EXPECT_EQ(parse_error(kMinimal, {"integrator.method=rk4"}),
-            "--set integrator.method=rk4: integrator.method = \"rk4\" is not accepted (accepted: bdf, bdf-dae, euler, "
-            "predictor-corrector, backward-euler)");
+            "--set integrator.method=rk4: integrator.method = \"rk4\" is not accepted (accepted: " + every_method() +
+                ")");
   EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rate=fast"}),
             "--set flow.shear_rate=fast: flow.shear_rate = \"fast\" has the wrong type: expected a float (integers "
             "accepted), got a string");

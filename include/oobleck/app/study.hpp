@@ -31,13 +31,16 @@ struct StudyOptions {
   int blocks = 8;                      //               block averages
 };
 
+// The names of every row of the integrator table (integrators/registry.hpp), in its order.
+std::vector<std::string> every_integrator_name();
+
 // Every method from the same initial state over the strain window; errors of the final
 // positions (minimum image) and of the η_r series against a BDF reference at a far tighter
 // tolerance (checked by Richardson extrapolation of the fixed-step runs); observed orders
 // (slope of log error against log dt, or log rtol for the adaptive methods); work-precision.
 struct ConvergenceStudy {
   StudyOptions options;
-  std::vector<std::string> methods = {"bdf", "bdf-dae", "predictor-corrector", "euler", "backward-euler"};
+  std::vector<std::string> methods = every_integrator_name();  // adaptive rows by rtol, fixed-step rows by dt
   std::string rtol = "1e-3:1e-8";  // a:b = every decade from a to b; or a list "1e-3,1e-5"
   std::string dt = "4e-4:2.5e-5";  // a:b = halving from a down to b; or a list
   std::optional<double> reference_rtol;  // default: the smallest rtol / 100
