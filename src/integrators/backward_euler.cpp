@@ -20,8 +20,6 @@ BackwardEuler::BackwardEuler(OdeProblem& problem, const IntegratorParameters& p,
   create();
 }
 
-BackwardEuler::~BackwardEuler() { destroy(); }
-
 void BackwardEuler::create() {
   const std::size_t ny = y_.size(), nu = problem_.algebraic_size();
   u_.resize(nu);
@@ -29,11 +27,11 @@ void BackwardEuler::create() {
   w_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
   uscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
   fscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
-  mem_ = KINCreate(ctx_);
-  if (!mem_) throw SolverError("KINCreate failed");
-  KINSetErrHandlerFn(mem_, error_callback, handler_data());
-  if (KINInit(mem_, residual_callback, w_->get()) < 0) throw SolverError("KINInit failed");
-  KINSetUserData(mem_, this);
+  mem_ = sundials::SolverMemory::kinsol(ctx_);
+  void* mem = mem_.get();
+  require(KINSetErrHandlerFn(mem, error_callback, handler_data()), "KINSetErrHandlerFn");
+  require(KINInit(mem, residual_callback, w_->get()), "KINInit");
+  require(KINSetUserData(mem, this), "KINSetUserData");
   make_newton_solver([this](const double* b, double* x) {
     const std::size_t ny = y_.size();
     // J_BE = diag(dt, 1) · J_DAE(α = 1/dt): rescale the state rows.
@@ -41,17 +39,16 @@ void BackwardEuler::create() {
     for (double& v : by) v /= dt_;
     problem_.dae_solve(by.data(), b + ny, x, x + ny);
   });
-  KINSetLinearSolver(mem_, ls_->solver(), ls_->matrix());
-  KINSetJacFn(mem_, jacobian_callback);
-  KINSetMaxSetupCalls(mem_, 1);  // exact Newton: a fresh linearization every iteration
-  KINSetNumMaxIters(mem_, 50);
-  KINSetFuncNormTol(mem_, 1.0);
-  KINSetScaledStepTol(mem_, 1e-6);
+  require(KINSetLinearSolver(mem, ls_->solver(), ls_->matrix()), "KINSetLinearSolver");
+  require(KINSetJacFn(mem, jacobian_callback), "KINSetJacFn");
+  require(KINSetMaxSetupCalls(mem, 1), "KINSetMaxSetupCalls");  // exact Newton: a fresh linearization every iteration
+  require(KINSetNumMaxIters(mem, 50), "KINSetNumMaxIters");
+  require(KINSetFuncNormTol(mem, 1.0), "KINSetFuncNormTol");
+  require(KINSetScaledStepTol(mem, 1e-6), "KINSetScaledStepTol");
 }
 
 void BackwardEuler::destroy() {
-  if (mem_) KINFree(&mem_);
-  mem_ = nullptr;
+  mem_.reset();
   ls_.reset();
 }
 
@@ -94,9 +91,9 @@ void BackwardEuler::step(double dt, int halvings) {
   for (const bool predicted : {true, false}) {
     for (std::size_t k = 0; k < ny; ++k) w[k] = predicted ? y_[k] - dt * ry[k] : y_[k];
     std::copy(u_.begin(), u_.end(), w + ny);
-    flag = KINSol(mem_, w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
+    flag = KINSol(mem_.get(), w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
     long more = 0;
-    KINGetNumNonlinSolvIters(mem_, &more);  // per KINSol call
+    require(KINGetNumNonlinSolvIters(mem_.get(), &more), "KINGetNumNonlinSolvIters");  // per KINSol call
     iterations += more;
     if (flag >= 0 || pending_) break;
   }
@@ -121,10 +118,10 @@ void BackwardEuler::step(double dt, int halvings) {
   }
   if (flag < 0) {
     double fnorm = 0;
-    KINGetFuncNorm(mem_, &fnorm);
+    require(KINGetFuncNorm(mem_.get(), &fnorm), "KINGetFuncNorm");
     throw SolverError(fmt::format("KINSOL failed at strain {:.6g} ({}; scaled residual {:.3g} after {} iterations, tolerance 1; "
                                   "step already halved {} times): {}",
-                                  t_, KINGetReturnFlagName(flag), fnorm, iterations, halvings, last_message_));
+                                  t_, mem_.flag_name(flag), fnorm, iterations, halvings, last_message_));
   }
   std::copy(w, w + ny, y_.begin());
   std::copy(w + ny, w + ny + nu, u_.begin());

@@ -4,26 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-
-#include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
-#include "oobleck/util/interrupt.hpp"
-#include "oobleck/util/timer.hpp"
 
 namespace oobleck {
 
-CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : SundialsIntegrator(problem, p, t0) {
-  debug_steps_ = std::getenv("OOBLECK_DEBUG_STEPS") != nullptr;  // per-step trace on stderr
+CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0) : SundialsStepper(problem, p, t0) {
   create();
-}
-
-CvodeBdf::~CvodeBdf() { destroy(); }
-
-void CvodeBdf::check(int flag, const char* what) {
-  if (flag < 0) throw SolverError(fmt::format("CVODE {} failed ({}): {}", what, CVodeGetReturnFlagName(flag), last_message_));
 }
 
 void CvodeBdf::create() {
@@ -33,98 +20,74 @@ void CvodeBdf::create() {
   std::copy(y_.begin(), y_.end(), y_vec_->data());
   problem_.absolute_tolerances(params_.atol, atol_vec_->data());
   problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
-  mem_ = CVodeCreate(CV_BDF, ctx_);
-  if (!mem_) throw SolverError("CVodeCreate failed");
-  check(CVodeSetErrHandlerFn(mem_, error_callback, handler_data()), "SetErrHandlerFn");
-  check(CVodeInit(mem_, rhs_callback, t_, y_vec_->get()), "Init");
-  check(CVodeSetUserData(mem_, this), "SetUserData");
-  check(CVodeSVtolerances(mem_, params_.rtol, atol_vec_->get()), "SVtolerances");
-  check(CVodeSetMaxOrd(mem_, params_.max_order), "SetMaxOrd");
-  check(CVodeSetMaxNumSteps(mem_, params_.max_steps), "SetMaxNumSteps");
-  check(CVodeSetMaxConvFails(mem_, 50), "SetMaxConvFails");
-  check(CVodeSetMaxNonlinIters(mem_, params_.max_newton_iterations), "SetMaxNonlinIters");
-  check(CVodeSetMaxErrTestFails(mem_, 50), "SetMaxErrTestFails");
+  mem_ = sundials::SolverMemory::cvode_bdf(ctx_);
+  void* mem = mem_.get();
+  require(CVodeSetErrHandlerFn(mem, error_callback, handler_data()), "CVodeSetErrHandlerFn");
+  require(CVodeInit(mem, rhs_callback, t_, y_vec_->get()), "CVodeInit");
+  require(CVodeSetUserData(mem, this), "CVodeSetUserData");
+  require(CVodeSVtolerances(mem, params_.rtol, atol_vec_->get()), "CVodeSVtolerances");
+  require(CVodeSetMaxOrd(mem, params_.max_order), "CVodeSetMaxOrd");
+  require(CVodeSetMaxNumSteps(mem, params_.max_steps), "CVodeSetMaxNumSteps");
+  require(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
+  require(CVodeSetMaxNonlinIters(mem, params_.max_newton_iterations), "CVodeSetMaxNonlinIters");
+  require(CVodeSetMaxErrTestFails(mem, 50), "CVodeSetMaxErrTestFails");
   make_newton_solver([this](const double* b, double* x) { problem_.newton_solve(b, x); });
-  check(CVodeSetLinearSolver(mem_, ls_->solver(), ls_->matrix()), "SetLinearSolver");
-  check(CVodeSetLinSysFn(mem_, linsys_callback), "SetLinSysFn");
-  if (problem_.root_count() > 0) check(CVodeRootInit(mem_, problem_.root_count(), root_callback), "RootInit");
+  require(CVodeSetLinearSolver(mem, ls_->solver(), ls_->matrix()), "CVodeSetLinearSolver");
+  require(CVodeSetLinSysFn(mem, linsys_callback), "CVodeSetLinSysFn");
+  if (problem_.root_count() > 0) require(CVodeRootInit(mem, problem_.root_count(), root_callback), "CVodeRootInit");
 }
 
 void CvodeBdf::harvest(IntegratorStats& s) const {
-  if (!mem_) return;
+  void* mem = mem_.get();
   long v = 0;
-  CVodeGetNumSteps(mem_, &v), s.steps += v;
-  CVodeGetNumRhsEvals(mem_, &v), s.rhs_evals += v;
-  CVodeGetNumNonlinSolvIters(mem_, &v), s.newton_iters += v;
-  CVodeGetNumNonlinSolvConvFails(mem_, &v), s.nonlinear_fails += v;
-  CVodeGetNumErrTestFails(mem_, &v), s.error_test_fails += v;
-  CVodeGetNumLinSolvSetups(mem_, &v), s.linear_setups += v;
+  require(CVodeGetNumSteps(mem, &v), "CVodeGetNumSteps"), s.steps += v;
+  require(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals"), s.rhs_evals += v;
+  require(CVodeGetNumNonlinSolvIters(mem, &v), "CVodeGetNumNonlinSolvIters"), s.newton_iters += v;
+  require(CVodeGetNumNonlinSolvConvFails(mem, &v), "CVodeGetNumNonlinSolvConvFails"), s.nonlinear_fails += v;
+  require(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails"), s.error_test_fails += v;
+  require(CVodeGetNumLinSolvSetups(mem, &v), "CVodeGetNumLinSolvSetups"), s.linear_setups += v;
 }
 
-void CvodeBdf::destroy() {
-  harvest(done_);  // CVodeReInit/CVodeFree zero the counters: keep them
-  if (mem_) CVodeFree(&mem_);
-  mem_ = nullptr;
-  ls_.reset();
+void CvodeBdf::set_stop_time(double t_stop) { require(CVodeSetStopTime(mem_.get(), t_stop), "CVodeSetStopTime"); }
+
+int CvodeBdf::take_step(double t_out, double& t_reached) {
+  return CVode(mem_.get(), t_out, y_vec_->get(), &t_reached, CV_ONE_STEP);
 }
 
-IntegratorStats CvodeBdf::stats() const {
-  IntegratorStats s = done_;
-  harvest(s);
-  s.newton_refreshes = refreshes_;
-  s.linear_setups += refreshes_;
-  s.wall_seconds = wall_;
-  return s;
+double CvodeBdf::last_step_size() const {
+  double h = 0;
+  require(CVodeGetLastStep(mem_.get(), &h), "CVodeGetLastStep");
+  return h;
 }
 
-void CvodeBdf::advance(double t_out) {
-  WallTimer timer;
-  while (t_ < t_out) {
-    check_interrupt();
-    check(CVodeSetStopTime(mem_, t_out), "SetStopTime");  // set per segment: there is no ClearStopTime
-    double t_reached = t_;
-    const int flag = CVode(mem_, t_out, y_vec_->get(), &t_reached, CV_ONE_STEP);
-    rethrow_pending();
-    check(flag, "step");
-    CVodeGetLastStep(mem_, &last_step_);
-    if (debug_steps_) {
-      int order = 0;
-      long ncf = 0, netf = 0, nni = 0, nsetups = 0;
-      CVodeGetLastOrder(mem_, &order);
-      CVodeGetNumNonlinSolvConvFails(mem_, &ncf);
-      CVodeGetNumErrTestFails(mem_, &netf);
-      CVodeGetNumNonlinSolvIters(mem_, &nni);
-      CVodeGetNumLinSolvSetups(mem_, &nsetups);
-      // The component with the largest weighted local error estimate: what limits h.
-      sundials::Vector ele(y_.size(), ctx_), ewt(y_.size(), ctx_);
-      CVodeGetEstLocalErrors(mem_, ele.get());
-      CVodeGetErrWeights(mem_, ewt.get());
-      std::size_t worst = 0;
-      double worst_error = -1;
-      for (std::size_t k = 0; k < y_.size(); ++k)
-        if (const double e = std::abs(ele.data()[k] * ewt.data()[k]); e > worst_error) worst_error = e, worst = k;
-      std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld err=%.2f at %s\n",
-                   t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, worst_error,
-                   problem_.component_name(worst).c_str());
-    }
-    t_ = t_reached;
-    std::copy(y_vec_->data(), y_vec_->data() + y_.size(), y_.begin());
-    if (flag == CV_ROOT_RETURN) {
-      std::vector<int> which(problem_.root_count());
-      CVodeGetRootInfo(mem_, which.data());
-      ++done_.root_events;
-      if (problem_.handle_roots(t_, y_.data(), which.data()) > 0) {
-        reinitialize();  // the contact state switched (and stretches may have jumped): start afresh
-      }
-      continue;
-    }
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) {
-      restart();
-    } else {
-      problem_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
-    }
-  }
-  wall_ += timer.seconds();
+bool CvodeBdf::roots_found(int flag, std::vector<int>& which) const {
+  if (flag != CV_ROOT_RETURN) return false;
+  which.assign(static_cast<std::size_t>(problem_.root_count()), 0);
+  require(CVodeGetRootInfo(mem_.get(), which.data()), "CVodeGetRootInfo");
+  return true;
+}
+
+void CvodeBdf::trace_step(double t_reached) const {
+  if (!debug_steps_) return;
+  void* mem = mem_.get();
+  int order = 0;
+  long ncf = 0, netf = 0, nni = 0, nsetups = 0;
+  require(CVodeGetLastOrder(mem, &order), "CVodeGetLastOrder");
+  require(CVodeGetNumNonlinSolvConvFails(mem, &ncf), "CVodeGetNumNonlinSolvConvFails");
+  require(CVodeGetNumErrTestFails(mem, &netf), "CVodeGetNumErrTestFails");
+  require(CVodeGetNumNonlinSolvIters(mem, &nni), "CVodeGetNumNonlinSolvIters");
+  require(CVodeGetNumLinSolvSetups(mem, &nsetups), "CVodeGetNumLinSolvSetups");
+  // The component with the largest weighted local error estimate: what limits h.
+  sundials::Vector ele(y_.size(), ctx_), ewt(y_.size(), ctx_);
+  require(CVodeGetEstLocalErrors(mem, ele.get()), "CVodeGetEstLocalErrors");
+  require(CVodeGetErrWeights(mem, ewt.get()), "CVodeGetErrWeights");
+  std::size_t worst = 0;
+  double worst_error = -1;
+  for (std::size_t k = 0; k < y_.size(); ++k)
+    if (const double e = std::abs(ele.data()[k] * ewt.data()[k]); e > worst_error) worst_error = e, worst = k;
+  std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld err=%.2f at %s\n",
+               t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, worst_error,
+               problem_.component_name(worst).c_str());
 }
 
 int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) {

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/util/interrupt.hpp"
+#include "oobleck/util/timer.hpp"
+
 namespace oobleck {
 
 SundialsIntegrator::SundialsIntegrator(OdeProblem& problem, const IntegratorParameters& p, double t0)
@@ -28,19 +31,73 @@ void SundialsIntegrator::rethrow_pending() {
 }
 
 void SundialsIntegrator::make_newton_solver(std::function<void(const double* b, double* x)> solve) {
-  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(ctx_, [this, solve = std::move(solve)](const double* b, double* x) {
-    return guarded([&] {
-      if (problem_.newton_stale()) {  // the contact set changed since the setup: re-linearize here
-        problem_.newton_refresh();
-        ++refreshes_;
-      }
-      solve(b, x);
-    });
-  });
+  ls_ = std::make_unique<sundials::ForwardingLinearSolver>(
+      ctx_, [this, solve = std::move(solve)](const double* b, double* x) {
+        return guarded([&] {
+          if (problem_.newton_stale()) {  // the contact set changed since the setup: re-linearize here
+            problem_.newton_refresh();
+            ++refreshes_;
+          }
+          solve(b, x);
+        });
+      });
 }
 
 void SundialsIntegrator::error_callback(int, const char* module, const char* function, char* msg, void* self) {
   static_cast<SundialsIntegrator*>(self)->last_message_ = fmt::format("{} {}: {}", module, function, msg);
+}
+
+SundialsStepper::~SundialsStepper() {
+  if (debug_steps_ && mem_) mem_.print_all_stats(stderr);  // the last instance: never destroy()ed
+}
+
+void SundialsStepper::advance(double t_out) {
+  WallTimer timer;
+  std::vector<int> which;
+  while (t_ < t_out) {
+    check_interrupt();
+    set_stop_time(t_out);  // set per segment: there is no ClearStopTime
+    double t_reached = t_;
+    const int flag = take_step(t_out, t_reached);
+    rethrow_pending();
+    if (flag < 0)
+      throw SolverError(fmt::format("{} step failed ({}): {}", mem_.package(), mem_.flag_name(flag), last_message_));
+    last_step_ = last_step_size();
+    trace_step(t_reached);
+    t_ = t_reached;
+    std::copy(solution(), solution() + y_.size(), y_.begin());
+    if (roots_found(flag, which)) {
+      ++done_.root_events;
+      if (problem_.handle_roots(t_, y_.data(), which.data()) > 0) {
+        reinitialize();  // the contact state switched (and stretches may have jumped): start afresh
+      }
+      continue;
+    }
+    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) {
+      restart();
+    } else {
+      problem_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
+    }
+  }
+  wall_ += timer.seconds();
+}
+
+IntegratorStats SundialsStepper::stats() const {
+  IntegratorStats s = done_;
+  if (mem_) harvest(s);
+  s.newton_refreshes = refreshes_;
+  s.linear_setups += refreshes_;
+  s.wall_seconds = wall_;
+  return s;
+}
+
+void SundialsStepper::destroy() {
+  if (mem_) {
+    harvest(done_);  // *ReInit and *Free zero the counters: keep them
+    if (debug_steps_) mem_.print_all_stats(stderr);
+  }
+  mem_.reset();
+  ls_.reset();
 }
 
 }  // namespace oobleck

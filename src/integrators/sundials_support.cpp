@@ -1,6 +1,13 @@
 #include "oobleck/integrators/sundials_support.hpp"
 
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <ida/ida.h>
+#include <kinsol/kinsol.h>
+
+#include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 namespace oobleck::sundials {
 
@@ -13,6 +20,65 @@ Vector::Vector(std::size_t n, SUNContext ctx) : v_(N_VNew_Serial(static_cast<sun
   if (!v_) throw std::runtime_error("N_VNew_Serial failed");
 }
 Vector::~Vector() { N_VDestroy(v_); }
+
+// What differs between the three packages' memory: how to free it, name a flag, print the stats.
+struct SolverMemory::Package {
+  const char* name;
+  void (*free)(void** mem);
+  char* (*flag_name)(long flag);
+  int (*print_all_stats)(void* mem, std::FILE* out, SUNOutputFormat format);
+};
+
+SolverMemory::SolverMemory(void* mem, const Package& package) : mem_(mem), ops_(&package), package_(package.name) {
+  if (!mem_) throw std::runtime_error(fmt::format("{} memory allocation failed", package_));
+}
+
+SolverMemory SolverMemory::cvode_bdf(SUNContext ctx) {
+  static const Package cvode{"CVODE", CVodeFree, CVodeGetReturnFlagName, CVodePrintAllStats};
+  return SolverMemory(CVodeCreate(CV_BDF, ctx), cvode);
+}
+
+SolverMemory SolverMemory::ida(SUNContext ctx) {
+  static const Package ida{"IDA", IDAFree, IDAGetReturnFlagName, IDAPrintAllStats};
+  return SolverMemory(IDACreate(ctx), ida);
+}
+
+SolverMemory SolverMemory::kinsol(SUNContext ctx) {
+  static const Package kinsol{"KINSOL", KINFree, KINGetReturnFlagName, KINPrintAllStats};
+  return SolverMemory(KINCreate(ctx), kinsol);
+}
+
+SolverMemory& SolverMemory::operator=(SolverMemory&& o) noexcept {
+  if (this != &o) {
+    reset();
+    mem_ = std::exchange(o.mem_, nullptr);
+    ops_ = std::exchange(o.ops_, nullptr);
+    package_ = std::exchange(o.package_, "");
+  }
+  return *this;
+}
+
+void SolverMemory::reset() {
+  if (mem_) ops_->free(&mem_);
+  mem_ = nullptr;
+}
+
+std::string SolverMemory::flag_name(int flag) const {
+  if (!ops_) return std::to_string(flag);
+  // The *GetReturnFlagName functions return a malloc'ed string that the caller frees.
+  char* name = ops_->flag_name(flag);
+  std::string out = name ? name : std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
+void SolverMemory::require(int flag, const char* function) const {
+  if (flag < 0) throw std::logic_error(fmt::format("{} failed: {} ({})", function, flag_name(flag), flag));
+}
+
+void SolverMemory::print_all_stats(std::FILE* out) const {
+  if (mem_) require(ops_->print_all_stats(mem_, out, SUN_OUTPUTFORMAT_TABLE), "*PrintAllStats");
+}
 
 namespace {
 SUNLinearSolver_Type direct_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }

@@ -12,7 +12,6 @@ namespace oobleck {
 class BackwardEuler final : public SundialsIntegrator {
  public:
   BackwardEuler(OdeProblem& problem, const IntegratorParameters& p, double t0);
-  ~BackwardEuler() override;
 
   void advance(double t_out) override;
   IntegratorStats stats() const override;

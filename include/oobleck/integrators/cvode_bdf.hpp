@@ -10,28 +10,27 @@
 
 namespace oobleck {
 
-class CvodeBdf final : public SundialsIntegrator {
+class CvodeBdf final : public SundialsStepper {
  public:
   CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0);
-  ~CvodeBdf() override;
 
-  void advance(double t_out) override;
-  IntegratorStats stats() const override;
   std::string name() const override { return "bdf"; }
 
  private:
   void create() override;
-  void destroy() override;
-  void harvest(IntegratorStats& into) const;
+  void set_stop_time(double t_stop) override;
+  int take_step(double t_out, double& t_reached) override;
+  double last_step_size() const override;
+  const double* solution() const override { return y_vec_->data(); }
+  bool roots_found(int flag, std::vector<int>& which) const override;
+  void trace_step(double t_reached) const override;
+  void harvest(IntegratorStats& into) const override;
   static int rhs_callback(double t, N_Vector y, N_Vector ydot, void* self);
   static int linsys_callback(double t, N_Vector y, N_Vector fy, SUNMatrix a, booleantype jok, booleantype* jcur,
                              double gamma, void* self, N_Vector, N_Vector, N_Vector);
   static int root_callback(double t, N_Vector y, double* g, void* self);
-  void check(int flag, const char* what);
 
   std::unique_ptr<sundials::Vector> y_vec_, atol_vec_;
-  double wall_ = 0;
-  bool debug_steps_ = false;
 };
 
 }  // namespace oobleck

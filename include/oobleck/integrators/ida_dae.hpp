@@ -9,26 +9,25 @@
 
 namespace oobleck {
 
-class IdaDae final : public SundialsIntegrator {
+class IdaDae final : public SundialsStepper {
  public:
   IdaDae(OdeProblem& problem, const IntegratorParameters& p, double t0);
-  ~IdaDae() override;
 
-  void advance(double t_out) override;
-  IntegratorStats stats() const override;
   std::string name() const override { return "bdf-dae"; }
 
  private:
   void create() override;
-  void destroy() override;
-  void harvest(IntegratorStats& into) const;
+  void set_stop_time(double t_stop) override;
+  int take_step(double t_out, double& t_reached) override;
+  double last_step_size() const override;
+  const double* solution() const override { return yy_->data(); }
+  bool roots_found(int, std::vector<int>&) const override { return false; }  // no root functions (exact events: bdf)
+  void harvest(IntegratorStats& into) const override;
   static int residual_callback(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* self);
   static int jacobian_callback(double t, double cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix, void* self,
                                N_Vector, N_Vector, N_Vector);
-  void check(int flag, const char* what);
 
   std::unique_ptr<sundials::Vector> yy_, yp_, atol_, id_;
-  double wall_ = 0;
 };
 
 }  // namespace oobleck

@@ -1,8 +1,10 @@
 // What the SUNDIALS-driven integrators (CVODE BDF, IDA DAE, KINSOL backward Euler) share:
-// the problem, time and state, a context, the forwarding Newton solver, the way C
-// callbacks report failures, and the restart at a pair-list rebuild. Not a method itself.
+// the problem, time and state, a context and the solver memory, the forwarding Newton
+// solver, the way C callbacks report failures, the restart at a pair-list rebuild, and the
+// one stepping loop of CVODE and IDA (SundialsStepper). Not a method itself.
 #pragma once
 
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <string>
@@ -48,6 +50,8 @@ class SundialsIntegrator : public Integrator {
   }
   // After a SUNDIALS call: the C++ exception a callback stopped with, if any.
   void rethrow_pending();
+  // A set-up or query call of mem_'s package that failed: std::logic_error (a programming error).
+  void require(int flag, const char* function) const { mem_.require(flag, function); }
 
   // The custom direct linear solver: re-linearize if the contact set changed since the
   // setup, then `solve(b, x)` (the problem's ODE or DAE Newton solve).
@@ -61,13 +65,44 @@ class SundialsIntegrator : public Integrator {
   IntegratorParameters params_;
   sundials::Context ctx_;
   std::unique_ptr<sundials::ForwardingLinearSolver> ls_;
-  void* mem_ = nullptr;
+  sundials::SolverMemory mem_;  // after ls_: freed first (it refers to the linear solver)
   double t_ = 0, last_step_ = 0;
   std::vector<double> y_;
   IntegratorStats done_;  // counters of SUNDIALS instances already freed, and the integrator's own
   long refreshes_ = 0;    // Newton re-linearizations inside a solve (contact set changed)
   std::exception_ptr pending_;
   std::string last_message_;
+};
+
+// The stepping loop CVODE and IDA share: one internal step at a time with the stop time at
+// t_out, then at each step end the located events, the pair-list rebuild check and the
+// held modes. Subclasses supply the few calls that differ.
+class SundialsStepper : public SundialsIntegrator {
+ public:
+  ~SundialsStepper() override;
+  void advance(double t_out) final;
+  IntegratorStats stats() const final;
+
+ protected:
+  using SundialsIntegrator::SundialsIntegrator;
+
+  virtual void set_stop_time(double t_stop) = 0;
+  // One internal step towards t_out: the flag of CVode/IDASolve, the time reached in t_reached.
+  virtual int take_step(double t_out, double& t_reached) = 0;
+  virtual double last_step_size() const = 0;
+  // The differential unknowns after the step (y_.size() values).
+  virtual const double* solution() const = 0;
+  // True if `flag` says root functions crossed zero; then which[k] is ±1 for those found.
+  virtual bool roots_found(int flag, std::vector<int>& which) const = 0;
+  virtual void trace_step(double t_reached) const { (void)t_reached; }  // per-step diagnostics
+  // Adds the package's counters of the current instance.
+  virtual void harvest(IntegratorStats& into) const = 0;
+  // Keeps the counters, then frees the memory and the linear solver.
+  void destroy() final;
+
+  double wall_ = 0;
+  // OOBLECK_DEBUG_STEPS: a line per step, and every counter of each instance when it is freed, on stderr.
+  bool debug_steps_ = std::getenv("OOBLECK_DEBUG_STEPS") != nullptr;
 };
 
 }  // namespace oobleck

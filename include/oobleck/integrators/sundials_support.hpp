@@ -1,15 +1,17 @@
-// RAII and glue for SUNDIALS 6.4: context, serial vectors, and a custom direct linear
-// solver with a token matrix that forwards setup/solve to C++ callbacks. Not an integrator.
+// RAII and glue for SUNDIALS 6.4: context, serial vectors, CVODE/IDA/KINSOL memory with its
+// return-value checks, and a custom direct linear solver with a token matrix that forwards
+// setup/solve to C++ callbacks. Not an integrator.
 #pragma once
-
-#include <functional>
-#include <memory>
-#include <string>
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
 
 namespace oobleck::sundials {
 
@@ -37,6 +39,41 @@ class Vector {
 
  private:
   N_Vector v_ = nullptr;
+};
+
+// The memory of one CVODE (BDF), IDA or KINSOL instance, freed by the package's *Free when
+// the owner goes or reset() is called; it knows its package's flag names.
+class SolverMemory {
+ public:
+  static SolverMemory cvode_bdf(SUNContext ctx);
+  static SolverMemory ida(SUNContext ctx);
+  static SolverMemory kinsol(SUNContext ctx);
+
+  SolverMemory() = default;
+  ~SolverMemory() { reset(); }
+  SolverMemory(SolverMemory&& o) noexcept { *this = std::move(o); }
+  SolverMemory& operator=(SolverMemory&& o) noexcept;
+  SolverMemory(const SolverMemory&) = delete;
+  SolverMemory& operator=(const SolverMemory&) = delete;
+
+  void* get() const { return mem_; }
+  explicit operator bool() const { return mem_ != nullptr; }
+  void reset();
+
+  const char* package() const { return package_; }  // "CVODE", "IDA", "KINSOL"
+  std::string flag_name(int flag) const;            // "CV_TOO_MUCH_WORK", ...
+  // A set-up or query call (Init, Set*, Get*, tolerances) that fails is a programming error:
+  // std::logic_error naming the function and the flag.
+  void require(int flag, const char* function) const;
+  // The package's *PrintAllStats table (every counter of this instance).
+  void print_all_stats(std::FILE* out) const;
+
+ private:
+  struct Package;
+  SolverMemory(void* mem, const Package& package);
+  void* mem_ = nullptr;
+  const Package* ops_ = nullptr;
+  const char* package_ = "";
 };
 
 // solve(b, x) returns 0 on success, > 0 for a recoverable failure, < 0 otherwise.
