@@ -63,8 +63,10 @@ int main(int argc, char** argv) {
   info_cmd->add_flag("--json", info.json, "print JSON");
 
   bool methods_json = false;
-  auto* methods_cmd = app.add_subcommand("methods", "the integrators: name, kind, step keys, events, form, description");
-  methods_cmd->add_flag("--json", methods_json, "print the table as a JSON array (what study.json's \"integrators\" holds)");
+  auto* methods_cmd =
+      app.add_subcommand("methods", "the integrators: name, kind, step keys, events, form, description");
+  methods_cmd->add_flag("--json", methods_json,
+                        "print the table as a JSON array (what study.json's \"integrators\" holds)");
 
   ExportOptions exporting;
   auto* export_cmd = app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
@@ -107,7 +109,8 @@ int main(int argc, char** argv) {
   ConvergenceStudy convergence;
   auto* convergence_cmd = study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
   study_options(convergence_cmd, convergence.options);
-  convergence_cmd->add_option("--methods", convergence.methods, "comma-separated (default: every one, " + every_method + ")")
+  convergence_cmd
+      ->add_option("--methods", convergence.methods, "comma-separated (default: every one, " + every_method + ")")
       ->delimiter(',');
   convergence_cmd->add_option("--rtol", convergence.rtol, "adaptive tolerances: a:b every decade from a to b, or a list (default 1e-3:1e-8)");
   convergence_cmd->add_option("--dt", convergence.dt, "fixed steps: a:b halving from a to b, or a list (default 4e-4:2.5e-5)");
@@ -124,7 +127,8 @@ int main(int argc, char** argv) {
   CrosscheckStudy crosscheck;
   auto* crosscheck_cmd = study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
   study_options(crosscheck_cmd, crosscheck.options);
-  crosscheck_cmd->add_option("--reference", crosscheck.reference, "reference method (default bdf; one of " + every_method + ")");
+  crosscheck_cmd->add_option("--reference", crosscheck.reference,
+                             "reference method (default bdf; one of " + every_method + ")");
   crosscheck_cmd->add_option("--against", crosscheck.against, "method checked (default predictor-corrector)");
   crosscheck_cmd->add_option("--disp-max", crosscheck.disp_max, "LF_DEM adaptive step rule for the fixed-step method");
   crosscheck_cmd->add_option("--dt", crosscheck.dt, "fixed step for the fixed-step method");

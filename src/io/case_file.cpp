@@ -263,7 +263,8 @@ const std::vector<KeySpec>& specs() {
         "GMRES relative residual on the Newton matrix with a stale factor; 0: factor at every setup",
         [](auto& p) -> auto& { return p.integrator.newton_tolerance; }));
     t.push_back(integer(
-        "integrator", "max_order", from_to(1, 5), note(adaptive), [](auto& p) -> auto& { return p.integrator.max_order; }));
+        "integrator", "max_order", from_to(1, 5), note(adaptive),
+        [](auto& p) -> auto& { return p.integrator.max_order; }));
     t.push_back(integer(
         "integrator", "max_newton_iterations", from_to(1, 20), note(adaptive + ": Newton iterations per step attempt"),
         [](auto& p) -> auto& { return p.integrator.max_newton_iterations; }));
