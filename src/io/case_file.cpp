@@ -136,7 +136,7 @@ KeySpec only_if(KeySpec s, Given present) {
   return s;
 }
 
-// Every case-file key in the order of interface.md; defaults live in parameters.hpp.
+// Every case-file key in the order of interface.md; defaults live in parameters.hpp (data table).
 const std::vector<KeySpec>& specs() {
   static const std::vector<KeySpec> table = [] {
     const auto rate_control = [](const CaseParameters& p) { return p.flow.control == FlowControl::rate; };
