@@ -10,6 +10,7 @@
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/util/errors.hpp"
+#include "oobleck/app/case_settings.hpp"
 
 namespace oobleck {
 

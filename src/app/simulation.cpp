@@ -14,8 +14,29 @@
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
+#include "oobleck/app/case_settings.hpp"
 
 namespace oobleck {
+
+namespace {
+// Where the time went: the force balance's and the Newton system's cost counters.
+IntegratorStats solver_costs(const Suspension& p) {
+  IntegratorStats s;
+  const CostBreakdown& b = p.force_balance().costs();
+  const CostBreakdown& n = p.newton_costs();
+  s.assembly_seconds = b.assembly;
+  s.factorization_seconds = b.factorization;
+  s.solve_seconds = b.solves;
+  s.factorizations = b.factorizations;
+  s.pcg_iterations = b.iterative_iterations;
+  s.newton_setup_seconds = n.assembly;
+  s.newton_factorization_seconds = n.factorization;
+  s.newton_solve_seconds = n.solves;
+  s.newton_factorizations = n.factorizations;
+  s.gmres_iterations = n.iterative_iterations;
+  return s;
+}
+}  // namespace
 
 namespace fs = std::filesystem;
 
@@ -221,7 +242,7 @@ void Simulation::record_checkpoint(double t, long next_output, long next_snapsho
 IntegratorStats Simulation::current_stats() const {
   IntegratorStats s = base_stats_;
   s += integrator_->stats();
-  s += problem_->costs();
+  s += solver_costs(*problem_);
   return s;
 }
 

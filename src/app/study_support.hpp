@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/parameters.hpp"

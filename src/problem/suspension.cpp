@@ -10,31 +10,6 @@
 
 namespace oobleck {
 
-SuspensionSettings settings_from_case(const CaseParameters& c) {
-  SuspensionSettings s;
-  s.model.lubrication = {parse_lubrication_model(c.hydrodynamics.lubrication), c.hydrodynamics.regularization,
-                         c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width, c.contact.dashpot_onset};
-  s.model.stokes_drag = c.hydrodynamics.stokes_drag;
-  s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
-  s.reference_rate = c.flow.reference_rate();
-  // F_R* in hydrodynamic units at the reference rate: 6πη0 a1² γ̇_ref = Γ̇_ref F_R*.
-  s.model.repulsion = {1.0 / s.reference_rate, c.repulsion.length};
-  s.control = c.flow.control;
-  s.skin = c.integrator.skin;
-  s.resistance_solver = parse_solver_backend(c.integrator.linear_solver);
-  if (c.integrator.newton_solver == "gmres") {
-    s.newton_method = NewtonMethod::gmres_symmetric;
-  } else {
-    s.newton_method = NewtonMethod::direct;
-    s.newton_solver = parse_solver_backend(c.integrator.newton_solver);
-  }
-  s.exact_events = c.integrator.events == "exact";
-  s.rhs_tolerance = c.integrator.rhs_tolerance;
-  s.newton_tolerance = c.integrator.newton_tolerance;
-  s.stretch_atol_scale = c.integrator.stretch_atol_scale;
-  return s;
-}
-
 Suspension::Suspension(const Configuration& initial, const SuspensionSettings& settings,
                        const std::vector<std::pair<PairId, Vec3>>& stretches_by_id, double time)
     : settings_(settings),
@@ -595,23 +570,6 @@ void Suspension::project(double t, double* y) {
     for (int k = 0; k < 3; ++k) xi[k] = p[k];
   }
   invalidate();
-}
-
-IntegratorStats Suspension::costs() const {
-  IntegratorStats s;
-  const CostBreakdown& b = balance_.costs();
-  const CostBreakdown& n = newton_.costs();
-  s.assembly_seconds = b.assembly;
-  s.factorization_seconds = b.factorization;
-  s.solve_seconds = b.solves;
-  s.factorizations = b.factorizations;
-  s.pcg_iterations = b.iterative_iterations;
-  s.newton_setup_seconds = n.assembly;
-  s.newton_factorization_seconds = n.factorization;
-  s.newton_solve_seconds = n.solves;
-  s.newton_factorizations = n.factorizations;
-  s.gmres_iterations = n.iterative_iterations;
-  return s;
 }
 
 Observation Suspension::observe(double t, const double* y) {

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

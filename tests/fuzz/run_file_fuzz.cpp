@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 

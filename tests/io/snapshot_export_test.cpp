@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
+#include "oobleck/app/commands.hpp"  // command_export
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"

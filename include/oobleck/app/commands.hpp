@@ -47,6 +47,23 @@ struct InfoCommand {
 };
 int command_info(const InfoCommand& c);
 
+// `oobleck export`: snapshots of a run file as visualization files in out_dir.
+struct ExportOptions {
+  std::filesystem::path run_file;
+  std::filesystem::path out_dir;  // created if absent; empty: <run file's directory>/export
+  std::string format = "xyz";     // xyz | vtk | both
+  std::optional<int> snapshot;    // index 0..N-1; absent: all snapshots
+};
+
+// Reads the run file, validates the options (InputError: unknown format, snapshot index out
+// of range, a run file without snapshots), and writes into out_dir
+//   xyz, one snapshot k:  snapshot_<k>.xyz
+//   xyz, all snapshots:   trajectory.xyz (one frame per snapshot, OVITO reads it as an animation)
+//   vtk, each snapshot k: snapshot_<k>_particles.vtk and snapshot_<k>_contacts.vtk
+//                         (ParaView groups the numbered files into a time series)
+// Prints one line per file written to stdout and returns 0.
+int command_export(const ExportOptions& options);
+
 // Where a case's run goes: --out, else [output] dir, else out/<name> (relative to cwd).
 std::filesystem::path run_directory(const std::filesystem::path& out, const std::filesystem::path& case_dir,
                                     const std::string& name);

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/problem/suspension.hpp"
 

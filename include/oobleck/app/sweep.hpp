@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "oobleck/io/case_file.hpp"
 
 namespace oobleck {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/integrators/ode_problem.hpp"
-#include "oobleck/io/parameters.hpp"
+#include "oobleck/problem/ode_problem.hpp"
+#include "oobleck/integrators/integrator_parameters.hpp"
 
 namespace oobleck {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 
 namespace oobleck {
 
@@ -58,21 +58,9 @@ void write_vtk_particles(const std::filesystem::path& file, const Snapshot& snap
 // cannot be written or a contact names a particle that does not exist.
 void write_vtk_contacts(const std::filesystem::path& file, const Snapshot& snapshot);
 
-// `oobleck export`: snapshots of a run file as visualization files in out_dir.
-struct ExportOptions {
-  std::filesystem::path run_file;
-  std::filesystem::path out_dir;  // created if absent; empty: <run file's directory>/export
-  std::string format = "xyz";     // xyz | vtk | both
-  std::optional<int> snapshot;    // index 0..N-1; absent: all snapshots
-};
-
-// Reads the run file, validates the options (InputError: unknown format, snapshot index out
-// of range, a run file without snapshots), and writes into out_dir
-//   xyz, one snapshot k:  snapshot_<k>.xyz
-//   xyz, all snapshots:   trajectory.xyz (one frame per snapshot, OVITO reads it as an animation)
-//   vtk, each snapshot k: snapshot_<k>_particles.vtk and snapshot_<k>_contacts.vtk
-//                         (ParaView groups the numbered files into a time series)
-// Prints one line per file written to stdout and returns 0.
-int command_export(const ExportOptions& options);
+// Extended-XYZ frames (snapshot, comment) into one file (a trajectory when several).
+// Throws InputError if the file cannot be written.
+void write_extended_xyz_file(const std::filesystem::path& file,
+                             const std::vector<std::pair<const Snapshot*, std::string>>& frames);
 
 }  // namespace oobleck

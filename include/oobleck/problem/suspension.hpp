@@ -13,9 +13,8 @@
 #include <vector>
 
 #include "oobleck/geometry/configuration.hpp"
-#include "oobleck/integrators/integrator.hpp"  // IntegratorStats (the counters every run reports)
-#include "oobleck/integrators/ode_problem.hpp"
-#include "oobleck/io/parameters.hpp"
+#include "oobleck/problem/ode_problem.hpp"
+#include "oobleck/problem/flow_control.hpp"
 #include "oobleck/problem/force_balance.hpp"
 #include "oobleck/problem/newton_system.hpp"
 #include "oobleck/state/state_layout.hpp"
@@ -35,9 +34,6 @@ struct SuspensionSettings {
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
   double stretch_atol_scale = 1;   // absolute tolerance of stretches over that of displacements
 };
-
-// Model parameters in hydrodynamic units from a case (k_n per reference rate, F_R* = 1/rate).
-SuspensionSettings settings_from_case(const CaseParameters& c);
 
 // Everything measured at one state.
 struct Observation {
@@ -106,8 +102,6 @@ class Suspension final : public OdeProblem {
   const CostBreakdown& newton_costs() const { return newton_.costs(); }
   const NewtonSystem& newton_system() const { return newton_; }  // benchmarks
   long rebuilds() const { return rebuilds_; }
-  // Cost counters of the force balance and the Newton system since construction.
-  IntegratorStats costs() const;
   const std::vector<ContactMode>& modes() const { return modes_; }
   // Held contact modes (exact events) by pair id, and their restoration after a resume.
   std::vector<std::pair<PairId, ContactMode>> modes_by_id() const;

@@ -1,4 +1,4 @@
-#include "oobleck/app/run_record.hpp"
+#include "oobleck/io/run_record.hpp"
 
 #include <unistd.h>
 

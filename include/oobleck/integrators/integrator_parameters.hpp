@@ -1,0 +1,28 @@
+// The integrator's settings, as the case file's [integrator] table gives them (validated by
+// io/case_file.cpp). Not the integrators themselves (registry.hpp lists those).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace oobleck {
+
+struct IntegratorParameters {
+  std::string method = "bdf";      // bdf | bdf-dae | euler | predictor-corrector | backward-euler
+  double rtol = 1e-5;              // bdf, bdf-dae: (1e-14, 0.1]
+  double atol = 1e-8;              // bdf, bdf-dae: positions (a1); stretches scale with it, > 0
+  double stretch_atol_scale = 1;   // bdf, bdf-dae: absolute tolerance of the stretches over atol, > 0
+  std::string events = "step-through";  // step-through | exact (bdf)
+  std::optional<double> dt;        // fixed-step methods: strain step, > 0
+  double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0
+  double skin = 0.5;               // pair-list skin, a1 units, > 0
+  std::string linear_solver = "cholmod";  // R solves: cholmod | klu
+  std::string newton_solver = "gmres";    // Newton matrix: gmres (on CHOLMOD of its symmetric part) | umfpack | klu
+  double rhs_tolerance = 1e-8;     // PCG on a stale factor of R (0: refactor every RHS), ≥ 0
+  double newton_tolerance = 1e-9;  // GMRES on the Newton matrix, preconditioned by a stale factor (0: factor every setup)
+  int max_order = 5;               // bdf: 1..5
+  int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
+  long max_steps = 100000000;      // per run segment, > 0
+};
+
+}  // namespace oobleck
