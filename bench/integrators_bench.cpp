@@ -4,7 +4,8 @@
 //
 // Each method restarts from the same checkpoint of a pre-shear run (cached in the output
 // folder), so all see the same state including contact stretches. Printed per method:
-// steps, RHS evaluations, Newton iterations, error-test failures, setups, wall seconds
+// steps, RHS evaluations, Newton iterations, error-test failures, setups, events (columns
+// named as in kIntegratorCounters, integrators/integrator_stats.hpp), wall seconds
 // per unit strain, and the error of the η_r series (max relative deviation over the rows,
 // every 0.001 strain) against BDF at the reference tolerance (--reference-rtol).
 //
@@ -83,6 +84,17 @@ struct Outcome {
   int code = 0;
 };
 
+// The counters printed per method (rows of kIntegratorCounters), each as wide as its name.
+constexpr const IntegratorCounter* kPrintedCounters[] = {find_counter("steps"),         find_counter("rhs_evals"),
+                                                     find_counter("newton_iters"),  find_counter("error_test_fails"),
+                                                     find_counter("linear_setups"), find_counter("events")};
+static_assert([] {
+  for (const IntegratorCounter* c : kPrintedCounters)
+    if (!c || !c->count) return false;
+  return true;
+}(), "every printed counter is an integer counter of kIntegratorCounters");
+int counter_width(const IntegratorCounter& c) { return std::max(7, static_cast<int>(c.name.size())); }
+
 // The wall cap: SIGALRM asks the run to stop as SIGINT would (checkpoint, exit code 130).
 void on_alarm(int) { request_interrupt(); }
 
@@ -101,16 +113,8 @@ Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, 
   alarm(0);
   clear_interrupt();
   const RunRecord& r = sim->record();
-  out.stats = r.stats;
-  // Counters of this segment only.
-  out.stats.steps -= before.steps;
-  out.stats.rhs_evals -= before.rhs_evals;
-  out.stats.newton_iters -= before.newton_iters;
-  out.stats.error_test_fails -= before.error_test_fails;
-  out.stats.nonlinear_fails -= before.nonlinear_fails;
-  out.stats.linear_setups -= before.linear_setups;
-  out.stats.root_events -= before.root_events;
-  out.wall = out.stats.wall_seconds - before.wall_seconds;
+  out.stats = counters_since(r.stats, before);  // counters of this segment only
+  out.wall = out.stats.wall_seconds;
   const auto& s = r.series.column("strain");
   const auto& v = r.series.column("viscosity");
   for (std::size_t k = 0; k < s.size(); ++k)
@@ -206,8 +210,9 @@ int main(int argc, char** argv) {
     }
     const double total = preshear + window;
     std::map<std::string, Outcome> results;
-    std::printf("\nshear rate %g\n%-36s %7s %8s %8s %6s %7s %6s %10s %10s %6s\n", rate, "method", "steps", "rhs", "newton",
-                "etf", "setups", "events", "s/strain", "eta err", "Z");
+    std::printf("\nshear rate %g\n%-36s", rate, "method");
+    for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*s", counter_width(*c), std::string(c->name).c_str());
+    std::printf(" %10s %10s %6s\n", "s/strain", "eta err", "Z");
     // The reference series: computed once per rate and tolerance, then read from its cache.
     std::vector<double> reference;
     const fs::path cache = dir / fmt::format("reference-rtol{:.0e}-window{}.txt", reference_rtol, window);
@@ -240,9 +245,9 @@ int main(int argc, char** argv) {
       const std::string note = o.code == 130 ? fmt::format("  (stopped at the wall cap after strain {:.4f})", o.strain)
                                : o.code    ? std::string("  (failed)")
                                            : std::string();
-      std::printf("%-36s %7ld %8ld %8ld %6ld %7ld %6ld %10.1f %10.2e %6.2f%s\n", v.label.c_str(), o.stats.steps,
-                  o.stats.rhs_evals, o.stats.newton_iters, o.stats.error_test_fails, o.stats.linear_setups,
-                  o.stats.root_events, o.wall / std::max(o.strain, 1e-12), err, z, note.c_str());
+      std::printf("%-36s", v.label.c_str());
+      for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*ld", counter_width(*c), o.stats.*c->count);
+      std::printf(" %10.1f %10.2e %6.2f%s\n", o.wall / std::max(o.strain, 1e-12), err, z, note.c_str());
       std::fflush(stdout);
     }
   }

@@ -1,27 +1,16 @@
 // One interface for every time integrator (CVODE BDF, IDA DAE, Euler, predictor-
-// corrector, KINSOL backward Euler) and the counters they all report. Not the problem.
+// corrector, KINSOL backward Euler); the counters they report are in integrator_stats.hpp. Not the problem.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "oobleck/integrators/integrator_stats.hpp"
 #include "oobleck/integrators/ode_problem.hpp"
 #include "oobleck/io/parameters.hpp"
 
 namespace oobleck {
-
-struct IntegratorStats {
-  long steps = 0, rhs_evals = 0, newton_iters = 0, nonlinear_fails = 0, error_test_fails = 0;
-  long linear_setups = 0, newton_refreshes = 0, root_events = 0, reinits = 0, rebuilds = 0;
-  double wall_seconds = 0;
-  // Where the time went (filled from the problem by the run driver; seconds).
-  double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0;
-  long factorizations = 0, pcg_iterations = 0;
-  double newton_setup_seconds = 0, newton_factorization_seconds = 0, newton_solve_seconds = 0;
-  long newton_factorizations = 0, gmres_iterations = 0;
-  IntegratorStats& operator+=(const IntegratorStats& o);
-};
 
 class Integrator {
  public:
