@@ -55,7 +55,7 @@ int command_evaluate(const EvaluateCommand& c) {
   Suspension s(conf, settings);
   const std::vector<double> y = s.state();
   const Observation o = s.observe(conf.strain, y.data());
-  const nlohmann::json j = observation_summary(o, settings.reference_rate, settings.control);
+  const nlohmann::json j = observation_summary(o, settings.reference_rate, settings.control, observed_clusters(s));
   if (c.json) {
     std::cout << j.dump(2) << std::endl;
     return 0;
@@ -112,14 +112,20 @@ int command_info(const InfoCommand& c) {
   std::cout << fmt::format("  strain {:.4g} of {:.4g}, {} rows, {} snapshots, checkpoint at {:.4g}\n",
                            r.series.column("strain").back() - r.start_strain, r.end_strain - r.start_strain,
                            r.series.rows(), r.snapshots.size(), r.checkpoint ? r.checkpoint->strain : 0.0);
+  const auto key = [](QuantityName q) { return std::string(q.quantity().summary_key()); };
   std::cout << fmt::format("  eta_r now {:.5g}, mean over the last half {:.5g}; contacts/particle {:.3f}\n",
-                           j["viscosity"].get<double>(), j["mean"]["viscosity"].get<double>(),
-                           j["contacts_per_particle"].get<double>());
-  const auto& s = r.stats;
-  std::cout << fmt::format("  steps {}, rhs {}, newton {}, error-test fails {}, nonlinear fails {}, setups {}, "
-                           "events {}, reinits {}, wall {:.1f} s\n",
-                           s.steps, s.rhs_evals, s.newton_iters, s.error_test_fails, s.nonlinear_fails, s.linear_setups,
-                           s.root_events, s.reinits, s.wall_seconds);
+                           j[key("viscosity")].get<double>(), j["mean"][key("viscosity")].get<double>(),
+                           j[key("contacts_per_particle")].get<double>());
+  for (const CounterGroup group : {CounterGroup::solver, CounterGroup::cost}) {
+    std::string line;
+    for (const IntegratorCounter& counter : kIntegratorCounters) {
+      if (counter.group != group) continue;
+      line += line.empty() ? (group == CounterGroup::cost ? "  cost: " : "  ") : ", ";
+      line += counter.count ? fmt::format("{} {}", counter.name, r.stats.*counter.count)
+                            : fmt::format("{} {:.3g} s", counter.name, r.stats.*counter.seconds);
+    }
+    std::cout << line << "\n";
+  }
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <variant>
 
 #include <fmt/format.h>
@@ -15,18 +16,24 @@ namespace oobleck {
 
 namespace fs = std::filesystem;
 
-void TimeSeries::add_column(const std::string& name, const std::string& units) {
+void TimeSeries::add_column(const std::string& name, const std::string& units, const std::string& description) {
   if (columns_.count(name)) return;
   names_.push_back(name);
   columns_[name].assign(rows_, std::nan(""));
   units_[name] = units;
+  descriptions_[name] = description;
+}
+
+void TimeSeries::add_column(const OutputQuantity& q) {
+  add_column(std::string(q.name), std::string(q.units), std::string(q.description));
 }
 
 void TimeSeries::append(const std::map<std::string, double>& row) {
-  for (const auto& n : names_) {
-    auto it = row.find(n);
-    columns_[n].push_back(it == row.end() ? std::nan("") : it->second);
-  }
+  for (const auto& [name, value] : row)
+    if (!columns_.count(name)) throw std::invalid_argument(fmt::format("time-series row: no column '{}'", name));
+  for (const auto& n : names_)
+    if (!row.count(n)) throw std::invalid_argument(fmt::format("time-series row: column '{}' missing", n));
+  for (const auto& n : names_) columns_[n].push_back(row.at(n));
   ++rows_;
 }
 
@@ -36,7 +43,15 @@ void TimeSeries::truncate(std::size_t rows) {
   rows_ = rows;
 }
 
-double TimeSeries::mean_since(const std::string& name, double from) const {
+const std::vector<double>& TimeSeries::column(QuantityName name) const { return stored_column(name.str()); }
+
+const std::vector<double>& TimeSeries::stored_column(const std::string& name) const {
+  const auto it = columns_.find(name);
+  if (it == columns_.end()) throw std::out_of_range(fmt::format("the time series has no column '{}'", name));
+  return it->second;
+}
+
+double TimeSeries::mean_since(QuantityName name, double from) const {
   const auto& strain = column("strain");
   const auto& v = column(name);
   double sum = 0;
@@ -48,55 +63,64 @@ double TimeSeries::mean_since(const std::string& name, double from) const {
 
 namespace {
 
+const char* report_name(QuantityReport r) {
+  switch (r) {
+    case QuantityReport::series: return "series";
+    case QuantityReport::observable: return "observable";
+    case QuantityReport::summary: return "summary";
+  }
+  return "series";
+}
+
+// /timeseries: one dataset per column with units, description and (for a quantity of the
+// table) how far it is reported; the group's `columns` attribute lists them in table order.
+void write_series(hdf5::Group& ts, const TimeSeries& series) {
+  std::string order;
+  for (const auto& name : series.names()) {
+    hdf5::Dataset d = ts.write(name, series.stored_column(name));
+    d.write_attribute("units", series.units(name));
+    d.write_attribute("description", series.description(name));
+    if (const OutputQuantity* q = find_quantity(name)) d.write_attribute("report", report_name(q->report));
+    order += (order.empty() ? "" : ",") + name;
+  }
+  ts.write_attribute("columns", order);
+}
+
+TimeSeries read_series(const hdf5::Group& ts) {
+  TimeSeries series;
+  std::map<std::string, std::vector<double>> cols;
+  for (const auto& name : ts.child_names()) {
+    const hdf5::Dataset d = ts.dataset(name);
+    auto text = [&](const char* a) { return d.has_attribute(a) ? d.read_attribute_string(a) : std::string(); };
+    series.add_column(name, text("units"), text("description"));
+    cols[name] = d.read_doubles();
+  }
+  const std::size_t rows = cols.count("strain") ? cols["strain"].size() : 0;
+  for (std::size_t k = 0; k < rows; ++k) {
+    std::map<std::string, double> row;
+    for (auto& [n, c] : cols) row[n] = k < c.size() ? c[k] : std::nan("");
+    series.append(row);
+  }
+  return series;
+}
+
+// /stats: one attribute per counter of kIntegratorCounters (integers and seconds).
 void write_stats(hdf5::Group& g, const IntegratorStats& s) {
-  g.write_attribute("steps", s.steps);
-  g.write_attribute("rhs_evals", s.rhs_evals);
-  g.write_attribute("newton_iters", s.newton_iters);
-  g.write_attribute("nonlinear_fails", s.nonlinear_fails);
-  g.write_attribute("error_test_fails", s.error_test_fails);
-  g.write_attribute("linear_setups", s.linear_setups);
-  g.write_attribute("newton_refreshes", s.newton_refreshes);
-  g.write_attribute("events", s.root_events);
-  g.write_attribute("reinits", s.reinits);
-  g.write_attribute("rebuilds", s.rebuilds);
-  g.write_attribute("wall_seconds", s.wall_seconds);
-  g.write_attribute("assembly_seconds", s.assembly_seconds);
-  g.write_attribute("factorization_seconds", s.factorization_seconds);
-  g.write_attribute("solve_seconds", s.solve_seconds);
-  g.write_attribute("factorizations", s.factorizations);
-  g.write_attribute("pcg_iterations", s.pcg_iterations);
-  g.write_attribute("newton_setup_seconds", s.newton_setup_seconds);
-  g.write_attribute("newton_factorization_seconds", s.newton_factorization_seconds);
-  g.write_attribute("newton_solve_seconds", s.newton_solve_seconds);
-  g.write_attribute("newton_factorizations", s.newton_factorizations);
-  g.write_attribute("gmres_iterations", s.gmres_iterations);
+  for (const IntegratorCounter& c : kIntegratorCounters) {
+    const std::string name(c.name);
+    if (c.count) g.write_attribute(name, s.*c.count);
+    else g.write_attribute(name, s.*c.seconds);
+  }
 }
 
 IntegratorStats read_stats(const hdf5::Group& g) {
   IntegratorStats s;
-  auto get = [&](const char* n) { return g.has_attribute(n) ? g.read_attribute_int64(n) : 0; };
-  s.steps = get("steps");
-  s.rhs_evals = get("rhs_evals");
-  s.newton_iters = get("newton_iters");
-  s.nonlinear_fails = get("nonlinear_fails");
-  s.error_test_fails = get("error_test_fails");
-  s.linear_setups = get("linear_setups");
-  s.newton_refreshes = get("newton_refreshes");
-  s.root_events = get("events");
-  s.reinits = get("reinits");
-  s.rebuilds = get("rebuilds");
-  auto real = [&](const char* n) { return g.has_attribute(n) ? g.read_attribute_double(n) : 0.0; };
-  s.wall_seconds = real("wall_seconds");
-  s.assembly_seconds = real("assembly_seconds");
-  s.factorization_seconds = real("factorization_seconds");
-  s.solve_seconds = real("solve_seconds");
-  s.factorizations = get("factorizations");
-  s.pcg_iterations = get("pcg_iterations");
-  s.newton_setup_seconds = real("newton_setup_seconds");
-  s.newton_factorization_seconds = real("newton_factorization_seconds");
-  s.newton_solve_seconds = real("newton_solve_seconds");
-  s.newton_factorizations = get("newton_factorizations");
-  s.gmres_iterations = get("gmres_iterations");
+  for (const IntegratorCounter& c : kIntegratorCounters) {
+    const std::string name(c.name);
+    if (!g.has_attribute(name)) continue;  // an older file: the counter stays 0
+    if (c.count) s.*c.count = g.read_attribute_int64(name);
+    else s.*c.seconds = g.read_attribute_double(name);
+  }
   return s;
 }
 
@@ -127,10 +151,7 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
     hdf5::Group initial = f.group("initial");
     write_configuration(initial, r.initial);
     hdf5::Group ts = f.group("timeseries");
-    for (const auto& name : r.series.names()) {
-      hdf5::Dataset d = ts.write(name, r.series.column(name));
-      d.write_attribute("units", r.series.units(name));
-    }
+    write_series(ts, r.series);
     hdf5::Group snaps = f.group("snapshots");
     for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
       const Snapshot& s = r.snapshots[k];
@@ -197,20 +218,7 @@ RunRecord read_run_file(const fs::path& file) {
     const hdf5::Group params = f.open_group("parameters");
     r.case_toml = params.read_attribute_string("case_toml");
     r.initial = read_configuration(f.open_group("initial"));
-    const hdf5::Group ts = f.open_group("timeseries");
-    std::map<std::string, std::vector<double>> cols;
-    std::vector<std::string> order;
-    for (const auto& name : ts.child_names()) {
-      const hdf5::Dataset d = ts.dataset(name);
-      r.series.add_column(name, d.has_attribute("units") ? d.read_attribute_string("units") : "");
-      cols[name] = d.read_doubles();
-    }
-    const std::size_t rows = cols.count("strain") ? cols["strain"].size() : 0;
-    for (std::size_t k = 0; k < rows; ++k) {
-      std::map<std::string, double> row;
-      for (auto& [n, c] : cols) row[n] = k < c.size() ? c[k] : std::nan("");
-      r.series.append(row);
-    }
+    r.series = read_series(f.open_group("timeseries"));
     const hdf5::Group snaps = f.open_group("snapshots");
     const auto names = snaps.child_names();
     r.snapshots.resize(names.size());

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -97,88 +98,22 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
 }
 
 void Simulation::setup_series() {
-  TimeSeries& ts = record_.series;
-  const std::string eta = "eta0", rate_units = "F_R*/(6 pi eta0 a1^2)";
-  ts.add_column("strain", "1");
-  ts.add_column("time", "6 pi eta0 a1^2/F_R*");
-  ts.add_column("shear_rate", rate_units);
-  ts.add_column("stress", "F_R*/(6 pi a1^2)");
-  for (const char* n : {"viscosity", "viscosity_solvent", "viscosity_einstein", "viscosity_hydro", "viscosity_contact",
-                        "viscosity_dashpot", "viscosity_repulsion"})
-    ts.add_column(n, eta);
-  ts.add_column("N1", "eta0 gammadot");
-  ts.add_column("N2", "eta0 gammadot");
-  ts.add_column("pressure", "eta0 gammadot");
-  ts.add_column("contacts_per_particle", "1");
-  ts.add_column("frictional_contacts_per_particle", "1");
-  ts.add_column("sliding_contacts_per_particle", "1");
-  ts.add_column("max_overlap", "mean radius");
-  ts.add_column("min_gap", "mean radius");
-  ts.add_column("largest_cluster", "particles");
-  for (const char* n : {"percolation_x", "percolation_y", "percolation_z"}) ts.add_column(n, "0/1");
-  for (const char* n : {"stress_eigenvalue_1", "stress_eigenvalue_2", "stress_eigenvalue_3",
-                        "contact_stress_eigenvalue_1", "contact_stress_eigenvalue_2", "contact_stress_eigenvalue_3"})
-    ts.add_column(n, "|trace|");
-  ts.add_column("step_size", "strain");
-  ts.add_column("steps", "1");
-  ts.add_column("rhs_evals", "1");
-  ts.add_column("wall_seconds", "s");
+  for (const OutputQuantity& q : kOutputQuantities) record_.series.add_column(q);
 }
 
 void Simulation::record_row(double t) {
   const std::vector<double>& y = integrator_->state();
   const Observation o = problem_->observe(t, y.data());
-  const double ref = problem_->settings().reference_rate;
-  const double rate = o.shear_rate * ref;  // Γ̇ in case units
-  const auto& rh = o.rheology;
-  const double n = static_cast<double>(o.particles);
-  std::vector<ContactBond> bonds;
-  const auto& terms = problem_->force_balance().terms();
-  const auto& pairs = problem_->force_balance().pairs();
-  for (std::size_t s = 0; s < terms.size(); ++s)
-    if (terms[s].touching) bonds.push_back({pairs[s].i, pairs[s].j, terms[s].geometry.r});
-  const ContactClusters clusters = contact_clusters(o.particles, bonds, problem_->force_balance().box().lengths());
+  const ContactClusters clusters = observed_clusters(*problem_);
   const IntegratorStats st = current_stats();
-  std::map<std::string, double> row = {
-      {"strain", t},
-      {"time", o.time},
-      {"shear_rate", rate},
-      {"stress", rh.viscosity * rate},
-      {"viscosity", rh.viscosity},
-      {"viscosity_solvent", rh.solvent},
-      {"viscosity_einstein", rh.einstein},
-      {"viscosity_hydro", rh.hydro},
-      {"viscosity_contact", rh.contact},
-      {"viscosity_dashpot", rh.dashpot},
-      {"viscosity_repulsion", rh.repulsion},
-      {"N1", rh.n1},
-      {"N2", rh.n2},
-      {"pressure", rh.pressure},
-      {"contacts_per_particle", 2.0 * o.counts.contacts / n},
-      {"frictional_contacts_per_particle", 2.0 * o.counts.frictional / n},
-      {"sliding_contacts_per_particle", 2.0 * o.counts.sliding / n},
-      {"max_overlap", o.counts.max_overlap},
-      {"min_gap", o.counts.min_gap},
-      {"largest_cluster", static_cast<double>(clusters.largest)},
-      {"percolation_x", clusters.percolates[0] ? 1.0 : 0.0},
-      {"percolation_y", clusters.percolates[1] ? 1.0 : 0.0},
-      {"percolation_z", clusters.percolates[2] ? 1.0 : 0.0},
-      {"stress_eigenvalue_1", rh.total_eigenvalues[0]},
-      {"stress_eigenvalue_2", rh.total_eigenvalues[1]},
-      {"stress_eigenvalue_3", rh.total_eigenvalues[2]},
-      {"contact_stress_eigenvalue_1", rh.contact_eigenvalues[0]},
-      {"contact_stress_eigenvalue_2", rh.contact_eigenvalues[1]},
-      {"contact_stress_eigenvalue_3", rh.contact_eigenvalues[2]},
-      {"step_size", integrator_->last_step()},
-      {"steps", static_cast<double>(st.steps)},
-      {"rhs_evals", static_cast<double>(st.rhs_evals)},
-      {"wall_seconds", st.wall_seconds},
-  };
+  const QuantitySample sample{o, problem_->settings().reference_rate, clusters, st, integrator_->last_step()};
+  std::map<std::string, double> row;
+  for (const OutputQuantity& q : kOutputQuantities) row[std::string(q.name)] = q.value(sample);
   record_.series.append(row);
   if (o.counts.max_overlap > options_.overlap_limit)
     throw SolverError(fmt::format("overlap {:.3g} of the mean radius exceeds the limit {} (k_n too small for this rate?)",
                                   o.counts.max_overlap, options_.overlap_limit));
-  if (!std::isfinite(rh.viscosity)) throw SolverError("the viscosity is not finite");
+  if (!std::isfinite(o.rheology.viscosity)) throw SolverError("the viscosity is not finite");
 }
 
 void Simulation::record_snapshot(double t) {
@@ -313,36 +248,26 @@ int Simulation::run() {
 }
 
 namespace {
+
+// The --json "stats" object: every counter of the table, the cost breakdown under "cost".
 nlohmann::json stats_json(const IntegratorStats& s) {
-  return {{"steps", s.steps},
-          {"rhs_evals", s.rhs_evals},
-          {"newton_iters", s.newton_iters},
-          {"error_test_fails", s.error_test_fails},
-          {"nonlinear_fails", s.nonlinear_fails},
-          {"linear_setups", s.linear_setups},
-          {"newton_refreshes", s.newton_refreshes},
-          {"events", s.root_events},
-          {"reinits", s.reinits},
-          {"rebuilds", s.rebuilds},
-          {"wall_seconds", s.wall_seconds},
-          {"cost",
-           {{"assembly_seconds", s.assembly_seconds},
-            {"factorization_seconds", s.factorization_seconds},
-            {"solve_seconds", s.solve_seconds},
-            {"factorizations", s.factorizations},
-            {"pcg_iterations", s.pcg_iterations},
-            {"newton_setup_seconds", s.newton_setup_seconds},
-            {"newton_factorization_seconds", s.newton_factorization_seconds},
-            {"newton_solve_seconds", s.newton_solve_seconds},
-            {"newton_factorizations", s.newton_factorizations},
-            {"gmres_iterations", s.gmres_iterations}}}};
+  nlohmann::json j, cost;
+  for (const IntegratorCounter& c : kIntegratorCounters) {
+    nlohmann::json& into = c.group == CounterGroup::cost ? cost : j;
+    if (c.count) into[std::string(c.name)] = s.*c.count;
+    else into[std::string(c.name)] = s.*c.seconds;
+  }
+  j["cost"] = cost;
+  return j;
 }
-const char* kSummaryKeys[] = {"viscosity", "N1", "N2", "pressure", "contacts_per_particle",
-                              "frictional_contacts_per_particle", "sliding_contacts_per_particle", "max_overlap",
-                              "min_gap", "shear_rate", "stress", "largest_cluster"};
-const std::pair<const char*, const char*> kComponents[] = {{"solvent", "viscosity_solvent"}, {"einstein", "viscosity_einstein"},
-                                                           {"hydro", "viscosity_hydro"},     {"contact", "viscosity_contact"},
-                                                           {"dashpot", "viscosity_dashpot"}, {"repulsion", "viscosity_repulsion"}};
+
+// `key` is a dotted path ("viscosity_components.solvent").
+nlohmann::json& at_key(nlohmann::json& j, std::string_view key) {
+  std::string pointer = "/" + std::string(key);
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  return j[nlohmann::json::json_pointer(pointer)];
+}
+
 }  // namespace
 
 nlohmann::json run_summary(const RunRecord& r) {
@@ -355,51 +280,34 @@ nlohmann::json run_summary(const RunRecord& r) {
   if (ts.rows() == 0) return j;
   const double strain = ts.column("strain").back();
   j["strain"] = strain - r.start_strain;
-  for (const char* k : kSummaryKeys) j[k] = ts.column(k).back();
-  nlohmann::json comp, mean, mean_comp;
+  nlohmann::json mean;
   const double half = r.start_strain + 0.5 * (strain - r.start_strain);
-  for (const auto& [name, column] : kComponents) {
-    comp[name] = ts.column(column).back();
-    mean_comp[name] = ts.mean_since(column, half);
+  for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary)) {
+    at_key(j, q->summary_key()) = ts.column(*q).back();
+    at_key(mean, q->summary_key()) = ts.mean_since(*q, half);
   }
-  j["viscosity_components"] = comp;
-  for (const char* k : kSummaryKeys) mean[k] = ts.mean_since(k, half);
-  mean["viscosity_components"] = mean_comp;
   mean["from_strain"] = half - r.start_strain;
   j["mean"] = mean;
   j["stats"] = stats_json(r.stats);
   return j;
 }
 
-nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control) {
-  const auto& rh = o.rheology;
-  const double n = static_cast<double>(o.particles);
-  nlohmann::json j = {{"viscosity", rh.viscosity},
-                      {"viscosity_components",
-                       {{"solvent", rh.solvent},
-                        {"einstein", rh.einstein},
-                        {"hydro", rh.hydro},
-                        {"contact", rh.contact},
-                        {"dashpot", rh.dashpot},
-                        {"repulsion", rh.repulsion}}},
-                      {"N1", rh.n1},
-                      {"N2", rh.n2},
-                      {"pressure", rh.pressure},
-                      {"contacts_per_particle", 2 * o.counts.contacts / n},
-                      {"frictional_contacts_per_particle", 2 * o.counts.frictional / n},
-                      {"sliding_contacts_per_particle", 2 * o.counts.sliding / n},
-                      {"max_overlap", o.counts.max_overlap},
-                      {"min_gap", o.counts.min_gap},
-                      {"strain", o.strain},
-                      {"n", o.particles},
-                      {"phi", o.phi},
-                      {"shear_rate", o.shear_rate * reference_rate},
-                      {"control", control == FlowControl::rate ? "rate" : "stress"}};
+nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control,
+                                   const ContactClusters& clusters) {
+  const IntegratorStats no_steps;
+  const QuantitySample sample{o, reference_rate, clusters, no_steps};
+  nlohmann::json j;
+  for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary))
+    at_key(j, q->summary_key()) = q->value(sample);
+  j["strain"] = o.strain;
+  j["n"] = o.particles;
+  j["phi"] = o.phi;
+  j["control"] = control == FlowControl::rate ? "rate" : "stress";
   const Mat3 total = o.stress.total() / solvent_viscosity / o.shear_rate;
   j["stress_tensor"] = {{total(0, 0), total(0, 1), total(0, 2)}, {total(1, 0), total(1, 1), total(1, 2)},
                         {total(2, 0), total(2, 1), total(2, 2)}};
-  j["stress_eigenvalues"] = rh.total_eigenvalues;
-  j["contact_stress_eigenvalues"] = rh.contact_eigenvalues;
+  j["stress_eigenvalues"] = o.rheology.total_eigenvalues;
+  j["contact_stress_eigenvalues"] = o.rheology.contact_eigenvalues;
   return j;
 }
 

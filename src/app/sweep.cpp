@@ -57,12 +57,11 @@ SteadyMean steady_mean(const std::vector<double>& values, const std::vector<doub
 }
 
 const std::vector<std::string>& steady_columns() {
-  static const std::vector<std::string> columns = {
-      "viscosity",          "viscosity_solvent", "viscosity_einstein",    "viscosity_hydro",
-      "viscosity_contact",  "viscosity_dashpot", "viscosity_repulsion",   "shear_rate",
-      "stress",             "N1",                "N2",                    "pressure",
-      "contacts_per_particle", "frictional_contacts_per_particle", "sliding_contacts_per_particle",
-      "max_overlap",        "min_gap",           "largest_cluster"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> names;
+    for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary)) names.emplace_back(q->name);
+    return names;
+  }();
   return columns;
 }
 
@@ -195,10 +194,10 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, 
     t.set("method", c ? c->integrator.method : std::string());
     for (const auto& col : steady_columns()) t.set(col, s.means.count(col) ? s.means.at(col) : SteadyMean{});
     t.set("max_overlap_peak", s.max_overlap_peak);
-    t.set("samples", static_cast<double>(s.means.count("viscosity") ? s.means.at("viscosity").samples : 0));
-    t.set("wall_seconds", s.stats.wall_seconds);
-    t.set("steps", static_cast<double>(s.stats.steps));
-    t.set("rhs_evals", static_cast<double>(s.stats.rhs_evals));
+    const std::string eta = QuantityName("viscosity").str();
+    t.set("samples", static_cast<double>(s.means.count(eta) ? s.means.at(eta).samples : 0));
+    for (const IntegratorCounter& counter : kIntegratorCounters)
+      if (counter.in_sweep) t.set(std::string(counter.name), counter.value(s.stats));
     t.set("diagnosis", s.diagnosis);
   }
   return t;
@@ -252,14 +251,15 @@ int command_sweep(const SweepCommand& c) {
   std::map<std::string, int> statuses;
   for (std::size_t k = 0; k < table.rows(); ++k) ++statuses[table.cell(k, "status")];
   info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}\n", "run", "status", "eta_r (mean ± s.e.)", "Z", "overlap");
+  const std::string eta = QuantityName("viscosity").str(), z = QuantityName("contacts_per_particle").str();
   for (std::size_t k = 0; k < table.rows(); ++k) {
     const auto num = [&](const std::string& col) {
       const std::string s = table.cell(k, col);
       return s.empty() ? nan : std::stod(s);
     };
     info << fmt::format("{:<40} {:<11} {:>22} {:>7} {:>9}\n", table.cell(k, "run"), table.cell(k, "status"),
-                        std::isnan(num("viscosity")) ? "" : fmt::format("{:.4g} ± {:.2g}", num("viscosity"), num("viscosity_err")),
-                        std::isnan(num("contacts_per_particle")) ? "" : fmt::format("{:.2f}", num("contacts_per_particle")),
+                        std::isnan(num(eta)) ? "" : fmt::format("{:.4g} ± {:.2g}", num(eta), num(eta + "_err")),
+                        std::isnan(num(z)) ? "" : fmt::format("{:.2f}", num(z)),
                         std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")));
   }
   std::string counts;

@@ -84,8 +84,9 @@ TEST(RunLifecycle, sigint_exits_130_and_restart_repeats_the_uninterrupted_rows) 
   const oobleck::RunRecord b = oobleck::read_run_file(cut);
   EXPECT_EQ(b.status, "finished");
   ASSERT_EQ(a.series.rows(), b.series.rows());
-  for (const char* name : {"strain", "viscosity", "N1", "contacts_per_particle", "max_overlap"})
-    EXPECT_EQ(a.series.column(name), b.series.column(name)) << name;  // bit for bit
+  const oobleck::QuantityName compared[] = {"strain", "viscosity", "N1", "contacts_per_particle", "max_overlap"};
+  for (const oobleck::QuantityName name : compared)
+    EXPECT_EQ(a.series.column(name), b.series.column(name)) << name.str();  // bit for bit
 }
 
 TEST(RunLifecycle, solver_failure_exits_3_keeping_rows_checkpoint_and_a_diagnosis) {

@@ -1,5 +1,6 @@
 // Everything a run produces, in memory, and its self-describing HDF5 file (run.h5):
-// parameters, time series with units, snapshots, the exact-restart checkpoint, counters.
+// parameters, time series with units and descriptions, snapshots, the exact-restart
+// checkpoint, counters.
 // The file is always replaced atomically (temporary + rename). Not the simulation loop.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "oobleck/app/output_quantities.hpp"
 #include "oobleck/contacts/contact_law.hpp"
 #include "oobleck/geometry/configuration.hpp"
 #include "oobleck/geometry/pair_list.hpp"
@@ -17,24 +19,33 @@
 
 namespace oobleck {
 
-// Named columns of equal length; units per column.
+// Named columns of equal length, each with units and a description (from the quantity table
+// when a run records them, from the file when one is read). Lookups take a QuantityName: a
+// literal that names no output quantity does not compile.
 class TimeSeries {
  public:
-  void add_column(const std::string& name, const std::string& units);
-  void append(const std::map<std::string, double>& row);  // every column must be present
+  // Adds an empty column (NaN for the rows already there); an existing name is kept as it is.
+  void add_column(const std::string& name, const std::string& units, const std::string& description = "");
+  void add_column(const OutputQuantity& q);
+  // Throws std::invalid_argument if the row lacks a column or has one the series does not.
+  void append(const std::map<std::string, double>& row);
   std::size_t rows() const { return rows_; }
   void truncate(std::size_t rows);
-  const std::vector<std::string>& names() const { return names_; }
-  const std::vector<double>& column(const std::string& name) const { return columns_.at(name); }
-  bool has(const std::string& name) const { return columns_.count(name) > 0; }
+  const std::vector<std::string>& names() const { return names_; }  // in the order added
+  // Throws std::out_of_range (naming the column) if the series lacks it.
+  const std::vector<double>& column(QuantityName name) const;
+  bool has(QuantityName name) const { return columns_.count(name.str()) > 0; }
+  // By the name a file gives (any name, also one this version does not know).
+  const std::vector<double>& stored_column(const std::string& name) const;
   const std::string& units(const std::string& name) const { return units_.at(name); }
+  const std::string& description(const std::string& name) const { return descriptions_.at(name); }
   // Mean of a column over rows with strain ≥ from (for the "last half" summaries).
-  double mean_since(const std::string& name, double from) const;
+  double mean_since(QuantityName name, double from) const;
 
  private:
   std::vector<std::string> names_;
   std::map<std::string, std::vector<double>> columns_;
-  std::map<std::string, std::string> units_;
+  std::map<std::string, std::string> units_, descriptions_;
   std::size_t rows_ = 0;
 };
 

@@ -62,10 +62,12 @@ class Simulation {
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
 };
 
-// η_r and the components, N1, N2, Π, contacts, overlaps of the last row, the means over
-// the last half, n, φ, strain and the counters (interface.md's --json object).
+// The summary quantities of kOutputQuantities (η_r and its components, N1, N2, Π, contacts,
+// overlaps, ...) of the last row and their means over the last half, n, φ, strain and the
+// counters of kIntegratorCounters (interface.md's --json object).
 nlohmann::json run_summary(const RunRecord& r);
-// The same quantities for one observation (oobleck evaluate).
-nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control);
+// The same quantities for one observation (oobleck evaluate), with the stress tensor.
+nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control,
+                                   const ContactClusters& clusters);
 
 }  // namespace oobleck

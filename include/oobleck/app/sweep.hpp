@@ -33,7 +33,8 @@ struct SteadyMean {
 SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain,
                        double skip_fraction = 0.5, int blocks = 8);
 
-// The time-series columns every sweep row reports as mean ± error.
+// The time-series columns every sweep row reports as mean ± error: the summary quantities of
+// kOutputQuantities (app/output_quantities.hpp), in table order.
 const std::vector<std::string>& steady_columns();
 
 // Steady statistics of one run file.
@@ -178,7 +179,7 @@ struct SweepCommand {
 };
 
 // One row per point: coordinates, status, identity, steady means ± errors (steady_columns()),
-// overlap peak, counters. Points without a run file get status "missing".
+// overlap peak, the counters marked in_sweep. Points without a run file get status "missing".
 CsvTable sweep_table(const std::vector<RunPoint>& points, const std::filesystem::path& root,
                      double skip_fraction = 0.5, int blocks = 8);
 
