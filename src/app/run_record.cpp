@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <variant>
 
@@ -86,10 +88,24 @@ void write_series(hdf5::Group& ts, const TimeSeries& series) {
   ts.write_attribute("columns", order);
 }
 
+// The columns in the order the `columns` attribute gives (older files: name order).
+std::vector<std::string> stored_order(const hdf5::Group& ts) {
+  const std::vector<std::string> present = ts.child_names();
+  std::vector<std::string> order;
+  if (ts.has_attribute("columns")) {
+    std::stringstream listed(ts.read_attribute_string("columns"));
+    for (std::string name; std::getline(listed, name, ',');)
+      if (std::find(present.begin(), present.end(), name) != present.end()) order.push_back(name);
+  }
+  for (const auto& name : present)
+    if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
+  return order;
+}
+
 TimeSeries read_series(const hdf5::Group& ts) {
   TimeSeries series;
   std::map<std::string, std::vector<double>> cols;
-  for (const auto& name : ts.child_names()) {
+  for (const auto& name : stored_order(ts)) {
     const hdf5::Dataset d = ts.dataset(name);
     auto text = [&](const char* a) { return d.has_attribute(a) ? d.read_attribute_string(a) : std::string(); };
     series.add_column(name, text("units"), text("description"));

@@ -156,9 +156,9 @@ class QuantityName {
     if (!quantity_) throw std::invalid_argument("'" + std::string(name) + "' is not an output quantity");
   }
   QuantityName(const std::string& name) : QuantityName(std::string_view(name)) {}
-  QuantityName(const OutputQuantity& q) : quantity_(&q) {}
+  constexpr QuantityName(const OutputQuantity& q) : quantity_(&q) {}
 
-  const OutputQuantity& quantity() const { return *quantity_; }
+  constexpr const OutputQuantity& quantity() const { return *quantity_; }
   std::string str() const { return std::string(quantity_->name); }
 
  private:
