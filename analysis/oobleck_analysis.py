@@ -33,24 +33,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
 __all__ = [
-    "Run", "Snapshot", "open_run", "steady_mean", "rate_axis", "stress_axis", "rate_label",
+    "Run", "Series", "Snapshot", "open_run", "steady_mean", "rate_axis", "stress_axis", "rate_label",
     "stress_label", "save_figure", "find_runs", "collect_rows", "write_csv", "group_rows",
     "mu_linestyle", "tidy_log_ticks", "minimum_image", "add_common_arguments", "plt",
 ]
 
-# Names of the time-series columns, as written by src/app/simulation.cpp.
-VISCOSITY_COMPONENTS = ["viscosity_solvent", "viscosity_einstein", "viscosity_hydro",
-                        "viscosity_contact", "viscosity_dashpot", "viscosity_repulsion"]
+# Names, units and descriptions of the time series come from the run file (oobleck writes its
+# quantity table, include/oobleck/app/output_quantities.hpp, into /timeseries). Only the
+# pairing of the eigenvalue columns is named here; Run.series checks these names too.
 STRESS_EIGENVALUES = ["stress_eigenvalue_1", "stress_eigenvalue_2", "stress_eigenvalue_3"]
 CONTACT_STRESS_EIGENVALUES = ["contact_stress_eigenvalue_1", "contact_stress_eigenvalue_2",
                               "contact_stress_eigenvalue_3"]
-# Columns whose steady mean goes into a collected row (when present in the file).
-ROW_COLUMNS = (["viscosity"] + VISCOSITY_COMPONENTS
-               + ["shear_rate", "stress", "N1", "N2", "pressure", "contacts_per_particle",
-                  "frictional_contacts_per_particle", "sliding_contacts_per_particle",
-                  "max_overlap", "min_gap", "largest_cluster", "percolation_x", "percolation_y",
-                  "percolation_z"]
-               + STRESS_EIGENVALUES + CONTACT_STRESS_EIGENVALUES)
+# Report levels (the dataset attribute `report`) whose columns are averaged into table rows.
+AVERAGED_REPORTS = ("observable", "summary")
 
 PRL_FACTOR = 2.0  # model.md: "the PRL's Γ̇ is probably 2x this one" (an inferred mapping)
 
@@ -103,14 +98,46 @@ class Snapshot:
         return minimum_image(self.positions[self.j] - self.positions[self.i], self.box, self.strain)
 
 
+class Series(dict):
+    """Time-series columns, name -> 1-D numpy array, in the file's order.
+
+    When the file declares its quantities (a `columns` attribute on /timeseries, written by
+    oobleck with its quantity table), asking for a name it does not declare — `name in
+    series`, `series[name]`, `series.get(name)` — raises KeyError: a misspelt name fails
+    instead of silently reading nothing. Files without the declaration behave as a dict.
+    """
+
+    def __init__(self, declared):
+        super().__init__()
+        self.declared = declared
+
+    def _check(self, name):
+        if self.declared and not dict.__contains__(self, name):
+            raise KeyError(f"'{name}' is not a time series of this run file "
+                           f"(it has: {', '.join(self.keys())})")
+
+    def __contains__(self, name):
+        self._check(name)
+        return dict.__contains__(self, name)
+
+    def __getitem__(self, name):
+        self._check(name)
+        return dict.__getitem__(self, name)
+
+    def get(self, name, default=None):
+        self._check(name)
+        return dict.get(self, name, default)
+
+
 class Run:
     """One run.h5 file, read completely into memory (it is closed after reading).
 
     path, attrs (root: format, version, status, start_strain, end_strain, diagnosis),
     parameters (every /parameters attribute, dotted case keys, plus case_toml),
-    series (name -> 1-D numpy array), units (name -> units string),
-    snapshots (list of Snapshot, in order), stats (/stats attributes),
-    n and phi (from the initial configuration).
+    series (Series: name -> 1-D numpy array), and per column, from the dataset attributes:
+    units, descriptions (short enough for legends), reports (series | observable | summary)
+    and summary_keys (the --json key, e.g. viscosity_components.hydro); snapshots (list of
+    Snapshot, in order), stats (/stats attributes), n and phi (from the initial configuration).
     """
 
     def __init__(self, path):
@@ -122,11 +149,20 @@ class Run:
                                  f"(format attribute 'oobleck-run-1' missing)")
             self.parameters = ({k: _native(v) for k, v in f["parameters"].attrs.items()}
                                if "parameters" in f else {})
-            self.series, self.units = {}, {}
-            if "timeseries" in f:
-                for name, d in f["timeseries"].items():
+            ts = f["timeseries"] if "timeseries" in f else None
+            listed = _native(ts.attrs["columns"]).split(",") if ts is not None and "columns" in ts.attrs else []
+            self.series = Series(declared=bool(listed))
+            self.units, self.descriptions, self.reports, self.summary_keys = {}, {}, {}, {}
+            if ts is not None:
+                for name in [c for c in listed if c in ts] + [c for c in ts if c not in listed]:
+                    d = ts[name]
                     self.series[name] = np.asarray(d[...], dtype=float).ravel()
                     self.units[name] = _native(d.attrs.get("units", ""))
+                    self.descriptions[name] = _native(d.attrs.get("description", "")) or name
+                    if "report" in d.attrs:
+                        self.reports[name] = _native(d.attrs["report"])
+                    if "summary_key" in d.attrs:
+                        self.summary_keys[name] = _native(d.attrs["summary_key"])
             self.snapshots = []
             if "snapshots" in f:
                 keys = sorted(f["snapshots"].keys(), key=lambda s: int(s) if s.isdigit() else 1 << 60)
@@ -169,7 +205,27 @@ class Run:
 
     @property
     def strain(self):
-        return self.series.get("strain", np.zeros(0))
+        return dict.get(self.series, "strain", np.zeros(0))
+
+    def averaged_columns(self):
+        """The columns whose steady means go into a table row, in file order: those the file
+        reports as observable or summary (a file without reports: all but strain and time)."""
+        if self.reports:
+            return [c for c in self.series if self.reports.get(c) in AVERAGED_REPORTS]
+        return [c for c in self.series if c not in ("strain", "time")]
+
+    def viscosity_components(self):
+        """The additive parts of η_r (their --json keys are viscosity_components.*), in file
+        order; for a file without summary keys, the viscosity_* columns."""
+        if self.summary_keys:
+            return [c for c in self.series
+                    if self.summary_keys.get(c, "").startswith("viscosity_components.")]
+        return [c for c in self.series if c.startswith("viscosity_")]
+
+    def axis_label(self, name):
+        """'description (units)' of a column, for axes and legends."""
+        units = self.units.get(name, "")
+        return f"{self.descriptions.get(name, name)} ({units})" if units else self.descriptions.get(name, name)
 
     def column(self, name):
         """A time-series column, or an array of NaN (same length as strain) if absent."""
@@ -365,10 +421,12 @@ def find_runs(paths):
 
 
 def run_row(run, skip_fraction=0.5, blocks=8):
-    """One table row for a run: identity, parameters, and steady means ± errors of ROW_COLUMNS.
+    """One table row for a run: identity, parameters, and steady means ± errors of the
+    columns the file reports as averaged (Run.averaged_columns).
 
     Keys: path, name, status, control, n, phi, mu, kn, kt, target_rate, target_stress,
-    end_strain, rows, then for each column c present: c (mean) and c_err (standard error).
+    end_strain, rows, then for each averaged column c: c (mean) and c_err (standard error);
+    viscosity, shear_rate, stress and largest_cluster are always there (NaN if absent).
     largest_cluster is also given divided by n as largest_cluster_fraction(_err).
     """
     p = run.parameters
@@ -380,10 +438,10 @@ def run_row(run, skip_fraction=0.5, blocks=8):
         "end_strain": float(run.strain[-1]) if len(run.strain) else math.nan,
         "rows": len(run.strain),
     }
-    for c in ROW_COLUMNS:
-        if c in run.series:
-            row[c], row[c + "_err"] = run.steady(c, skip_fraction, blocks)
-        else:
+    for c in run.averaged_columns():
+        row[c], row[c + "_err"] = run.steady(c, skip_fraction, blocks)
+    for c in ("viscosity", "shear_rate", "stress", "largest_cluster"):  # used below and by the scripts
+        if c not in run.series:  # (a name the file's table lacks raises KeyError here)
             row[c], row[c + "_err"] = math.nan, math.nan
     if run.n:
         row["largest_cluster_fraction"] = row["largest_cluster"] / run.n

@@ -34,14 +34,13 @@ import numpy as np
 import oobleck_analysis as oa
 from oobleck_analysis import plt
 
-COMPONENT_STYLE = {
-    "viscosity_solvent": ("solvent", "tab:gray"),
-    "viscosity_einstein": ("Einstein 5φ/2", "tab:brown"),
-    "viscosity_hydro": ("hydro (lubrication)", "tab:blue"),
-    "viscosity_contact": ("contact (springs)", "tab:red"),
-    "viscosity_dashpot": ("dashpot", "tab:orange"),
-    "viscosity_repulsion": ("repulsion", "tab:green"),
-}
+# Colours of the viscosity components, in the file's order (labels come from the file).
+COMPONENT_COLOURS = ["tab:gray", "tab:brown", "tab:blue", "tab:red", "tab:orange", "tab:green",
+                     "tab:purple", "tab:pink", "tab:olive", "tab:cyan"]
+# The contact counts of the bottom panel: (column, line style, colour); labels from the file.
+CONTACT_LINES = (("contacts_per_particle", "-", "tab:blue"),
+                 ("frictional_contacts_per_particle", "--", "tab:purple"),
+                 ("sliding_contacts_per_particle", ":", "tab:cyan"))
 
 
 def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
@@ -60,9 +59,8 @@ def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
                         label=rf"steady $\eta_r$ = {mean:.4g} ± {np.nan_to_num(err):.2g}")
             start = strain.min() + skip_fraction * (strain.max() - strain.min())
             top.axvspan(start, strain.max(), color="0.9", zorder=0)
-    for col, (label, colour) in COMPONENT_STYLE.items():
-        if col not in run.series:
-            continue
+    for k, col in enumerate(run.viscosity_components()):
+        label, colour = run.descriptions[col], COMPONENT_COLOURS[k % len(COMPONENT_COLOURS)]
         y = run.series[col]
         if not linear and np.any(np.isfinite(y) & (y <= 0)):
             masked.append(label)
@@ -78,12 +76,10 @@ def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
     top.legend(fontsize=7, ncol=2, loc="best")
     top.grid(True, which="both", alpha=0.3)
 
-    for col, label, style, colour in (
-            ("contacts_per_particle", "contacts / particle", "-", "tab:blue"),
-            ("frictional_contacts_per_particle", "frictional (|F_t| > 0)", "--", "tab:purple"),
-            ("sliding_contacts_per_particle", "sliding", ":", "tab:cyan")):
+    for col, style, colour in CONTACT_LINES:
         if col in run.series:
-            bottom.plot(strain, run.series[col], color=colour, ls=style, lw=1.5, label=label)
+            bottom.plot(strain, run.series[col], color=colour, ls=style, lw=1.5,
+                        label=run.descriptions[col])
     bottom.set_ylabel("contacts per particle")
     bottom.set_xlabel("strain γ")
     bottom.grid(True, alpha=0.3)
@@ -91,7 +87,7 @@ def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
     if "max_overlap" in run.series:
         right = bottom.twinx()
         right.plot(strain, 100 * run.series["max_overlap"], color="tab:red", lw=1,
-                   label="max overlap")
+                   label=run.descriptions["max_overlap"])
         right.set_ylabel(f"max overlap (% of {run.units.get('max_overlap', 'mean radius')})",
                          color="tab:red")
         right.tick_params(axis="y", colors="tab:red")

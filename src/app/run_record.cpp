@@ -75,14 +75,18 @@ const char* report_name(QuantityReport r) {
 }
 
 // /timeseries: one dataset per column with units, description and (for a quantity of the
-// table) how far it is reported; the group's `columns` attribute lists them in table order.
+// table) how far it is reported and its --json key; the group's `columns` attribute lists
+// them in table order.
 void write_series(hdf5::Group& ts, const TimeSeries& series) {
   std::string order;
   for (const auto& name : series.names()) {
     hdf5::Dataset d = ts.write(name, series.stored_column(name));
     d.write_attribute("units", series.units(name));
     d.write_attribute("description", series.description(name));
-    if (const OutputQuantity* q = find_quantity(name)) d.write_attribute("report", report_name(q->report));
+    if (const OutputQuantity* q = find_quantity(name)) {
+      d.write_attribute("report", report_name(q->report));
+      if (q->reported_in(QuantityReport::summary)) d.write_attribute("summary_key", std::string(q->summary_key()));
+    }
     order += (order.empty() ? "" : ",") + name;
   }
   ts.write_attribute("columns", order);

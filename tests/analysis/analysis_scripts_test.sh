@@ -140,4 +140,74 @@ assert x[0] == 0.2 and "inferred" in label
 assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
 PY
 
+# Names and units come from the file: the quantity table oobleck writes into /timeseries.
+# Every column name the scripts use must be one the file declares (a misspelt name raises),
+# and a file without the declarations (an older oobleck) still works.
+PYTHONPATH="$analysis" "$python" - "$one" "$analysis" <<'PY' || fail "quantity names check failed"
+import ast, pathlib, sys
+import oobleck_analysis as oa
+run = oa.open_run(sys.argv[1])
+assert run.series.declared, "the run file does not declare its quantities (/timeseries columns)"
+names = set(run.series.keys())
+try:
+    "viscosty" in run.series
+    raise AssertionError("a misspelt column name did not raise")
+except KeyError:
+    pass
+for name in names:
+    assert run.units[name] and run.descriptions[name], f"{name}: units or description missing"
+parts = run.viscosity_components()
+assert len(parts) == 6 and all(p.startswith("viscosity_") for p in parts), parts
+row = oa.run_row(run)
+for c in run.averaged_columns():
+    assert c in row and c + "_err" in row, c
+assert "step_size" not in run.averaged_columns() and "percolation_x" in run.averaged_columns()
+
+# Every string the scripts use as a column name: series[...], units/descriptions[...],
+# "..." in X.series, column/steady/axis_label("..."), and the module-level name lists.
+used = set(oa.STRESS_EIGENVALUES + oa.CONTACT_STRESS_EIGENVALUES)
+series_attrs = {"series", "units", "descriptions", "reports", "summary_keys"}
+for path in sorted(pathlib.Path(sys.argv[2]).glob("*.py")):
+    tree = ast.parse(path.read_text(), str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Attribute) \
+                and node.value.attr in series_attrs and isinstance(node.slice, ast.Constant):
+            used.add(node.slice.value)
+        elif isinstance(node, ast.Compare) and isinstance(node.left, ast.Constant) \
+                and any(isinstance(c, ast.Attribute) and c.attr == "series" for c in node.comparators):
+            used.add(node.left.value)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
+                and node.func.attr in {"column", "steady", "axis_label", "get"} \
+                and isinstance(node.func.value, ast.Attribute) and node.func.value.attr in series_attrs | {"run"} \
+                and node.args and isinstance(node.args[0], ast.Constant):
+            used.add(node.args[0].value)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
+                and node.func.attr in {"column", "steady", "axis_label"} \
+                and node.args and isinstance(node.args[0], ast.Constant):
+            used.add(node.args[0].value)
+import timeseries
+used |= {col for col, _, _ in timeseries.CONTACT_LINES}
+unknown = sorted(n for n in used if isinstance(n, str) and n not in names)
+assert not unknown, f"analysis scripts use column names the run file does not declare: {unknown}"
+assert len(used) > 10, f"the scan found only {sorted(used)}"
+PY
+# A run file without the quantity declarations (as older versions wrote them).
+old="$tmp/old/run.h5"
+mkdir -p "$tmp/old"
+cp "$one" "$old"
+"$python" - "$old" <<'PY' || fail "could not strip the quantity attributes"
+import sys, h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    ts = f["timeseries"]
+    del ts.attrs["columns"]
+    for d in ts.values():
+        for a in ("description", "report", "summary_key"):
+            if a in d.attrs:
+                del d.attrs[a]
+PY
+script flow_curve.py "$old" --out "$fig/flow_curve_old"
+figure "$fig/flow_curve_old"
+script timeseries.py "$old" --out "$fig/timeseries_old"
+figure "$fig/timeseries_old"
+
 echo "analysis_scripts_test: OK (all figures written)"

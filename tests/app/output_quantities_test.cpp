@@ -111,6 +111,8 @@ TEST(RunRecord, every_quantity_is_a_dataset_with_the_tables_units_description_an
                       : q.reported_in(QuantityReport::observable) ? "observable"
                                                                   : "series")
         << name;
+    if (q.reported_in(QuantityReport::summary)) EXPECT_EQ(d.read_attribute_string("summary_key"), q.summary_key());
+    else EXPECT_FALSE(d.has_attribute("summary_key")) << name;
   }
   EXPECT_EQ(ts.child_names().size(), std::size(kOutputQuantities));
   EXPECT_EQ(ts.read_attribute_string("columns"), order);
