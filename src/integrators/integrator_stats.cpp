@@ -25,8 +25,10 @@ static_assert(every_member_has_one_row(), "kIntegratorCounters must list every m
 
 IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
   for (const IntegratorCounter& c : kIntegratorCounters) {
-    if (c.count) this->*c.count += o.*c.count;
-    else this->*c.seconds += o.*c.seconds;
+    if (c.count)
+      this->*c.count += o.*c.count;
+    else
+      this->*c.seconds += o.*c.seconds;
   }
   return *this;
 }
@@ -34,8 +36,10 @@ IntegratorStats& IntegratorStats::operator+=(const IntegratorStats& o) {
 IntegratorStats counters_since(const IntegratorStats& now, const IntegratorStats& before) {
   IntegratorStats d = now;
   for (const IntegratorCounter& c : kIntegratorCounters) {
-    if (c.count) d.*c.count -= before.*c.count;
-    else d.*c.seconds -= before.*c.seconds;
+    if (c.count)
+      d.*c.count -= before.*c.count;
+    else
+      d.*c.seconds -= before.*c.seconds;
   }
   return d;
 }

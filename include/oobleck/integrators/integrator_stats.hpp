@@ -38,9 +38,7 @@ struct IntegratorCounter {
   std::string_view description;
 
   constexpr std::string_view units() const { return count ? "1" : "s"; }
-  constexpr double value(const IntegratorStats& s) const {
-    return count ? static_cast<double>(s.*count) : s.*seconds;
-  }
+  constexpr double value(const IntegratorStats& s) const { return count ? static_cast<double>(s.*count) : s.*seconds; }
 };
 
 // clang-format off
