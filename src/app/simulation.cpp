@@ -283,6 +283,7 @@ nlohmann::json run_summary(const RunRecord& r) {
   nlohmann::json mean;
   const double half = r.start_strain + 0.5 * (strain - r.start_strain);
   for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary)) {
+    if (!ts.has(*q)) continue;  // a file from a version without this quantity
     at_key(j, q->summary_key()) = ts.column(*q).back();
     at_key(mean, q->summary_key()) = ts.mean_since(*q, half);
   }

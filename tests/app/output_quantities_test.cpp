@@ -165,3 +165,16 @@ TEST(Sweep, steady_columns_are_the_summary_quantities_in_table_order) {
   const RunStatistics s = run_statistics(smooth_run());
   for (const auto& name : expected) EXPECT_EQ(s.means.count(name), 1u) << name;
 }
+
+TEST(RunSummary, a_file_without_a_newer_quantity_still_summarizes_the_others) {
+  RunRecord r;
+  r.initial = oobleck::testing::random_configuration(8, 0.05, 1);
+  for (const char* name : {"strain", "viscosity"}) r.series.add_column(*find_quantity(name));
+  r.series.append({{"strain", 0.0}, {"viscosity", 3.0}});
+  r.series.append({{"strain", 1.0}, {"viscosity", 5.0}});
+  const nlohmann::json j = run_summary(r);
+  EXPECT_EQ(j["viscosity"].get<double>(), 5.0);
+  EXPECT_EQ(j["mean"]["viscosity"].get<double>(), 5.0);  // the last half: strain ≥ 0.5
+  EXPECT_FALSE(j.contains("largest_cluster"));
+  EXPECT_FALSE(j["mean"].contains("largest_cluster"));
+}
