@@ -157,6 +157,50 @@ std::string unquoted(const std::string& text) {
   return text;
 }
 
+// One line per run: status, steady η_r ± error, contacts per particle, overlap peak.
+void print_runs(std::ostream& info, const CsvTable& table) {
+  info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}\n", "run", "status", "eta_r (mean ± s.e.)", "Z", "overlap");
+  const std::string eta = QuantityName("viscosity").str(), z = QuantityName("contacts_per_particle").str();
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    const auto num = [&](const std::string& col) {
+      const std::string s = table.cell(k, col);
+      return s.empty() ? nan : std::stod(s);
+    };
+    info << fmt::format("{:<40} {:<11} {:>22} {:>7} {:>9}\n", table.cell(k, "run"), table.cell(k, "status"),
+                        std::isnan(num(eta)) ? "" : fmt::format("{:.4g} ± {:.2g}", num(eta), num(eta + "_err")),
+                        std::isnan(num(z)) ? "" : fmt::format("{:.2f}", num(z)),
+                        std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")));
+  }
+}
+
+// The --json object of a sweep: where, how many of each status, and every row of the table.
+nlohmann::json sweep_json(const std::string& name, const fs::path& root, const fs::path& csv,
+                          const std::map<std::string, int>& statuses, const BatchResult& result, const CsvTable& table) {
+  nlohmann::json j;
+  j["name"] = name;
+  j["root"] = fs::absolute(root).string();
+  j["csv"] = fs::absolute(csv).string();
+  j["counts"] = statuses;
+  j["this_time"] = {{"started", result.started},         {"finished", result.finished},
+                    {"failed", result.failed},           {"interrupted", result.interrupted},
+                    {"skipped", result.skipped},         {"not_started", result.not_started}};
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    nlohmann::json row;
+    for (const auto& col : table.columns()) {
+      const std::string s = table.cell(k, col);
+      char* end = nullptr;
+      const double x = s.empty() ? nan : std::strtod(s.c_str(), &end);
+      if (s.empty()) row[col] = nullptr;
+      else if (end && *end == '\0') row[col] = x;
+      else row[col] = s;
+    }
+    rows.push_back(row);
+  }
+  j["runs"] = rows;
+  return j;
+}
+
 }  // namespace
 
 CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, double skip_fraction, int blocks) {
@@ -250,18 +294,7 @@ int command_sweep(const SweepCommand& c) {
 
   std::map<std::string, int> statuses;
   for (std::size_t k = 0; k < table.rows(); ++k) ++statuses[table.cell(k, "status")];
-  info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}\n", "run", "status", "eta_r (mean ± s.e.)", "Z", "overlap");
-  const std::string eta = QuantityName("viscosity").str(), z = QuantityName("contacts_per_particle").str();
-  for (std::size_t k = 0; k < table.rows(); ++k) {
-    const auto num = [&](const std::string& col) {
-      const std::string s = table.cell(k, col);
-      return s.empty() ? nan : std::stod(s);
-    };
-    info << fmt::format("{:<40} {:<11} {:>22} {:>7} {:>9}\n", table.cell(k, "run"), table.cell(k, "status"),
-                        std::isnan(num(eta)) ? "" : fmt::format("{:.4g} ± {:.2g}", num(eta), num(eta + "_err")),
-                        std::isnan(num(z)) ? "" : fmt::format("{:.2f}", num(z)),
-                        std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")));
-  }
+  print_runs(info, table);
   std::string counts;
   for (const auto& [s, n] : statuses) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, s);
   info << fmt::format("\n{} runs: {}. Table: {}\n", table.rows(), counts, csv.string());
@@ -273,31 +306,7 @@ int command_sweep(const SweepCommand& c) {
     if (table.cell(k, "status") == "failed")
       info << fmt::format("  failed: {}: {}\n", table.cell(k, "run"), table.cell(k, "diagnosis"));
 
-  if (c.json) {
-    nlohmann::json j;
-    j["name"] = grid.name;
-    j["root"] = fs::absolute(root).string();
-    j["csv"] = fs::absolute(csv).string();
-    j["counts"] = statuses;
-    j["this_time"] = {{"started", result.started},         {"finished", result.finished},
-                      {"failed", result.failed},           {"interrupted", result.interrupted},
-                      {"skipped", result.skipped},         {"not_started", result.not_started}};
-    nlohmann::json rows = nlohmann::json::array();
-    for (std::size_t k = 0; k < table.rows(); ++k) {
-      nlohmann::json row;
-      for (const auto& col : table.columns()) {
-        const std::string s = table.cell(k, col);
-        char* end = nullptr;
-        const double x = s.empty() ? nan : std::strtod(s.c_str(), &end);
-        if (s.empty()) row[col] = nullptr;
-        else if (end && *end == '\0') row[col] = x;
-        else row[col] = s;
-      }
-      rows.push_back(row);
-    }
-    j["runs"] = rows;
-    std::cout << j.dump(2) << std::endl;
-  }
+  if (c.json) std::cout << sweep_json(grid.name, root, csv, statuses, result, table).dump(2) << std::endl;
   if (result.was_interrupted) return 130;
   if (statuses["failed"] > 0 || result.failed > 0) return 3;
   return 0;
