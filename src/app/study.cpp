@@ -1,11 +1,12 @@
 // What the studies share on the input side: their option values (ranges, lists) and the log-log slope.
+#include "oobleck/app/study.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include <fmt/format.h>
-
-#include "oobleck/app/study.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -37,7 +38,9 @@ std::vector<double> parse_range(const std::string& text, const std::string& opti
   if (colon == std::string::npos) return parse_number_list(text, option);
   const double a = parse_positive(trim(text.substr(0, colon)), option);
   const double b = parse_positive(trim(text.substr(colon + 1)), option);
-  if (b > a) throw InputError(fmt::format("{} {}: the range runs from the largest to the smallest value (a:b, a ≥ b)", option, text));
+  if (b > a)
+    throw InputError(
+        fmt::format("{} {}: the range runs from the largest to the smallest value (a:b, a ≥ b)", option, text));
   std::vector<double> out;
   for (double v = a; v >= b * (1 - 1e-9) && out.size() < 64; v /= factor) {
     // Decades: exact powers of ten times a's mantissa, not accumulated round-off.

@@ -1,12 +1,14 @@
 // The convergence study's plan and analysis: every integrator from one initial state over one
 // strain window, errors against a tight BDF reference, observed orders, work-precision.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
+#include "oobleck/app/study_convergence.hpp"
 
 #include <fmt/format.h>
 
-#include "oobleck/app/study_convergence.hpp"
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -151,7 +153,8 @@ std::optional<RichardsonCheck> richardson_check(const ConvergencePlan& plan, con
   }
   r.eta_distance = std::sqrt(num / den);
   r.finest_eta_error = a.points[fine].eta_error;
-  r.position_distance = extrapolated_position_distance(*final_snapshot(rc), *final_snapshot(rf), *final_snapshot(rr), q);
+  r.position_distance =
+      extrapolated_position_distance(*final_snapshot(rc), *final_snapshot(rf), *final_snapshot(rr), q);
   r.finest_position_error = a.points[fine].position_rms;
   return r;
 }
@@ -193,27 +196,33 @@ ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& 
   const double window = c.strain;
   const double largest_dt = *std::max_element(dts.begin(), dts.end());
   if (largest_dt > window / s.rows * (1 + 1e-9))
-    std::fprintf(stderr, "convergence study: dt %g exceeds the row spacing %g (strain %g / %d rows): fixed-step runs land on "
-                 "every row, so larger steps are cut to it (use fewer --rows)\n", largest_dt, window / s.rows, window, s.rows);
-  const double ratio = plan.atol_ratio = s.atol_ratio.value_or(c.parameters.integrator.atol / c.parameters.integrator.rtol);
+    std::fprintf(stderr,
+                 "convergence study: dt %g exceeds the row spacing %g (strain %g / %d rows): fixed-step runs land on "
+                 "every row, so larger steps are cut to it (use fewer --rows)\n",
+                 largest_dt, window / s.rows, window, s.rows);
+  const double ratio = plan.atol_ratio =
+      s.atol_ratio.value_or(c.parameters.integrator.atol / c.parameters.integrator.rtol);
   const double reference_rtol = plan.reference_rtol =
       s.reference_rtol.value_or(*std::min_element(rtols.begin(), rtols.end()) / 100);
-  if (!(reference_rtol > 1e-14)) throw InputError(fmt::format("the reference rtol {} is below CVODE's floor 1e-14", reference_rtol));
-  const std::vector<std::string> window_keys = {
-      fmt::format("run.strain={}", toml_value_text(window)),
-      fmt::format("run.output_interval={}", toml_value_text(window / s.rows)),
-      fmt::format("run.snapshot_interval={}", toml_value_text(window)),
-      fmt::format("run.checkpoint_interval={}", toml_value_text(window))};
-  plan.points.push_back(point("bdf", "reference", reference_rtol, window_keys,
-                              {"integrator.rtol=" + toml_value_text(reference_rtol),
-                               "integrator.atol=" + toml_value_text(reference_rtol * ratio), "integrator.rhs_tolerance=0"}));
+  if (!(reference_rtol > 1e-14))
+    throw InputError(fmt::format("the reference rtol {} is below CVODE's floor 1e-14", reference_rtol));
+  const std::vector<std::string> window_keys = {fmt::format("run.strain={}", toml_value_text(window)),
+                                                fmt::format("run.output_interval={}", toml_value_text(window / s.rows)),
+                                                fmt::format("run.snapshot_interval={}", toml_value_text(window)),
+                                                fmt::format("run.checkpoint_interval={}", toml_value_text(window))};
+  plan.points.push_back(
+      point("bdf", "reference", reference_rtol, window_keys,
+            {"integrator.rtol=" + toml_value_text(reference_rtol),
+             "integrator.atol=" + toml_value_text(reference_rtol * ratio), "integrator.rhs_tolerance=0"}));
   for (const auto& m : s.methods) {
     if (is_adaptive(m))
       for (double r : rtols)
-        plan.points.push_back(point(m, "rtol", r, window_keys,
-                                    {"integrator.rtol=" + toml_value_text(r), "integrator.atol=" + toml_value_text(r * ratio)}));
+        plan.points.push_back(
+            point(m, "rtol", r, window_keys,
+                  {"integrator.rtol=" + toml_value_text(r), "integrator.atol=" + toml_value_text(r * ratio)}));
     else
-      for (double dt : dts) plan.points.push_back(point(m, "dt", dt, window_keys, {"integrator.dt=" + toml_value_text(dt)}));
+      for (double dt : dts)
+        plan.points.push_back(point(m, "dt", dt, window_keys, {"integrator.dt=" + toml_value_text(dt)}));
   }
   return plan;
 }
@@ -269,7 +278,8 @@ ConvergenceAnalysis analyse_convergence(const ConvergencePlan& plan, const std::
   // The reference is confirmed when some extrapolant lands much closer to it than the finest
   // run of its method: a wrong reference would stop every error (and the extrapolant) at its own error.
   for (const RichardsonCheck& r : a.richardson)
-    if (std::isfinite(r.eta_ratio()) && !(a.best_ratio <= r.eta_ratio())) a.best_ratio = r.eta_ratio(), a.best_method = r.method;
+    if (std::isfinite(r.eta_ratio()) && !(a.best_ratio <= r.eta_ratio()))
+      a.best_ratio = r.eta_ratio(), a.best_method = r.method;
   a.reference_confirmed = std::isfinite(a.best_ratio) && a.best_ratio < 0.3;
   for (const auto& m : plan.methods) {
     std::vector<const ConvergenceMeasurement*> pts;

@@ -1,11 +1,11 @@
 // The convergence study's writers (study.csv, study.json, the summary paragraph, the cost
 // table) and the driver: check, prepare, plan, run, analyse, write.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "oobleck/app/study_convergence.hpp"
 #include "study_output.hpp"
@@ -102,10 +102,9 @@ nlohmann::json convergence_json(const ConvergencePlan& plan, const ConvergenceAn
   result["phi"] = a.phi;
   result["strain_window"] = plan.window;
   result["atol_ratio"] = plan.atol_ratio;
-  result["reference"] = {{"method", "bdf"},         {"rtol", plan.reference_rtol},
-                         {"atol", plan.reference_rtol * plan.atol_ratio},
-                         {"status", ref.status},    {"wall_seconds", ref.wall},
-                         {"rhs_evals", ref.rhs}};
+  result["reference"] = {
+      {"method", "bdf"},      {"rtol", plan.reference_rtol}, {"atol", plan.reference_rtol * plan.atol_ratio},
+      {"status", ref.status}, {"wall_seconds", ref.wall},    {"rhs_evals", ref.rhs}};
   add_measurements(plan, a, result);
   return result;
 }
@@ -118,42 +117,53 @@ std::string cost_sentence(const ConvergencePlan& plan, const ConvergenceAnalysis
     for (std::size_t m = 0; m < plan.methods.size(); ++m) {
       const CostAtError& c = a.costs[m][t];
       if (c.reached())
-        ranked.emplace_back(c.seconds_per_strain, fmt::format("{} {}{} s", plan.methods[m], c.bound == "upper" ? "≤ " : "",
-                                                              number(c.seconds_per_strain, 3)));
+        ranked.emplace_back(
+            c.seconds_per_strain,
+            fmt::format("{} {}{} s", plan.methods[m], c.bound == "upper" ? "≤ " : "", number(c.seconds_per_strain, 3)));
     }
     std::sort(ranked.begin(), ranked.end());
     std::vector<std::string> names;
     for (auto& [v, n] : ranked) names.push_back(n);
-    cost_text.push_back(fmt::format("at {} η_r error: {}", percent(plan.target_errors[t], 2),
-                                    names.empty() ? std::string("no method reached it") : fmt::format("{}", fmt::join(names, ", "))));
+    cost_text.push_back(
+        fmt::format("at {} η_r error: {}", percent(plan.target_errors[t], 2),
+                    names.empty() ? std::string("no method reached it") : fmt::format("{}", fmt::join(names, ", "))));
   }
   return fmt::format("Wall seconds per unit strain {}.", fmt::join(cost_text, "; "));
 }
 
-std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAnalysis& a, const std::string& case_name) {
+std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAnalysis& a,
+                                const std::string& case_name) {
   const ConvergenceMeasurement& ref = a.points.front();
   const std::string which = fmt::format("{} (n = {}, φ = {:.3f})", case_name, a.n, a.phi);
   if (!a.have_reference)
-    return fmt::format("Convergence study of {} over strain {}: the reference run (BDF, rtol {}) did not finish ({}), so "
-                       "no error could be measured.", which, number(plan.window), number(plan.reference_rtol), ref.status);
+    return fmt::format(
+        "Convergence study of {} over strain {}: the reference run (BDF, rtol {}) did not finish ({}), so "
+        "no error could be measured.",
+        which, number(plan.window), number(plan.reference_rtol), ref.status);
   std::string text = fmt::format(
-      "Convergence study of {} over strain {} from one initial state, against BDF at rtol {} (atol {}; {} RHS evaluations, "
-      "{} s). ", which, number(plan.window), number(plan.reference_rtol), number(plan.reference_rtol * plan.atol_ratio),
+      "Convergence study of {} over strain {} from one initial state, against BDF at rtol {} (atol {}; {} RHS "
+      "evaluations, "
+      "{} s). ",
+      which, number(plan.window), number(plan.reference_rtol), number(plan.reference_rtol * plan.atol_ratio),
       number(ref.rhs, 6), number(ref.wall, 3));
   if (!a.best_method.empty())
-    text += fmt::format("Richardson extrapolation of {} lands {} the reference than its finest run ({}x the distance): "
-                        "the reference is {}. ",
-                        a.best_method, a.reference_confirmed ? "much closer to" : "no closer to", number(a.best_ratio, 2),
-                        a.reference_confirmed ? "confirmed" : "NOT confirmed (tighten --reference-rtol)");
+    text += fmt::format(
+        "Richardson extrapolation of {} lands {} the reference than its finest run ({}x the distance): "
+        "the reference is {}. ",
+        a.best_method, a.reference_confirmed ? "much closer to" : "no closer to", number(a.best_ratio, 2),
+        a.reference_confirmed ? "confirmed" : "NOT confirmed (tighten --reference-rtol)");
   std::vector<std::string> order_text;
   for (const ObservedOrder& o : a.orders)
-    order_text.push_back(fmt::format("{} {}{}{}", o.method, number(o.eta, 3), o.adaptive ? " (error ∝ rtol^slope)" : "",
-                                     o.excluded ? fmt::format(" ({} run(s) with η_r error > 10 % left out of the fit)", o.excluded)
-                                                : std::string()));
-  text += fmt::format("Observed orders (slope of log η_r-series error against log dt or log rtol): {}. ", fmt::join(order_text, ", "));
+    order_text.push_back(
+        fmt::format("{} {}{}{}", o.method, number(o.eta, 3), o.adaptive ? " (error ∝ rtol^slope)" : "",
+                    o.excluded ? fmt::format(" ({} run(s) with η_r error > 10 % left out of the fit)", o.excluded)
+                               : std::string()));
+  text += fmt::format("Observed orders (slope of log η_r-series error against log dt or log rtol): {}. ",
+                      fmt::join(order_text, ", "));
   text += cost_sentence(plan, a);
   if (a.failed)
-    text += fmt::format(" {} of {} runs did not finish (unstable or too loose: see study.csv).", a.failed, plan.points.size() - 1);
+    text += fmt::format(" {} of {} runs did not finish (unstable or too loose: see study.csv).", a.failed,
+                        plan.points.size() - 1);
   return text;
 }
 

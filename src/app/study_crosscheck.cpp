@@ -1,13 +1,14 @@
 // The crosscheck study's plan and analysis: one case with two integrators; how fast their
 // trajectories part, and whether their steady statistics agree within error bars.
+#include "oobleck/app/study_crosscheck.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 
-#include <fmt/format.h>
-
-#include "oobleck/app/study_crosscheck.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -74,7 +75,10 @@ void compare_statistics(const RunRecord& a, const RunRecord& b, double skip_frac
   const RunStatistics sa = run_statistics(a, skip_fraction, blocks);
   const RunStatistics sb = run_statistics(b, skip_fraction, blocks);
   const std::vector<std::pair<std::string, std::string>> compared = {
-      {"viscosity", "η_r"}, {"N1", "N1"}, {"contacts_per_particle", "Z"}, {"pressure", "pressure"},
+      {"viscosity", "η_r"},
+      {"N1", "N1"},
+      {"contacts_per_particle", "Z"},
+      {"pressure", "pressure"},
       {"frictional_contacts_per_particle", "frictional Z"}};
   bool known = true;
   for (std::size_t q = 0; q < compared.size(); ++q) {
@@ -85,17 +89,21 @@ void compare_statistics(const RunRecord& a, const RunRecord& b, double skip_frac
     c.against = sb.means.count(c.quantity) ? sb.means.at(c.quantity) : SteadyMean{};
     const double combined = std::hypot(c.reference.error, c.against.error);
     c.difference = c.against.mean - c.reference.mean;
-    if (combined > 0 && std::isfinite(combined)) c.sigmas = std::abs(c.difference) / combined;
-    else if (c.difference == 0) c.sigmas = 0;  // identical (e.g. no contacts in either)
+    if (combined > 0 && std::isfinite(combined))
+      c.sigmas = std::abs(c.difference) / combined;
+    else if (c.difference == 0)
+      c.sigmas = 0;  // identical (e.g. no contacts in either)
     c.in_verdict = q < 3;
     if (c.in_verdict) {
-      if (!std::isfinite(c.sigmas)) known = false;
-      else if (c.sigmas > out.worst_sigmas) out.worst_sigmas = c.sigmas, out.worst_label = c.label;
+      if (!std::isfinite(c.sigmas))
+        known = false;
+      else if (c.sigmas > out.worst_sigmas)
+        out.worst_sigmas = c.sigmas, out.worst_label = c.label;
     }
     c.agree = std::isfinite(c.sigmas) && c.sigmas <= threshold;
     out.statistics.push_back(c);
   }
-  out.verdict = !known                             ? CrosscheckVerdict::no_error_bars
+  out.verdict = !known                          ? CrosscheckVerdict::no_error_bars
                 : out.worst_sigmas <= threshold ? CrosscheckVerdict::agree
                                                 : CrosscheckVerdict::disagree;
 }
@@ -133,13 +141,17 @@ CrosscheckPlan plan_crosscheck(const CrosscheckStudy& s, const StudyContext& c) 
                             toml_value_text(*s.rtol * c.parameters.integrator.atol / c.parameters.integrator.rtol));
     }
     if (!is_adaptive(method) && s.dt) p.overrides.push_back("integrator.dt=" + toml_value_text(*s.dt));
-    if (!is_adaptive(method) && s.disp_max) p.overrides.push_back("integrator.disp_max=" + toml_value_text(*s.disp_max));
+    if (!is_adaptive(method) && s.disp_max)
+      p.overrides.push_back("integrator.disp_max=" + toml_value_text(*s.disp_max));
     return p;
   };
   plan.runs = {point("reference", s.reference), point("against", s.against)};
   if (!is_adaptive(s.against) && s.disp_max && c.parameters.integrator.dt)
-    std::fprintf(stderr, "crosscheck study: the case sets integrator.dt = %g, so --disp-max has no effect (give --dt, or a case "
-                 "without dt)\n", *c.parameters.integrator.dt);
+    std::fprintf(
+        stderr,
+        "crosscheck study: the case sets integrator.dt = %g, so --disp-max has no effect (give --dt, or a case "
+        "without dt)\n",
+        *c.parameters.integrator.dt);
   return plan;
 }
 
@@ -177,8 +189,8 @@ const SteadyComparison* CrosscheckAnalysis::statistic(const std::string& quantit
   return nullptr;
 }
 
-CrosscheckAnalysis analyse_crosscheck(const CrosscheckPlan& plan, const std::vector<StudyRun>& runs, double skip_fraction,
-                                      int blocks) {
+CrosscheckAnalysis analyse_crosscheck(const CrosscheckPlan& plan, const std::vector<StudyRun>& runs,
+                                      double skip_fraction, int blocks) {
   CrosscheckAnalysis out;
   if (runs[0].record) out.reference_status = runs[0].record->status, out.reference_stats = runs[0].record->stats;
   if (runs[1].record) out.against_status = runs[1].record->status, out.against_stats = runs[1].record->stats;

@@ -1,8 +1,8 @@
 // The crosscheck study's writers (study.csv, statistics.csv, study.json, the summary paragraph)
 // and the driver: check, prepare, plan, run, analyse, write.
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "oobleck/app/study_crosscheck.hpp"
 #include "study_output.hpp"
@@ -51,13 +51,15 @@ CsvTable statistics_table(const CrosscheckAnalysis& a) {
 
 std::string verdict_text(const CrosscheckPlan& plan, const CrosscheckAnalysis& a) {
   switch (a.verdict) {
-    case CrosscheckVerdict::not_compared: return "UNDETERMINED";
+    case CrosscheckVerdict::not_compared:
+      return "UNDETERMINED";
     case CrosscheckVerdict::no_error_bars:
       return "UNDETERMINED: no error bars for some steady mean (too few rows in the steady part: lengthen --strain)";
     case CrosscheckVerdict::agree:
-      return fmt::format("AGREE: mean η_r, N1 and contacts of {} and {} agree within {:g} standard errors (largest {:.2g}σ{})",
-                         plan.against, plan.reference, plan.agreement_sigmas, a.worst_sigmas,
-                         a.worst_label.empty() ? "" : ", " + a.worst_label);
+      return fmt::format(
+          "AGREE: mean η_r, N1 and contacts of {} and {} agree within {:g} standard errors (largest {:.2g}σ{})",
+          plan.against, plan.reference, plan.agreement_sigmas, a.worst_sigmas,
+          a.worst_label.empty() ? "" : ", " + a.worst_label);
     case CrosscheckVerdict::disagree:
       return fmt::format("DISAGREE: {} of {} and {} differ by {:.2g} standard errors (more than {:g})", a.worst_label,
                          plan.against, plan.reference, a.worst_sigmas, plan.agreement_sigmas);
@@ -73,8 +75,9 @@ nlohmann::json role_json(const std::string& method, const RunPoint& run, const s
 }
 
 nlohmann::json comparison_json(const SteadyComparison& c) {
-  return {{"quantity", c.quantity},      {"reference", json_mean(c.reference)}, {"against", json_mean(c.against)},
-          {"difference", json_number(c.difference)}, {"sigmas", json_number(c.sigmas)}, {"agree", c.agree},
+  return {{"quantity", c.quantity},          {"reference", json_mean(c.reference)},
+          {"against", json_mean(c.against)}, {"difference", json_number(c.difference)},
+          {"sigmas", json_number(c.sigmas)}, {"agree", c.agree},
           {"in_verdict", c.in_verdict}};
 }
 
@@ -117,13 +120,14 @@ std::string crosscheck_summary(const CrosscheckPlan& plan, const CrosscheckAnaly
     return fmt::format("Crosscheck of {} on {}: {} run {}, {} run {}: nothing to compare. Verdict: UNDETERMINED.",
                        plan.reference, case_name, plan.reference, a.reference_status, plan.against, a.against_status);
   const DivergenceFit& d = a.divergence;
-  const std::string growth =
-      std::isfinite(d.growth_rate)
-          ? fmt::format("as exp({:.3g} γ) (e-folding strain {})", d.growth_rate, number(d.e_folding_strain(), 3))
-          : std::string("without a measurable exponential rate");
+  const std::string growth = std::isfinite(d.growth_rate) ? fmt::format("as exp({:.3g} γ) (e-folding strain {})",
+                                                                        d.growth_rate, number(d.e_folding_strain(), 3))
+                                                          : std::string("without a measurable exponential rate");
   return fmt::format(
-      "Crosscheck of {} against {} on {} over strain {}. Trajectories: the RMS position difference grows {} (fit over {} "
-      "snapshots below 0.1 a1) and reaches {} a1 at the end; the η_r series differ by up to {}. Steady means (last {:g} %): "
+      "Crosscheck of {} against {} on {} over strain {}. Trajectories: the RMS position difference grows {} (fit over "
+      "{} "
+      "snapshots below 0.1 a1) and reaches {} a1 at the end; the η_r series differ by up to {}. Steady means (last "
+      "{:g} %): "
       "{}, {}, {}. Verdict: {}.",
       plan.against, plan.reference, case_name, number(plan.window), growth, d.points, number(a.final_divergence, 3),
       percent(a.max_eta_difference, 3), 100 * (1 - skip_fraction), means_text(a, "viscosity", "η_r", 4),

@@ -1,16 +1,17 @@
 // The studies' output boundary: result files, the figure through analysis/study_plots.py, the
 // command's printout, number formatting.
+#include "study_output.hpp"
+
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 
-#include <fmt/format.h>
-
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/methods_command.hpp"
-#include "study_output.hpp"
 
 namespace oobleck::study_detail {
 
@@ -23,7 +24,8 @@ namespace {
 fs::path find_plot_script(const fs::path& executable) {
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("OOBLECK_ANALYSIS_DIR")) candidates.push_back(fs::path(env) / "study_plots.py");
-  for (const fs::path& exe : {executable.empty() ? current_executable() : fs::absolute(executable), current_executable()}) {
+  for (const fs::path& exe :
+       {executable.empty() ? current_executable() : fs::absolute(executable), current_executable()}) {
     fs::path dir = exe.parent_path();
     for (int up = 0; up < 3 && !dir.empty(); ++up, dir = dir.parent_path()) {
       candidates.push_back(dir / "analysis" / "study_plots.py");
@@ -45,7 +47,8 @@ std::string draw_figure(const StudyContext& c, const StudyOptions& o) {
   std::error_code ec;
   fs::remove(log, ec);
   const JobOutcome out = run_job({"plot", {python.string(), script.string(), c.kind, c.out_dir.string()}, log});
-  if (out.exit_code != 0) return fmt::format("{} exited with {} (see {})", script.string(), out.exit_code, log.string());
+  if (out.exit_code != 0)
+    return fmt::format("{} exited with {} (see {})", script.string(), out.exit_code, log.string());
   if (!fs::exists(c.out_dir / "study.png")) return "the plot script wrote no study.png";
   return {};
 }
@@ -95,6 +98,8 @@ std::string percent(double v, int digits) {
 
 nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json json_mean(const SteadyMean& m) { return {{"mean", json_number(m.mean)}, {"error", json_number(m.error)}}; }
+nlohmann::json json_mean(const SteadyMean& m) {
+  return {{"mean", json_number(m.mean)}, {"error", json_number(m.error)}};
+}
 
 }  // namespace oobleck::study_detail

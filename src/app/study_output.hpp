@@ -5,11 +5,10 @@
 
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "oobleck/app/study_runs.hpp"
 #include "oobleck/app/sweep.hpp"
@@ -20,10 +19,10 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 // What a study writes: built from its plan and analysis by its writers.
 struct StudyDocument {
-  CsvTable table;                                          // study.csv
+  CsvTable table;                                              // study.csv
   std::vector<std::pair<std::string, CsvTable>> extra_tables;  // (file name, table)
-  nlohmann::json result;                                   // study.json (what --json prints)
-  std::string summary;                                     // summary.txt
+  nlohmann::json result;                                       // study.json (what --json prints)
+  std::string summary;                                         // summary.txt
   int exit_code = 0;
   std::filesystem::path out_dir;  // set by write_study_files
 };

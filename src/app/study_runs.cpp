@@ -1,13 +1,14 @@
 // The studies' run step: the prepared case and folders, the runs through the batch machinery,
 // and the distances between snapshots.
+#include "oobleck/app/study_runs.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include <fmt/format.h>
-
 #include "oobleck/app/simulation.hpp"
-#include "oobleck/app/study_runs.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/util/errors.hpp"
@@ -24,11 +25,12 @@ fs::path write_initial_from_run(const StudyOptions& o, const StudyContext& c) {
   const RunRecord r = read_run_file(o.initial_run);
   if (r.snapshots.empty()) throw InputError(o.initial_run, 0, "--initial: the run file has no snapshot");
   const Snapshot& last = r.snapshots.back();
-  const fs::path file =
-      c.out_dir / fmt::format("initial-from-{}-strain{:g}.h5", o.initial_run.parent_path().filename().string(), last.strain);
+  const fs::path file = c.out_dir / fmt::format("initial-from-{}-strain{:g}.h5",
+                                                o.initial_run.parent_path().filename().string(), last.strain);
   if (!fs::exists(file) || o.rerun) write_configuration(file, last.configuration);
   if (o.progress)
-    std::fprintf(stderr, "%s study: starting from %s at strain %g (its last snapshot; contact stretches start at zero)\n",
+    std::fprintf(stderr,
+                 "%s study: starting from %s at strain %g (its last snapshot; contact stretches start at zero)\n",
                  c.kind.c_str(), o.initial_run.c_str(), last.strain);
   return file;
 }
@@ -39,7 +41,8 @@ fs::path write_generated_initial(const StudyOptions& o, const StudyContext& c) {
   const fs::path file =
       c.out_dir / fmt::format("initial-n{}-phi{:g}-ratio{:g}-seed{}-{}.h5", s.n, s.phi, s.size_ratio, s.seed, s.box);
   if (!fs::exists(file) || o.rerun) {
-    if (o.progress) std::fprintf(stderr, "%s study: generating the initial configuration %s\n", c.kind.c_str(), file.c_str());
+    if (o.progress)
+      std::fprintf(stderr, "%s study: generating the initial configuration %s\n", c.kind.c_str(), file.c_str());
     write_configuration(file, initial_configuration(c.parameters));
   }
   return file;
@@ -60,8 +63,10 @@ StudyContext prepare_study(const StudyOptions& o, const std::string& kind) {
   c.runs_dir = c.out_dir / "runs";
   fs::create_directories(c.runs_dir);
   fs::path initial;
-  if (!o.initial_run.empty()) initial = write_initial_from_run(o, c);
-  else if (c.parameters.system.configuration.empty()) initial = write_generated_initial(o, c);
+  if (!o.initial_run.empty())
+    initial = write_initial_from_run(o, c);
+  else if (c.parameters.system.configuration.empty())
+    initial = write_generated_initial(o, c);
   if (!initial.empty()) {
     c.overrides.push_back("system.configuration=" + initial.string());
     c.parameters = load_case(o.case_file, c.overrides);

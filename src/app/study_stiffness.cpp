@@ -1,11 +1,13 @@
 // The stiffness study's plan and analysis: one case at several k_n (k_t scaled with it); does
 // the steady state depend on the particle stiffness?
-#include <algorithm>
-#include <cmath>
+#include "oobleck/app/study_stiffness.hpp"
 
 #include <fmt/format.h>
 
-#include "oobleck/app/study_stiffness.hpp"
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -29,7 +31,8 @@ std::size_t reference_level(const StiffnessPlan& plan, const std::vector<Stiffne
   std::size_t ref = 0;
   for (std::size_t k = 0; k < levels.size(); ++k)
     if (levels[k].status == "finished" &&
-        (levels[ref].status != "finished" || std::abs(std::log(plan.levels[k].scale)) < std::abs(std::log(plan.levels[ref].scale))))
+        (levels[ref].status != "finished" ||
+         std::abs(std::log(plan.levels[k].scale)) < std::abs(std::log(plan.levels[ref].scale))))
       ref = k;
   return ref;
 }
@@ -50,7 +53,8 @@ void compare_levels(const StiffnessPlan& plan, StiffnessAnalysis& a) {
       l.deviation_sigmas = 0;
     } else if (combined > 0 && std::isfinite(combined)) {
       l.deviation_sigmas = std::abs(l.viscosity.mean - r.viscosity.mean) / combined;
-      if (l.deviation_sigmas > a.largest_deviation) a.largest_deviation = l.deviation_sigmas, a.largest_deviation_at = k;
+      if (l.deviation_sigmas > a.largest_deviation)
+        a.largest_deviation = l.deviation_sigmas, a.largest_deviation_at = k;
     } else {
       a.errors_known = false;
     }
@@ -86,7 +90,8 @@ StiffnessPlan plan_stiffness(const StiffnessStudy& s, const StudyContext& c) {
     l.run.name = fmt::format("kn-scale{:g}", f);
     l.run.overrides = {fmt::format("run.strain={}", toml_value_text(plan.window)),
                        fmt::format("run.snapshot_interval={}", toml_value_text(plan.window / s.snapshots)),
-                       fmt::format("contact.kn={}", toml_value_text(l.kn)), fmt::format("contact.kt={}", toml_value_text(l.kt))};
+                       fmt::format("contact.kn={}", toml_value_text(l.kn)),
+                       fmt::format("contact.kt={}", toml_value_text(l.kt))};
     plan.levels.push_back(l);
   }
   return plan;
@@ -138,7 +143,8 @@ StiffnessAnalysis analyse_stiffness(const StiffnessPlan& plan, const std::vector
   compare_levels(plan, a);
   std::vector<double> ox, oy;
   for (std::size_t k = 0; k < a.levels.size(); ++k)
-    if (a.levels[k].contact_overlap_mean > 0) ox.push_back(plan.levels[k].kn), oy.push_back(a.levels[k].contact_overlap_mean);
+    if (a.levels[k].contact_overlap_mean > 0)
+      ox.push_back(plan.levels[k].kn), oy.push_back(a.levels[k].contact_overlap_mean);
   a.overlap_slope = log_log_slope(ox, oy);
   a.verdict = verdict_of(a);
   return a;
@@ -168,8 +174,10 @@ std::pair<double, double> weighted_slope(const std::vector<double>& x, const std
   double err = std::sqrt(sw / d);
   if (n > 2) {
     const double reduced = chi2 / static_cast<double>(n - 2);
-    if (!weighted) err *= std::sqrt(reduced);
-    else if (reduced > 1) err *= std::sqrt(reduced);
+    if (!weighted)
+      err *= std::sqrt(reduced);
+    else if (reduced > 1)
+      err *= std::sqrt(reduced);
   } else if (!weighted) {
     err = nan;
   }

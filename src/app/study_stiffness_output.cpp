@@ -1,9 +1,9 @@
 // The stiffness study's writers (study.csv, study.json, the summary paragraph) and the driver:
 // check, prepare, plan, run, analyse, write.
-#include <cmath>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <cmath>
 
 #include "oobleck/app/study_stiffness.hpp"
 #include "study_output.hpp"
@@ -52,7 +52,8 @@ nlohmann::json level_json(const StiffnessLevelPlan& p, const StiffnessLevel& l) 
           {"viscosity", json_mean(l.viscosity)},
           {"N1", json_mean(l.n1)},
           {"contacts_per_particle", json_mean(l.contacts)},
-          {"frictional_fraction", {{"mean", json_number(l.frictional_fraction)}, {"error", json_number(l.frictional_fraction_err)}}},
+          {"frictional_fraction",
+           {{"mean", json_number(l.frictional_fraction)}, {"error", json_number(l.frictional_fraction_err)}}},
           {"contact_overlap_mean", json_number(l.contact_overlap_mean)},
           {"max_overlap", json_mean(l.max_overlap)},
           {"max_overlap_peak", json_number(l.max_overlap_peak)},
@@ -66,17 +67,20 @@ std::string verdict_text(const StiffnessPlan& plan, const StiffnessAnalysis& a) 
   const std::string deviation =
       a.largest_deviation_at == a.reference
           ? std::string("all levels equal")
-          : fmt::format("largest deviation from k_n ×{:g}: {:+.3g} % at ×{:g} ({:.2g}σ)", plan.levels[a.reference].scale,
-                        100 * (w.viscosity.mean / r.viscosity.mean - 1), plan.levels[a.largest_deviation_at].scale,
-                        a.largest_deviation);
+          : fmt::format("largest deviation from k_n ×{:g}: {:+.3g} % at ×{:g} ({:.2g}σ)",
+                        plan.levels[a.reference].scale, 100 * (w.viscosity.mean / r.viscosity.mean - 1),
+                        plan.levels[a.largest_deviation_at].scale, a.largest_deviation);
   switch (a.verdict) {
-    case StiffnessVerdict::too_few_runs: return "UNDETERMINED: fewer than two runs finished";
-    case StiffnessVerdict::no_error_bars: return "UNDETERMINED: no error bars (too few steady rows: lengthen --strain)";
+    case StiffnessVerdict::too_few_runs:
+      return "UNDETERMINED: fewer than two runs finished";
+    case StiffnessVerdict::no_error_bars:
+      return "UNDETERMINED: no error bars (too few steady rows: lengthen --strain)";
     case StiffnessVerdict::no_slope_error:
-      return fmt::format("UNDETERMINED: d ln η_r/d ln k_n = {} without an error (need 3 or more levels, or error bars)", slope);
+      return fmt::format("UNDETERMINED: d ln η_r/d ln k_n = {} without an error (need 3 or more levels, or error bars)",
+                         slope);
     case StiffnessVerdict::independent:
-      return fmt::format("stiffness-INDEPENDENT within error bars: d ln η_r/d ln k_n = {} ± {} (not 2σ from 0); {}", slope,
-                         error, deviation);
+      return fmt::format("stiffness-INDEPENDENT within error bars: d ln η_r/d ln k_n = {} ± {} (not 2σ from 0); {}",
+                         slope, error, deviation);
     case StiffnessVerdict::dependent:
       return fmt::format("stiffness-DEPENDENT: d ln η_r/d ln k_n = {} ± {} ({:.2g}σ from 0); {}", slope, error,
                          std::abs(a.slope) / a.slope_error, deviation);
@@ -92,7 +96,8 @@ nlohmann::json stiffness_json(const StiffnessPlan& plan, const StiffnessAnalysis
   result["kn"] = plan.kn;
   result["kt"] = plan.kt;
   result["levels"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < plan.levels.size(); ++k) result["levels"].push_back(level_json(plan.levels[k], a.levels[k]));
+  for (std::size_t k = 0; k < plan.levels.size(); ++k)
+    result["levels"].push_back(level_json(plan.levels[k], a.levels[k]));
   result["reference_scale"] = plan.levels[a.reference].scale;
   result["slope"] = {{"value", json_number(a.slope)}, {"error", json_number(a.slope_error)}};
   result["overlap_slope"] = json_number(a.overlap_slope);
@@ -112,10 +117,11 @@ std::string stiffness_summary(const StiffnessPlan& plan, const StiffnessAnalysis
                                percent(l.contact_overlap_mean, 2)));
   }
   return fmt::format(
-      "Stiffness study of {} (k_n = {}, k_t = {}, scaled together) over strain {}, steady means over the last {:g} % of "
+      "Stiffness study of {} (k_n = {}, k_t = {}, scaled together) over strain {}, steady means over the last {:g} % "
+      "of "
       "each run: {}. Overlaps scale as k_n^{}. Verdict: {}.",
-      case_name, number(plan.kn, 4), number(plan.kt, 4), number(plan.window), 100 * (1 - skip_fraction), fmt::join(rows, "; "),
-      number(a.overlap_slope, 2), verdict_text(plan, a));
+      case_name, number(plan.kn, 4), number(plan.kt, 4), number(plan.window), 100 * (1 - skip_fraction),
+      fmt::join(rows, "; "), number(a.overlap_slope, 2), verdict_text(plan, a));
 }
 
 StudyDocument stiffness_study(const StiffnessStudy& s) {

@@ -75,7 +75,8 @@ TEST(ConvergenceAnalysis, exact_first_order_errors_give_order_one_and_a_confirme
   RunRecord reference = record({0, 0.5, 1}, {{"viscosity", {2, 2, 2}}});
   reference.snapshots = {snapshot(1, {Vec3(1, 1, 1)})};
   reference.initial = reference.snapshots.front().configuration;
-  const std::vector<StudyRun> runs = {study_run("reference", reference), euler_run(0.1), euler_run(0.05), euler_run(0.025)};
+  const std::vector<StudyRun> runs = {study_run("reference", reference), euler_run(0.1), euler_run(0.05),
+                                      euler_run(0.025)};
 
   const ConvergenceAnalysis a = analyse_convergence(plan, runs);
   ASSERT_TRUE(a.have_reference);
@@ -128,7 +129,8 @@ TEST(CrosscheckAnalysis, divergence_fit_recovers_the_rate_of_the_growth_phase_be
     const double g = 0.1 * k;
     saturating.emplace_back(g, std::min(1e-12 * std::exp(20 * g), 1.0));  // saturates at 1 a1 from γ ≈ 1.4
   }
-  for (double g : {0.0, 0.1, 0.2, 0.3}) steep.emplace_back(g, 1e-8 * std::exp(25 * g));  // two points below 1 % of the largest
+  for (double g : {0.0, 0.1, 0.2, 0.3})
+    steep.emplace_back(g, 1e-8 * std::exp(25 * g));  // two points below 1 % of the largest
   const DivergenceFit fast = fit_divergence(saturating);
   EXPECT_NEAR(fast.growth_rate, 20, 1e-6);
   EXPECT_NEAR(fast.intercept, std::log(1e-12), 1e-6);

@@ -7,11 +7,10 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace oobleck {
 
@@ -42,12 +41,12 @@ std::vector<std::string> every_integrator_name();
 struct ConvergenceStudy {
   StudyOptions options;
   std::vector<std::string> methods = every_integrator_name();  // adaptive rows by rtol, fixed-step rows by dt
-  std::string rtol = "1e-3:1e-8";  // a:b = every decade from a to b; or a list "1e-3,1e-5"
-  std::string dt = "4e-4:2.5e-5";  // a:b = halving from a down to b; or a list
-  std::optional<double> reference_rtol;  // default: the smallest rtol / 100
-  std::optional<double> atol_ratio;      // atol = ratio × rtol (default: the case's atol/rtol)
-  int rows = 20;                         // time-series rows over the window (the η_r series)
-  std::vector<double> target_errors = {1e-2, 1e-3};  // cost per unit strain at these η_r errors
+  std::string rtol = "1e-3:1e-8";                              // a:b = every decade from a to b; or a list "1e-3,1e-5"
+  std::string dt = "4e-4:2.5e-5";                              // a:b = halving from a down to b; or a list
+  std::optional<double> reference_rtol;                        // default: the smallest rtol / 100
+  std::optional<double> atol_ratio;                            // atol = ratio × rtol (default: the case's atol/rtol)
+  int rows = 20;                                               // time-series rows over the window (the η_r series)
+  std::vector<double> target_errors = {1e-2, 1e-3};            // cost per unit strain at these η_r errors
 };
 
 // The steady state against k_n (k_t scaled with it): η_r, overlaps, contacts, friction.

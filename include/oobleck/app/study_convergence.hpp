@@ -16,10 +16,10 @@ namespace oobleck {
 
 // One run of the plan.
 struct ConvergencePoint {
-  std::string method;  // "reference" for the reference run
-  std::string kind;    // reference | rtol | dt
+  std::string method;    // "reference" for the reference run
+  std::string kind;      // reference | rtol | dt
   double parameter = 0;  // the rtol or the dt
-  RunPoint run;        // folder name and the study's overrides
+  RunPoint run;          // folder name and the study's overrides
 };
 
 struct ConvergencePlan {
@@ -40,9 +40,9 @@ ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& 
 struct ConvergenceMeasurement {
   static constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
   std::string status = "missing";
-  double eta_error = unknown;                               // relative L2 distance of the η_r series
-  double position_rms = unknown, position_max = unknown;    // final positions, minimum image, a1
-  double local_order = unknown;                             // slope to the previous point of its method
+  double eta_error = unknown;                             // relative L2 distance of the η_r series
+  double position_rms = unknown, position_max = unknown;  // final positions, minimum image, a1
+  double local_order = unknown;                           // slope to the previous point of its method
   double wall = unknown, rhs = unknown, steps = unknown, newton = unknown;
   double error_test_fails = unknown, nonlinear_fails = unknown, final_viscosity = unknown;
 };
@@ -60,7 +60,7 @@ struct RichardsonCheck {
   std::string method;
   int order_used = 0;
   double coarse_dt = 0, fine_dt = 0;
-  double eta_distance = 0, finest_eta_error = 0;            // extrapolant and finest run, to the reference
+  double eta_distance = 0, finest_eta_error = 0;  // extrapolant and finest run, to the reference
   double position_distance = 0, finest_position_error = 0;
   double eta_ratio() const { return eta_distance / finest_eta_error; }
   double position_ratio() const { return position_distance / finest_position_error; }
@@ -77,12 +77,12 @@ struct CostAtError {
 struct ConvergenceAnalysis {
   std::size_t n = 0;  // particles and volume fraction of the reference run
   double phi = ConvergenceMeasurement::unknown;
-  bool have_reference = false;                // the reference finished with a final snapshot
-  std::vector<ConvergenceMeasurement> points;  // as plan.points
-  std::vector<ObservedOrder> orders;           // as plan.methods
-  std::vector<RichardsonCheck> richardson;     // fixed-step methods with two finished runs
+  bool have_reference = false;                  // the reference finished with a final snapshot
+  std::vector<ConvergenceMeasurement> points;   // as plan.points
+  std::vector<ObservedOrder> orders;            // as plan.methods
+  std::vector<RichardsonCheck> richardson;      // fixed-step methods with two finished runs
   std::vector<std::vector<CostAtError>> costs;  // [method of plan.methods][target of plan.target_errors]
-  std::string best_method;                     // the Richardson check closest to the reference
+  std::string best_method;                      // the Richardson check closest to the reference
   double best_ratio = ConvergenceMeasurement::unknown;
   bool reference_confirmed = false;  // best_ratio < 0.3: the reference is far better than the finest runs
   int failed = 0;                    // runs other than the reference that did not finish

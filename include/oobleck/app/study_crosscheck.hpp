@@ -52,9 +52,10 @@ DivergenceFit fit_divergence(const std::vector<std::pair<double, double>>& sampl
 struct SteadyComparison {
   std::string quantity, label;  // time-series column, name in prose
   SteadyMean reference, against;
-  double difference = CrosscheckRow::unknown, sigmas = CrosscheckRow::unknown;  // against − reference; |difference| / combined error
-  bool agree = false;       // sigmas ≤ the plan's threshold
-  bool in_verdict = false;  // η_r, N1 and Z decide the verdict
+  double difference = CrosscheckRow::unknown,
+         sigmas = CrosscheckRow::unknown;  // against − reference; |difference| / combined error
+  bool agree = false;                      // sigmas ≤ the plan's threshold
+  bool in_verdict = false;                 // η_r, N1 and Z decide the verdict
 };
 
 enum class CrosscheckVerdict { not_compared, no_error_bars, agree, disagree };
@@ -74,7 +75,7 @@ struct CrosscheckAnalysis {
 };
 
 // The numbers from the two runs (runs[0] the reference's).
-CrosscheckAnalysis analyse_crosscheck(const CrosscheckPlan& plan, const std::vector<StudyRun>& runs, double skip_fraction,
-                                      int blocks);
+CrosscheckAnalysis analyse_crosscheck(const CrosscheckPlan& plan, const std::vector<StudyRun>& runs,
+                                      double skip_fraction, int blocks);
 
 }  // namespace oobleck

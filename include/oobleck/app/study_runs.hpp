@@ -19,8 +19,8 @@ namespace oobleck {
 
 // The case and folders of one study.
 struct StudyContext {
-  std::string kind;                    // convergence | stiffness | crosscheck
-  CaseParameters parameters;           // the case with the user's overrides
+  std::string kind;           // convergence | stiffness | crosscheck
+  CaseParameters parameters;  // the case with the user's overrides
   std::filesystem::path out_dir, runs_dir;
   std::vector<std::string> overrides;  // the user's, plus the shared initial configuration
   double strain = 0;                   // the window

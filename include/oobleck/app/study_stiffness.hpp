@@ -20,7 +20,7 @@ struct StiffnessLevelPlan {
 };
 
 struct StiffnessPlan {
-  double window = 0;  // strain window
+  double window = 0;      // strain window
   double kn = 0, kt = 0;  // the case's
   std::vector<StiffnessLevelPlan> levels;
 };
@@ -47,10 +47,10 @@ enum class StiffnessVerdict { too_few_runs, no_error_bars, no_slope_error, indep
 struct StiffnessAnalysis {
   std::vector<StiffnessLevel> levels;  // as plan.levels
   int finished = 0;
-  std::size_t reference = 0;           // the finished level nearest scale 1
+  std::size_t reference = 0;  // the finished level nearest scale 1
   std::size_t largest_deviation_at = 0;
-  double largest_deviation = 0;        // in standard errors
-  bool errors_known = true;            // every finished level has an error bar
+  double largest_deviation = 0;  // in standard errors
+  bool errors_known = true;      // every finished level has an error bar
   double slope = StiffnessLevel::unknown, slope_error = StiffnessLevel::unknown;  // d ln η_r/d ln k_n, weighted
   double overlap_slope = StiffnessLevel::unknown;                                 // d ln overlap/d ln k_n
   StiffnessVerdict verdict = StiffnessVerdict::too_few_runs;
