@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/app/run_record.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/parameters.hpp"
+#include "oobleck/io/run_record.hpp"
 
 namespace oobleck {
 
