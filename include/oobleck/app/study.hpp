@@ -1,16 +1,16 @@
 // Studies as commands: convergence (orders, work-precision), stiffness (k_n dependence of the
-// steady state) and crosscheck (two integrators on one case). Each runs its simulations with
-// local worker processes, writes DIR/study.csv, study.json, summary.txt and (through
-// analysis/study_plots.py) study.png/.pdf, and states its conclusion in numbers computed here.
+// steady state) and crosscheck (two integrators on one case): their options and entry points.
+// Each study is a typed plan, a run step over the sweep machinery, a typed analysis and writers
+// (app/study_runs.hpp, study_convergence.hpp, study_stiffness.hpp, study_crosscheck.hpp); it writes
+// DIR/study.csv, study.json, summary.txt and (through analysis/study_plots.py) study.png/.pdf.
 // Not the batch machinery (app/sweep.hpp) nor the plotting (analysis/study_plots.py).
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace oobleck {
 
@@ -41,12 +41,12 @@ std::vector<std::string> every_integrator_name();
 struct ConvergenceStudy {
   StudyOptions options;
   std::vector<std::string> methods = every_integrator_name();  // adaptive rows by rtol, fixed-step rows by dt
-  std::string rtol = "1e-3:1e-8";  // a:b = every decade from a to b; or a list "1e-3,1e-5"
-  std::string dt = "4e-4:2.5e-5";  // a:b = halving from a down to b; or a list
-  std::optional<double> reference_rtol;  // default: the smallest rtol / 100
-  std::optional<double> atol_ratio;      // atol = ratio × rtol (default: the case's atol/rtol)
-  int rows = 20;                         // time-series rows over the window (the η_r series)
-  std::vector<double> target_errors = {1e-2, 1e-3};  // cost per unit strain at these η_r errors
+  std::string rtol = "1e-3:1e-8";                              // a:b = every decade from a to b; or a list "1e-3,1e-5"
+  std::string dt = "4e-4:2.5e-5";                              // a:b = halving from a down to b; or a list
+  std::optional<double> reference_rtol;                        // default: the smallest rtol / 100
+  std::optional<double> atol_ratio;                            // atol = ratio × rtol (default: the case's atol/rtol)
+  int rows = 20;                                               // time-series rows over the window (the η_r series)
+  std::vector<double> target_errors = {1e-2, 1e-3};            // cost per unit strain at these η_r errors
 };
 
 // The steady state against k_n (k_t scaled with it): η_r, overlaps, contacts, friction.
