@@ -9,7 +9,6 @@
 #include "oobleck/geometry/packing.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -21,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/geometry/cell_list.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/timer.hpp"
 
@@ -81,7 +81,7 @@ struct Neighbour {
 
 class SoftSpheres {
  public:
-  SoftSpheres(std::vector<double> radii, const Vec3& box, double min_gap)
+  SoftSpheres(std::vector<double> radii, const Box& box, double min_gap)
       : radii_(std::move(radii)), box_(box), min_gap_(min_gap) {
     const double amax = *std::max_element(radii_.begin(), radii_.end());
     cell_min_ = 2 * amax + min_gap_ + 2 * inflation + skin;
@@ -91,68 +91,33 @@ class SoftSpheres {
   const std::vector<Neighbour>& neighbours() const { return list_; }
   long builds() const { return builds_; }
 
-  // Wraps x into the box and rebuilds the neighbour list with a cell list: O(n).
+  // Wraps x into the box and rebuilds the neighbour list with a cell list: O(n). Every image of
+  // every pair within range is listed (a small box holds a pair at several images); j > i counts
+  // each pair once, and self-images exert no force (they move together).
   void build(std::vector<double>& x) {
     const int n = static_cast<int>(size());
-    for (int p = 0; p < n; ++p)
-      for (int d = 0; d < 3; ++d) x[3 * p + d] = wrap_coordinate(x[3 * p + d], box_[d]);
+    const Vec3 lengths = box_.lengths();
+    std::vector<Vec3> wrapped(n);
+    for (int p = 0; p < n; ++p) {
+      for (int d = 0; d < 3; ++d) x[3 * p + d] = wrap_coordinate(x[3 * p + d], lengths[d]);
+      wrapped[p] = Vec3(x[3 * p], x[3 * p + 1], x[3 * p + 2]);
+    }
     x_build_ = x;
     ++builds_;
-
-    // Cells at least cell_min wide, so every neighbour lies in the 3×3×3 block around a
-    // particle's cell. With fewer than three cells along an axis the same cell appears at
-    // different images; the raw (unwrapped) cell index tells which, so every image of every
-    // pair is enumerated once. The cell count is capped for dilute boxes.
-    std::array<int, 3> nc{};
-    for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(box_[d] / cell_min_));
-    while (static_cast<long>(nc[0]) * nc[1] * nc[2] > 4L * n + 27) {
-      auto largest = std::max_element(nc.begin(), nc.end());
-      *largest = std::max(1, *largest * 3 / 4);
-    }
-    std::array<int, 3> reach{};
-    Vec3 width;
-    for (int d = 0; d < 3; ++d) {
-      width[d] = box_[d] / nc[d];
-      reach[d] = static_cast<int>(std::ceil(cell_min_ / width[d]));  // 1 unless the box is tiny
-    }
-    auto cell_of = [&](const std::array<int, 3>& c) { return (c[2] * nc[1] + c[1]) * nc[0] + c[0]; };
-
-    const int ncell = nc[0] * nc[1] * nc[2];
-    std::vector<int> start(ncell + 1, 0), members(n);
-    std::vector<std::array<int, 3>> cell_index(n);
-    for (int p = 0; p < n; ++p) {
-      for (int d = 0; d < 3; ++d) cell_index[p][d] = std::min(nc[d] - 1, static_cast<int>(x[3 * p + d] / width[d]));
-      ++start[cell_of(cell_index[p]) + 1];
-    }
-    for (int c = 0; c < ncell; ++c) start[c + 1] += start[c];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int p = 0; p < n; ++p) members[fill[cell_of(cell_index[p])]++] = p;
-
+    // The cell count is capped for dilute boxes.
+    const CellList cells(box_, wrapped, cell_min_, 4L * n + 27);
     list_.clear();
-    for (int i = 0; i < n; ++i) {
-      const auto& ci = cell_index[i];
-      std::array<int, 3> raw{}, wrapped{}, image{};
-      for (raw[2] = ci[2] - reach[2]; raw[2] <= ci[2] + reach[2]; ++raw[2])
-        for (raw[1] = ci[1] - reach[1]; raw[1] <= ci[1] + reach[1]; ++raw[1])
-          for (raw[0] = ci[0] - reach[0]; raw[0] <= ci[0] + reach[0]; ++raw[0]) {
-            for (int d = 0; d < 3; ++d) {
-              image[d] = raw[d] >= 0 ? raw[d] / nc[d] : -((-raw[d] + nc[d] - 1) / nc[d]);  // floor division
-              wrapped[d] = raw[d] - image[d] * nc[d];
-            }
-            const double sx = image[0] * box_[0], sy = image[1] * box_[1], sz = image[2] * box_[2];
-            const int c = cell_of(wrapped);
-            for (int m = start[c]; m < start[c + 1]; ++m) {
-              const int j = members[m];
-              // j > i counts each pair once; self-images exert no force (they move together).
-              if (j <= i) continue;
-              const double dx = x[3 * j] - x[3 * i] + sx, dy = x[3 * j + 1] - x[3 * i + 1] + sy,
-                           dz = x[3 * j + 2] - x[3 * i + 2] + sz;
-              const double contact = radii_[i] + radii_[j] + min_gap_ + 2 * inflation;
-              const double range = contact + skin;
-              if (dx * dx + dy * dy + dz * dz < range * range) list_.push_back({i, j, sx, sy, sz, contact});
-            }
-          }
-    }
+    for (int i = 0; i < n; ++i)
+      cells.for_each_candidate(i, 0.0, [&](int j, const Vec3i& image) {
+        if (j <= i) return;
+        const Vec3 shift = box_.image_offset(image, 0.0);
+        const double dx = x[3 * j] - x[3 * i] + shift.x(), dy = x[3 * j + 1] - x[3 * i + 1] + shift.y(),
+                     dz = x[3 * j + 2] - x[3 * i + 2] + shift.z();
+        const double contact = radii_[i] + radii_[j] + min_gap_ + 2 * inflation;
+        const double range = contact + skin;
+        if (dx * dx + dy * dy + dz * dz < range * range)
+          list_.push_back({i, j, shift.x(), shift.y(), shift.z(), contact});
+      });
   }
 
   bool needs_rebuild(const std::vector<double>& x) const {
@@ -200,7 +165,7 @@ class SoftSpheres {
 
  private:
   std::vector<double> radii_;
-  Vec3 box_;
+  Box box_;
   double min_gap_;
   double cell_min_ = 0;
   std::vector<Neighbour> list_;
@@ -238,19 +203,11 @@ void check_options(const PackingOptions& o) {
         fmt::format("packing: time_limit_seconds = {} is out of range (accepted: > 0)", o.time_limit_seconds));
 }
 
-}  // namespace
-
-Configuration generate_packing(const PackingOptions& options, PackingReport* report) {
-  check_options(options);
-  const WallTimer timer;
-  const int n = options.n;
-  const double ratio = options.size_ratio;
-  const int n_large = static_cast<int>(std::lround(n / (1 + ratio * ratio * ratio)));
-  const int n_small = n - n_large;
-
+// Radii (small species first) and the box that holds them at the requested φ.
+Configuration species_in_box(const PackingOptions& options, int n_small, int n_large) {
   Configuration c;
   c.radii.assign(n_small, 1.0);
-  c.radii.insert(c.radii.end(), n_large, ratio);
+  c.radii.insert(c.radii.end(), n_large, options.size_ratio);
   // Species volumes summed in the same order as Configuration::volume_fraction, so the
   // achieved φ reproduces the request to the last bits.
   double particle_volume = 0;
@@ -263,25 +220,70 @@ Configuration generate_packing(const PackingOptions& options, PackingReport* rep
     const double l = std::cbrt(2 * volume);
     c.box = Box(l, l / 2, l);
   }
-  const Vec3 lengths = c.box.lengths();
-  const double shortest = lengths.minCoeff();
+  const double shortest = c.box.lengths().minCoeff();
   if (shortest < 2 * c.max_radius() + options.min_gap)
     throw std::invalid_argument(fmt::format(
         "packing: the shortest box side {:.3g} is below a sphere diameter plus min_gap ({:.3g}): use more particles",
         shortest, 2 * c.max_radius() + options.min_gap));
+  return c;
+}
 
-  std::mt19937_64 rng(options.seed);
-  std::vector<double> x(3 * n), v(3 * n, 0.0), f(3 * n, 0.0);
-  for (int p = 0; p < n; ++p)
+void scatter_uniformly(std::vector<double>& x, const Vec3& lengths, std::mt19937_64& rng) {
+  for (std::size_t p = 0; 3 * p < x.size(); ++p)
     for (int d = 0; d < 3; ++d) x[3 * p + d] = uniform01(rng) * lengths[d];
+}
 
-  SoftSpheres spheres(c.radii, lengths, options.min_gap);
-  spheres.build(x);
+// FIRE's adaptive state: time step, velocity mixing, and the run of downhill steps.
+struct Fire {
+  double dt = dt_start, alpha = alpha_start;
+  long positive_steps = 0;
+};
+
+// One FIRE 2.0 step (step counts from 1): x, v advance under the forces f at x.
+void fire_step(Fire& fire, long step, std::vector<double>& x, std::vector<double>& v, const std::vector<double>& f) {
+  const std::size_t size = x.size();
+  double power = 0, v2 = 0, f2 = 0;
+  for (std::size_t k = 0; k < size; ++k) power += f[k] * v[k];
+  if (power > 0) {
+    if (++fire.positive_steps > n_delay) {
+      fire.dt = std::min(fire.dt * f_inc, dt_max);
+      fire.alpha *= f_alpha;
+    }
+  } else {
+    // Uphill: step back half a step, stop, and restart cautiously.
+    fire.positive_steps = 0;
+    if (step > n_delay) {
+      fire.dt = std::max(fire.dt * f_dec, dt_min);
+      fire.alpha = alpha_start;
+    }
+    for (std::size_t k = 0; k < size; ++k) x[k] -= 0.5 * fire.dt * v[k], v[k] = 0;
+  }
+  const double dt = fire.dt, alpha = fire.alpha;
+  // Semi-implicit Euler, then FIRE's steering of v towards F.
+  for (std::size_t k = 0; k < size; ++k) {
+    v[k] += dt * f[k];
+    v2 += v[k] * v[k];
+    f2 += f[k] * f[k];
+  }
+  const double steer = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0.0;
+  for (std::size_t p = 0; 3 * p < size; ++p) {
+    double* vp = &v[3 * p];
+    const double* fp = &f[3 * p];
+    for (int d = 0; d < 3; ++d) vp[d] = (1 - alpha) * vp[d] + steer * fp[d];
+    const double move = dt * std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]);
+    const double limit = move > max_move ? max_move / move : 1.0;
+    for (int d = 0; d < 3; ++d) x[3 * p + d] += limit * dt * vp[d];
+  }
+}
+
+// Quenches x (scattered, listed in `spheres`; v zero) until every overlap is within the
+// acceptance, restarting from fresh random positions when stalled; returns the FIRE steps taken.
+long quench(const PackingOptions& options, const Vec3& lengths, SoftSpheres& spheres, std::vector<double>& x,
+            std::vector<double>& v, std::vector<double>& f, std::mt19937_64& rng, const WallTimer& timer) {
   const double accept_overlap = 2 * inflation - gap_tolerance;
   double max_overlap = spheres.forces(x, f);
-
-  double dt = dt_start, alpha = alpha_start;
-  long positive_steps = 0, step = 0, restarts = 0;
+  Fire fire;
+  long step = 0, restarts = 0;
   double stall_window = stall_steps;
   double best_overlap = max_overlap;  // of this attempt, for stall detection
   long best_step = 0;
@@ -300,42 +302,10 @@ Configuration generate_packing(const PackingOptions& options, PackingReport* rep
           "packing: no configuration of n = {} at phi = {} with gaps >= {} found within {} s ({} FIRE steps, {} "
           "restarts): the smallest gap reached was {:.3g}, and the best positions had all gaps >= {} only up to "
           "phi = {:.4f}",
-          n, options.phi, options.min_gap, options.time_limit_seconds, step, restarts,
+          options.n, options.phi, options.min_gap, options.time_limit_seconds, step, restarts,
           options.min_gap + 2 * inflation - lowest_overlap, options.min_gap, best_free_phi));
     }
-
-    double power = 0, v2 = 0, f2 = 0;
-    for (int k = 0; k < 3 * n; ++k) power += f[k] * v[k];
-    if (power > 0) {
-      if (++positive_steps > n_delay) {
-        dt = std::min(dt * f_inc, dt_max);
-        alpha *= f_alpha;
-      }
-    } else {
-      // Uphill: step back half a step, stop, and restart cautiously.
-      positive_steps = 0;
-      if (step > n_delay) {
-        dt = std::max(dt * f_dec, dt_min);
-        alpha = alpha_start;
-      }
-      for (int k = 0; k < 3 * n; ++k) x[k] -= 0.5 * dt * v[k], v[k] = 0;
-    }
-    // Semi-implicit Euler, then FIRE's steering of v towards F.
-    for (int k = 0; k < 3 * n; ++k) {
-      v[k] += dt * f[k];
-      v2 += v[k] * v[k];
-      f2 += f[k] * f[k];
-    }
-    const double steer = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0.0;
-    for (int p = 0; p < n; ++p) {
-      double* vp = &v[3 * p];
-      const double* fp = &f[3 * p];
-      for (int d = 0; d < 3; ++d) vp[d] = (1 - alpha) * vp[d] + steer * fp[d];
-      const double move = dt * std::sqrt(vp[0] * vp[0] + vp[1] * vp[1] + vp[2] * vp[2]);
-      const double limit = move > max_move ? max_move / move : 1.0;
-      for (int d = 0; d < 3; ++d) x[3 * p + d] += limit * dt * vp[d];
-    }
-
+    fire_step(fire, step, x, v, f);
     if (spheres.needs_rebuild(x)) spheres.build(x);
     max_overlap = spheres.forces(x, f);
 
@@ -347,16 +317,36 @@ Configuration generate_packing(const PackingOptions& options, PackingReport* rep
       ++restarts;
       best_free_phi = std::max(best_free_phi, free_phi());
       stall_window = std::min(stall_window * stall_growth, stall_steps_max);
-      for (int p = 0; p < n; ++p)
-        for (int d = 0; d < 3; ++d) x[3 * p + d] = uniform01(rng) * lengths[d];
+      scatter_uniformly(x, lengths, rng);
       std::fill(v.begin(), v.end(), 0.0);
-      dt = dt_start, alpha = alpha_start, positive_steps = 0;
+      fire = Fire{};
       spheres.build(x);
       max_overlap = spheres.forces(x, f);
       best_overlap = max_overlap;
       best_step = step;
     }
   }
+  return step;
+}
+
+}  // namespace
+
+Configuration generate_packing(const PackingOptions& options, PackingReport* report) {
+  check_options(options);
+  const WallTimer timer;
+  const int n = options.n;
+  const double ratio = options.size_ratio;
+  const int n_large = static_cast<int>(std::lround(n / (1 + ratio * ratio * ratio)));
+  const int n_small = n - n_large;
+  Configuration c = species_in_box(options, n_small, n_large);
+  const Vec3 lengths = c.box.lengths();
+
+  std::mt19937_64 rng(options.seed);
+  std::vector<double> x(3 * n), v(3 * n, 0.0), f(3 * n, 0.0);
+  scatter_uniformly(x, lengths, rng);
+  SoftSpheres spheres(c.radii, c.box, options.min_gap);
+  spheres.build(x);
+  const long steps = quench(options, lengths, spheres, x, v, f, rng, timer);
 
   // Final positions in [0, L); the list built from them gives the exact minimum-image gaps.
   spheres.build(x);
@@ -374,7 +364,7 @@ Configuration generate_packing(const PackingOptions& options, PackingReport* rep
     report->large_count = n_large;
     report->phi = c.volume_fraction();
     report->seconds = timer.seconds();
-    report->iterations = step;
+    report->iterations = steps;
   }
   return c;
 }

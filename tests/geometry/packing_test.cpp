@@ -173,3 +173,30 @@ TEST(Packing, infeasible_request_fails_with_runtime_error_at_the_time_limit) {
   o.time_limit_seconds = 0.2;
   EXPECT_THROW(generate_packing(o), std::runtime_error);
 }
+
+// In a box below twice a contact distance a pair touches at several periodic images; the
+// generator must separate all of them, not only the minimum image (checked by trying every
+// image in a wide range, independent of the generator's cell list).
+TEST(Packing, tiny_boxes_have_no_overlap_at_any_periodic_image) {
+  for (int n : {2, 3, 4, 6}) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      PackingOptions o = options_for(n, 0.4, seed);
+      o.min_gap = 0.01;
+      const Configuration c = generate_packing(o);
+      const double l_min = c.box.lengths().minCoeff();
+      ASSERT_LT(l_min, 2 * (2 * c.max_radius() + o.min_gap)) << "box must hold a pair at two images";
+      const int k_max = static_cast<int>(2 * (2 * c.max_radius() + o.min_gap) / l_min) + 1;
+      double h = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < c.size(); ++i)
+        for (std::size_t j = i; j < c.size(); ++j)
+          for (int kx = -k_max; kx <= k_max; ++kx)
+            for (int ky = -k_max; ky <= k_max; ++ky)
+              for (int kz = -k_max; kz <= k_max; ++kz) {
+                if (i == j && kx == 0 && ky == 0 && kz == 0) continue;
+                const Vec3 r = c.positions[j] - c.positions[i] + c.box.image_offset(Vec3i(kx, ky, kz), 0.0);
+                h = std::min(h, r.norm() - c.radii[i] - c.radii[j]);
+              }
+      EXPECT_GE(h, o.min_gap) << "n = " << n << " seed " << seed;
+    }
+  }
+}
