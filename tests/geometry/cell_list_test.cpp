@@ -27,8 +27,7 @@ std::vector<Vec3> random_wrapped(const Box& box, int n, unsigned seed) {
 }
 
 // Every (j, k) with |x_j + image_offset(k) − x_i| < reach, by trying all images in a wide range.
-std::set<Candidate> all_images_within(const Box& box, const std::vector<Vec3>& x, int i, double reach,
-                                      double strain) {
+std::set<Candidate> all_images_within(const Box& box, const std::vector<Vec3>& x, int i, double reach, double strain) {
   std::set<Candidate> within;
   const int kz_max = static_cast<int>(reach / box.lz()) + 2, ky_max = static_cast<int>(reach / box.ly()) + 2;
   const int kx_max = static_cast<int>((reach + kz_max * std::abs(strain) * box.lz()) / box.lx()) + 2;

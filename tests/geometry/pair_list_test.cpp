@@ -51,20 +51,20 @@ std::vector<PairSlot> brute_force_slots(const std::vector<Vec3>& x, const std::v
 }  // namespace
 
 TEST(PairList, cell_list_slots_equal_brute_force_slots_and_images_on_random_sheared_configurations) {
-  // Non-cubic box, list distance 2·1.4·1.25 + 0.5 = 4: three cells of 4.1 along x, so the shifts
-  // 0.1·15.7 and 0.37·15.7 are not multiples of the cell width; 4.1/15.7 is one cell exactly.
-  const Box box(12.3, 13.1, 15.7);
+  // Non-cubic box, list distance 2·1.4·1.25 + 0.5 = 4: five cells of 4.1 along x (more than the
+  // three a row spans, so a wrong shift misses pairs), and the shifts 0.1·15.7 and 0.37·15.7 are
+  // not multiples of the cell width; 4.1/15.7 is one cell exactly.
+  const Box box(20.5, 13.1, 15.7);
   for (unsigned seed : {1u, 2u, 3u}) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::uniform_int_distribution<int> image(-2, 2);
-    std::vector<Vec3> x(300);
+    std::vector<Vec3> x(400);
     std::vector<double> radii(x.size());
     for (std::size_t p = 0; p < x.size(); ++p) {
       radii[p] = p % 3 == 0 ? 1.4 : 1.0;
       // Positions as an integrator leaves them: unwrapped by a few box lengths in x, y and z.
-      x[p] = Vec3((u(rng) + image(rng)) * box.lx(), (u(rng) + image(rng)) * box.ly(),
-                  (u(rng) + image(rng)) * box.lz());
+      x[p] = Vec3((u(rng) + image(rng)) * box.lx(), (u(rng) + image(rng)) * box.ly(), (u(rng) + image(rng)) * box.lz());
     }
     for (double strain : {0.0, 0.1, 0.37, 4.1 / 15.7, 0.5, 1.0, -0.83, 3.3}) {
       const PairList list(x, radii, box, strain, 0.5, 0.5);

@@ -42,7 +42,7 @@ class CellList {
   std::array<int, 3> cells_{}, span_{};  // span: cells either side that cover reach
   Vec3 width_;
   std::vector<std::array<int, 3>> cell_of_particle_;
-  std::vector<double> x_;  // wrapped x coordinates: the Lees-Edwards rows are searched around them
+  std::vector<double> x_;             // wrapped x coordinates: the Lees-Edwards rows are searched around them
   std::vector<int> start_, members_;  // members_[start_[c] .. start_[c+1]) are in cell c, ascending
 };
 
