@@ -15,32 +15,62 @@
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 
-int main(int argc, char** argv) {
-  using namespace oobleck;
-  CLI::App app{"oobleck: dense frictional suspensions in simple shear (Seto, Mari, Morris & Denn 2013)"};
-  app.set_version_flag("--version", OOBLECK_VERSION);
-  app.require_subcommand(1);
-  app.footer("Integrators (integrator.method = NAME; kind, step keys, events, form):\n" + integrator_table_text());
-  const std::string every_method = integrator_names_where([](const IntegratorRow&) { return true; });
+namespace {
 
+using namespace oobleck;
+
+// Every command's arguments and its CLI11 subcommand (tested after parsing for which one ran).
+// CLI11 keeps pointers into it, so it lives in main for the whole parse.
+struct CommandLine {
+  bool quiet = false;  // --quiet of every command with a progress line
   RunCommand run;
-  auto* run_cmd = app.add_subcommand("run", "integrate a case; writes DIR/run.h5");
+  CLI::App* run_cmd = nullptr;
+  EvaluateCommand evaluate;
+  CLI::App* eval_cmd = nullptr;
+  InitCommand init;
+  CLI::App* init_cmd = nullptr;
+  RestartCommand restart;
+  CLI::App* restart_cmd = nullptr;
+  InfoCommand info;
+  CLI::App* info_cmd = nullptr;
+  bool methods_json = false;
+  CLI::App* methods_cmd = nullptr;
+  ExportOptions exporting;
+  CLI::App* export_cmd = nullptr;
+  SweepCommand sweep;
+  CLI::App* sweep_cmd = nullptr;
+  ConvergenceStudy convergence;
+  CLI::App* convergence_cmd = nullptr;
+  StiffnessStudy stiffness;
+  CLI::App* stiffness_cmd = nullptr;
+  CrosscheckStudy crosscheck;
+  CLI::App* crosscheck_cmd = nullptr;
+};
+
+void add_run_command(CLI::App& app, CommandLine& cli) {
+  RunCommand& run = cli.run;
+  auto* run_cmd = cli.run_cmd = app.add_subcommand("run", "integrate a case; writes DIR/run.h5");
   run_cmd->add_option("case", run.case_file, "case file (TOML)")->required();
   run_cmd->add_option("--set", run.overrides, "override a case key: --set flow.shear_rate=0.1");
   run_cmd->add_option("--out", run.out_dir, "output folder (default: [output] dir, else out/<name>)");
   run_cmd->add_flag("--json", run.json, "print a JSON summary on stdout at the end");
   run_cmd->add_flag("--force", run.force, "overwrite an existing run.h5");
-  bool quiet = false;
-  run_cmd->add_flag("--quiet", quiet, "no progress line");
+  run_cmd->add_flag("--quiet", cli.quiet, "no progress line");
+}
 
-  EvaluateCommand evaluate;
-  auto* eval_cmd = app.add_subcommand("evaluate", "velocities, forces and stress at the initial configuration");
+void add_evaluate_command(CLI::App& app, CommandLine& cli) {
+  EvaluateCommand& evaluate = cli.evaluate;
+  auto* eval_cmd = cli.eval_cmd =
+      app.add_subcommand("evaluate", "velocities, forces and stress at the initial configuration");
   eval_cmd->add_option("case", evaluate.case_file, "case file (TOML)")->required();
   eval_cmd->add_option("--set", evaluate.overrides, "override a case key");
   eval_cmd->add_flag("--json", evaluate.json, "print JSON");
+}
 
-  InitCommand init;
-  auto* init_cmd = app.add_subcommand("init", "generate a random overlap-free bidisperse configuration");
+void add_init_command(CLI::App& app, CommandLine& cli) {
+  InitCommand& init = cli.init;
+  auto* init_cmd = cli.init_cmd =
+      app.add_subcommand("init", "generate a random overlap-free bidisperse configuration");
   init_cmd->add_option("--n", init.n, "number of particles")->required();
   init_cmd->add_option("--phi", init.phi, "volume fraction")->required();
   init_cmd->add_option("--size-ratio", init.size_ratio, "a2/a1 (default 1.4)");
@@ -48,35 +78,45 @@ int main(int argc, char** argv) {
   init_cmd->add_option("--box", init.box, "cubic | slab (default cubic)");
   init_cmd->add_option("--min-gap", init.min_gap, "smallest surface gap, a1 units (default 1e-3)");
   init_cmd->add_option("--out", init.out, "output file: .h5 (HDF5) or .dat (LF_DEM text)")->required();
+}
 
-  RestartCommand restart;
-  auto* restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
+void add_restart_command(CLI::App& app, CommandLine& cli) {
+  RestartCommand& restart = cli.restart;
+  auto* restart_cmd = cli.restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
   restart_cmd->add_option("run", restart.run_file, "run.h5")->required();
   restart_cmd->add_option("--strain", restart.strain, "new total strain of the run");
   restart_cmd->add_option("--set", restart.overrides, "change a case key for the continuation (not bit-identical then)");
   restart_cmd->add_flag("--json", restart.json, "print a JSON summary at the end");
-  restart_cmd->add_flag("--quiet", quiet, "no progress line");
+  restart_cmd->add_flag("--quiet", cli.quiet, "no progress line");
+}
 
-  InfoCommand info;
-  auto* info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
-  info_cmd->add_option("run", info.run_file, "run.h5")->required();
-  info_cmd->add_flag("--json", info.json, "print JSON");
+void add_info_command(CLI::App& app, CommandLine& cli) {
+  auto* info_cmd = cli.info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
+  info_cmd->add_option("run", cli.info.run_file, "run.h5")->required();
+  info_cmd->add_flag("--json", cli.info.json, "print JSON");
+}
 
-  bool methods_json = false;
-  auto* methods_cmd =
+void add_methods_command(CLI::App& app, CommandLine& cli) {
+  auto* methods_cmd = cli.methods_cmd =
       app.add_subcommand("methods", "the integrators: name, kind, step keys, events, form, description");
-  methods_cmd->add_flag("--json", methods_json,
+  methods_cmd->add_flag("--json", cli.methods_json,
                         "print the table as a JSON array (what study.json's \"integrators\" holds)");
+}
 
-  ExportOptions exporting;
-  auto* export_cmd = app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
+void add_export_command(CLI::App& app, CommandLine& cli) {
+  ExportOptions& exporting = cli.exporting;
+  auto* export_cmd = cli.export_cmd =
+      app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
   export_cmd->add_option("run", exporting.run_file, "run.h5")->required();
   export_cmd->add_option("--format", exporting.format, "xyz | vtk | both (default xyz)");
   export_cmd->add_option("--snapshot", exporting.snapshot, "snapshot index (default: all)");
   export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
+}
 
-  SweepCommand sweep;
-  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of cases with K worker processes; writes ROOT/sweep.csv");
+void add_sweep_command(CLI::App& app, CommandLine& cli) {
+  SweepCommand& sweep = cli.sweep;
+  auto* sweep_cmd = cli.sweep_cmd =
+      app.add_subcommand("sweep", "run a grid of cases with K worker processes; writes ROOT/sweep.csv");
   sweep_cmd->add_option("grid", sweep.grid_file, "grid file (TOML: base case, [grid] lists of values; cases/prl2013/README.md)")
       ->required();
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "worker processes (default: one per core)");
@@ -88,27 +128,30 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--skip-fraction", sweep.skip_fraction, "transient fraction dropped from the means (default 0.5)");
   sweep_cmd->add_option("--blocks", sweep.blocks, "blocks for the standard errors (default 8)");
   sweep_cmd->add_flag("--json", sweep.json, "print the table as JSON on stdout (the summary goes to stderr)");
-  sweep_cmd->add_flag("--quiet", quiet, "no line per run on stderr");
+  sweep_cmd->add_flag("--quiet", cli.quiet, "no line per run on stderr");
+}
 
-  auto* study_cmd = app.add_subcommand("study", "studies: convergence, stiffness, crosscheck (table, figure, conclusion)");
-  study_cmd->require_subcommand(1);
-  auto study_options = [&](CLI::App* cmd, StudyOptions& o) {
-    cmd->add_option("case", o.case_file, "case file (TOML)")->required();
-    cmd->add_option("--set", o.overrides, "override a case key for every run");
-    cmd->add_option("--out", o.out_dir, "output folder (default: out/study-<kind>-<case name>)");
-    cmd->add_option("--jobs,-j", o.jobs, "worker processes (default 1; timings are fair with jobs <= cores)");
-    cmd->add_option("--strain", o.strain, "strain window (default: the case's run.strain)");
-    cmd->add_option("--initial", o.initial_run, "start every run from this run.h5's last snapshot (e.g. a thickened state)");
-    cmd->add_option("--skip-fraction", o.skip_fraction, "transient fraction dropped from steady means (default 0.5)");
-    cmd->add_option("--blocks", o.blocks, "blocks for the standard errors (default 8)");
-    cmd->add_flag("--rerun", o.rerun, "run everything again (default: reuse finished runs of the same case)");
-    cmd->add_flag("--no-plot", [&o](std::int64_t) { o.plot = false; }, "no figure (no Python)");
-    cmd->add_flag("--json", o.json, "print the result as one JSON object on stdout (the summary goes to stderr)");
-    cmd->add_flag("--quiet", quiet, "no line per run on stderr");
-  };
-  ConvergenceStudy convergence;
-  auto* convergence_cmd = study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
-  study_options(convergence_cmd, convergence.options);
+// The options every study shares (case, overrides, output, workers, window, statistics).
+void add_study_options(CLI::App* cmd, StudyOptions& o, bool& quiet) {
+  cmd->add_option("case", o.case_file, "case file (TOML)")->required();
+  cmd->add_option("--set", o.overrides, "override a case key for every run");
+  cmd->add_option("--out", o.out_dir, "output folder (default: out/study-<kind>-<case name>)");
+  cmd->add_option("--jobs,-j", o.jobs, "worker processes (default 1; timings are fair with jobs <= cores)");
+  cmd->add_option("--strain", o.strain, "strain window (default: the case's run.strain)");
+  cmd->add_option("--initial", o.initial_run, "start every run from this run.h5's last snapshot (e.g. a thickened state)");
+  cmd->add_option("--skip-fraction", o.skip_fraction, "transient fraction dropped from steady means (default 0.5)");
+  cmd->add_option("--blocks", o.blocks, "blocks for the standard errors (default 8)");
+  cmd->add_flag("--rerun", o.rerun, "run everything again (default: reuse finished runs of the same case)");
+  cmd->add_flag("--no-plot", [&o](std::int64_t) { o.plot = false; }, "no figure (no Python)");
+  cmd->add_flag("--json", o.json, "print the result as one JSON object on stdout (the summary goes to stderr)");
+  cmd->add_flag("--quiet", quiet, "no line per run on stderr");
+}
+
+void add_convergence_study(CLI::App* study_cmd, CommandLine& cli, const std::string& every_method) {
+  ConvergenceStudy& convergence = cli.convergence;
+  auto* convergence_cmd = cli.convergence_cmd =
+      study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
+  add_study_options(convergence_cmd, convergence.options, cli.quiet);
   convergence_cmd
       ->add_option("--methods", convergence.methods, "comma-separated (default: every one, " + every_method + ")")
       ->delimiter(',');
@@ -119,14 +162,22 @@ int main(int argc, char** argv) {
   convergence_cmd->add_option("--rows", convergence.rows, "rows of the eta_r series over the window (default 20)");
   convergence_cmd->add_option("--target-errors", convergence.target_errors, "eta_r errors for the cost table (default 0.01,0.001)")
       ->delimiter(',');
-  StiffnessStudy stiffness;
-  auto* stiffness_cmd = study_cmd->add_subcommand("stiffness", "steady state against k_n (k_t scaled with it)");
-  study_options(stiffness_cmd, stiffness.options);
+}
+
+void add_stiffness_study(CLI::App* study_cmd, CommandLine& cli) {
+  StiffnessStudy& stiffness = cli.stiffness;
+  auto* stiffness_cmd = cli.stiffness_cmd =
+      study_cmd->add_subcommand("stiffness", "steady state against k_n (k_t scaled with it)");
+  add_study_options(stiffness_cmd, stiffness.options, cli.quiet);
   stiffness_cmd->add_option("--kn-scale", stiffness.kn_scale, "factors on k_n and k_t (default 0.5,1,1.5,2,4)");
   stiffness_cmd->add_option("--snapshots", stiffness.snapshots, "snapshots over the window, for contact overlaps (default 20)");
-  CrosscheckStudy crosscheck;
-  auto* crosscheck_cmd = study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
-  study_options(crosscheck_cmd, crosscheck.options);
+}
+
+void add_crosscheck_study(CLI::App* study_cmd, CommandLine& cli, const std::string& every_method) {
+  CrosscheckStudy& crosscheck = cli.crosscheck;
+  auto* crosscheck_cmd = cli.crosscheck_cmd =
+      study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
+  add_study_options(crosscheck_cmd, crosscheck.options, cli.quiet);
   crosscheck_cmd->add_option("--reference", crosscheck.reference,
                              "reference method (default bdf; one of " + every_method + ")");
   crosscheck_cmd->add_option("--against", crosscheck.against, "method checked (default predictor-corrector)");
@@ -135,6 +186,74 @@ int main(int argc, char** argv) {
   crosscheck_cmd->add_option("--rtol", crosscheck.rtol, "rtol for the adaptive method(s)");
   crosscheck_cmd->add_option("--snapshots", crosscheck.snapshots, "strains at which positions are compared (default 50)");
   crosscheck_cmd->add_option("--sigmas", crosscheck.agreement_sigmas, "agreement threshold in standard errors (default 2)");
+}
+
+void add_study_commands(CLI::App& app, CommandLine& cli) {
+  const std::string every_method = integrator_names_where([](const IntegratorRow&) { return true; });
+  auto* study_cmd = app.add_subcommand("study", "studies: convergence, stiffness, crosscheck (table, figure, conclusion)");
+  study_cmd->require_subcommand(1);
+  add_convergence_study(study_cmd, cli, every_method);
+  add_stiffness_study(study_cmd, cli);
+  add_crosscheck_study(study_cmd, cli, every_method);
+}
+
+// Every command, in the order `oobleck --help` lists them.
+void add_commands(CLI::App& app, CommandLine& cli) {
+  add_run_command(app, cli);
+  add_evaluate_command(app, cli);
+  add_init_command(app, cli);
+  add_restart_command(app, cli);
+  add_info_command(app, cli);
+  add_methods_command(app, cli);
+  add_export_command(app, cli);
+  add_sweep_command(app, cli);
+  add_study_commands(app, cli);
+}
+
+// Runs the command that was parsed; its exit code (0 when none matched).
+int run_parsed_command(CommandLine& cli) {
+  const bool progress = !cli.quiet;
+  if (*cli.run_cmd) {
+    cli.run.progress = progress;
+    return command_run(cli.run);
+  }
+  if (*cli.eval_cmd) return command_evaluate(cli.evaluate);
+  if (*cli.init_cmd) return command_init(cli.init);
+  if (*cli.restart_cmd) {
+    cli.restart.progress = progress;
+    return command_restart(cli.restart);
+  }
+  if (*cli.info_cmd) return command_info(cli.info);
+  if (*cli.export_cmd) return command_export(cli.exporting);
+  if (*cli.methods_cmd) return command_methods(cli.methods_json);
+  if (*cli.sweep_cmd) {
+    cli.sweep.progress = progress;
+    return command_sweep(cli.sweep);
+  }
+  if (*cli.convergence_cmd) {
+    cli.convergence.options.progress = progress;
+    return command_study_convergence(cli.convergence);
+  }
+  if (*cli.stiffness_cmd) {
+    cli.stiffness.options.progress = progress;
+    return command_study_stiffness(cli.stiffness);
+  }
+  if (*cli.crosscheck_cmd) {
+    cli.crosscheck.options.progress = progress;
+    return command_study_crosscheck(cli.crosscheck);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"oobleck: dense frictional suspensions in simple shear (Seto, Mari, Morris & Denn 2013)"};
+  app.set_version_flag("--version", OOBLECK_VERSION);
+  app.require_subcommand(1);
+  app.footer("Integrators (integrator.method = NAME; kind, step keys, events, form):\n" + integrator_table_text());
+  CommandLine cli;
+  add_commands(app, cli);
 
   try {
     app.parse(argc, argv);
@@ -145,35 +264,7 @@ int main(int argc, char** argv) {
   cap_solver_threads(solver_threads());
   install_interrupt_handlers();
   try {
-    if (*run_cmd) {
-      run.progress = !quiet;
-      return command_run(run);
-    }
-    if (*eval_cmd) return command_evaluate(evaluate);
-    if (*init_cmd) return command_init(init);
-    if (*restart_cmd) {
-      restart.progress = !quiet;
-      return command_restart(restart);
-    }
-    if (*info_cmd) return command_info(info);
-    if (*export_cmd) return command_export(exporting);
-    if (*methods_cmd) return command_methods(methods_json);
-    if (*sweep_cmd) {
-      sweep.progress = !quiet;
-      return command_sweep(sweep);
-    }
-    if (*convergence_cmd) {
-      convergence.options.progress = !quiet;
-      return command_study_convergence(convergence);
-    }
-    if (*stiffness_cmd) {
-      stiffness.options.progress = !quiet;
-      return command_study_stiffness(stiffness);
-    }
-    if (*crosscheck_cmd) {
-      crosscheck.options.progress = !quiet;
-      return command_study_crosscheck(crosscheck);
-    }
+    return run_parsed_command(cli);
   } catch (const InputError& e) {
     std::fprintf(stderr, "oobleck: %s\n", e.what());
     return 2;
@@ -184,5 +275,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "oobleck: error: %s\n", e.what());
     return 3;
   }
-  return 0;
 }
