@@ -264,6 +264,92 @@ std::string name_part(const std::string& text) {
   return s;
 }
 
+// A grid file path, relative to the grid file's folder unless absolute.
+fs::path grid_relative_path(const toml::node& node, const fs::path& folder) {
+  const fs::path p = *node.value<std::string>();
+  return (p.is_absolute() ? p : folder / p).lexically_normal();
+}
+
+// [grid]: one axis per dotted case key, labelled by its last component until [labels] says otherwise.
+void read_grid_axes(const toml::node& node, const fs::path& origin, Grid& g) {
+  walk(as_table(node, origin, "[grid]"), "", {"from", "to", "per_decade", "count"},
+       [&](const std::string& axis_key, const toml::node& n, long) {
+         GridAxis a;
+         a.key = axis_key;
+         a.label = axis_key.substr(axis_key.rfind('.') + 1);
+         for (const auto& v : axis_values(axis_key, n, origin)) a.values.push_back(resolve_path_value(axis_key, v, origin));
+         g.axes.push_back(std::move(a));
+       });
+}
+
+// [[rule]]: settings applied to the runs where every condition holds.
+void read_grid_rules(const toml::node& node, const fs::path& origin, long line, Grid& g) {
+  const auto* a = node.as_array();
+  if (!a) fail(origin, line, "rules are written [[rule]] (an array of tables)");
+  for (const auto& item : *a) {
+    const toml::table& t = as_table(item, origin, "[[rule]]");
+    GridRule r;
+    r.line = line_of(t.source());
+    for (auto&& [rk, rv] : t) {
+      const std::string name(rk.str());
+      if (name == "where") r.where = conditions(rv, origin, "[[rule]] where");
+      else if (name == "set") {
+        for (auto& [sk, sv] : settings(rv, origin, "[[rule]] set")) r.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
+      } else if (name != "comment") {
+        fail(origin, line_of(rk.source()), fmt::format("[[rule]]: unknown key '{}' (accepted: where, set, comment)", name));
+      }
+    }
+    if (r.set.empty()) fail(origin, r.line, "[[rule]] needs set = { \"KEY\" = VALUE, ... }");
+    g.rules.push_back(std::move(r));
+  }
+}
+
+// [variant.NAME]: a copy of the grid with its own settings and scale factors; the name goes into folder names.
+GridVariant read_grid_variant(const toml::key& vk, const toml::node& vn, const fs::path& origin) {
+  GridVariant v;
+  v.name = std::string(vk.str());
+  for (char ch : v.name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.'))
+      fail(origin, line_of(vk.source()),
+           fmt::format("variant name '{}': use letters, digits, '-' and '.' (it goes into folder names)", v.name));
+  for (auto&& [fk, fv] : as_table(vn, origin, "[variant." + v.name + "]")) {
+    const std::string name(fk.str());
+    if (name == "where") v.where = conditions(fv, origin, "[variant." + v.name + "] where");
+    else if (name == "set") {
+      for (auto& [sk, sv] : settings(fv, origin, "set")) v.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
+    } else if (name == "scale") {
+      walk(as_table(fv, origin, "scale"), "", {}, [&](const std::string& sk, const toml::node& sn, long) {
+        v.scale.emplace_back(sk, as_number(sn, origin, "scale." + sk));
+      });
+    } else if (name != "comment") {
+      fail(origin, line_of(fk.source()),
+           fmt::format("[variant.{}]: unknown key '{}' (accepted: where, set, scale, comment)", v.name, name));
+    }
+  }
+  return v;
+}
+
+// Every [variant.NAME], in the order of the file.
+void read_grid_variants(const toml::node& node, const fs::path& origin, Grid& g) {
+  std::vector<std::pair<long, GridVariant>> variants;
+  for (auto&& [vk, vn] : as_table(node, origin, "[variant]"))
+    variants.emplace_back(line_of(vk.source()), read_grid_variant(vk, vn, origin));
+  std::sort(variants.begin(), variants.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [l, v] : variants) g.variants.push_back(std::move(v));
+}
+
+// [labels]: column names for [grid] keys (read after [grid], which may come later in the file).
+void apply_grid_labels(const toml::table& root, const fs::path& origin, Grid& g) {
+  const auto* labels = root.get("labels");
+  if (!labels) return;
+  for (auto& [lk, lv] : settings(*labels, origin, "[labels]")) {
+    const std::string& key = lk;  // clang 14 cannot capture structured bindings
+    auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == key; });
+    if (it == g.axes.end()) fail(origin, line_of(labels->source()), fmt::format("[labels]: {} is not a [grid] key", lk));
+    it->label = std::get<std::string>(parse_value(lv));
+  }
+}
+
 }  // namespace
 
 std::string toml_value_text(double v) {
@@ -293,73 +379,22 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
       g.name = *node.value<std::string>();
     } else if (key == "base") {
       if (!node.is_string()) fail(origin, line, "base must be a string (the base case file)");
-      const fs::path p = *node.value<std::string>();
-      g.base_case = (p.is_absolute() ? p : folder / p).lexically_normal();
+      g.base_case = grid_relative_path(node, folder);
       if (!fs::exists(g.base_case)) fail(origin, line, fmt::format("base = {}: no such file", g.base_case.string()));
     } else if (key == "out") {
       if (!node.is_string()) fail(origin, line, "out must be a string (the output root)");
-      const fs::path p = *node.value<std::string>();
-      g.out = (p.is_absolute() ? p : folder / p).lexically_normal();
+      g.out = grid_relative_path(node, folder);
     } else if (key == "set") {
       for (auto& [sk, sv] : settings(node, origin, "[set]")) g.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
     } else if (key == "grid") {
       has_grid = true;
-      walk(as_table(node, origin, "[grid]"), "", {"from", "to", "per_decade", "count"},
-           [&](const std::string& axis_key, const toml::node& n, long) {
-             GridAxis a;
-             a.key = axis_key;
-             a.label = axis_key.substr(axis_key.rfind('.') + 1);
-             for (const auto& v : axis_values(axis_key, n, origin)) a.values.push_back(resolve_path_value(axis_key, v, origin));
-             g.axes.push_back(std::move(a));
-           });
+      read_grid_axes(node, origin, g);
     } else if (key == "labels") {
       // handled after [grid] (any order in the file)
     } else if (key == "rule") {
-      const auto* a = node.as_array();
-      if (!a) fail(origin, line, "rules are written [[rule]] (an array of tables)");
-      for (const auto& item : *a) {
-        const toml::table& t = as_table(item, origin, "[[rule]]");
-        GridRule r;
-        r.line = line_of(t.source());
-        for (auto&& [rk, rv] : t) {
-          const std::string name(rk.str());
-          if (name == "where") r.where = conditions(rv, origin, "[[rule]] where");
-          else if (name == "set") {
-            for (auto& [sk, sv] : settings(rv, origin, "[[rule]] set")) r.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
-          } else if (name != "comment") {
-            fail(origin, line_of(rk.source()), fmt::format("[[rule]]: unknown key '{}' (accepted: where, set, comment)", name));
-          }
-        }
-        if (r.set.empty()) fail(origin, r.line, "[[rule]] needs set = { \"KEY\" = VALUE, ... }");
-        g.rules.push_back(std::move(r));
-      }
+      read_grid_rules(node, origin, line, g);
     } else if (key == "variant") {
-      std::vector<std::pair<long, GridVariant>> variants;
-      for (auto&& [vk, vn] : as_table(node, origin, "[variant]")) {
-        GridVariant v;
-        v.name = std::string(vk.str());
-        for (char ch : v.name)
-          if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.'))
-            fail(origin, line_of(vk.source()),
-                 fmt::format("variant name '{}': use letters, digits, '-' and '.' (it goes into folder names)", v.name));
-        for (auto&& [fk, fv] : as_table(vn, origin, "[variant." + v.name + "]")) {
-          const std::string name(fk.str());
-          if (name == "where") v.where = conditions(fv, origin, "[variant." + v.name + "] where");
-          else if (name == "set") {
-            for (auto& [sk, sv] : settings(fv, origin, "set")) v.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
-          } else if (name == "scale") {
-            walk(as_table(fv, origin, "scale"), "", {}, [&](const std::string& sk, const toml::node& sn, long) {
-              v.scale.emplace_back(sk, as_number(sn, origin, "scale." + sk));
-            });
-          } else if (name != "comment") {
-            fail(origin, line_of(fk.source()),
-                 fmt::format("[variant.{}]: unknown key '{}' (accepted: where, set, scale, comment)", v.name, name));
-          }
-        }
-        variants.emplace_back(line_of(vk.source()), std::move(v));
-      }
-      std::sort(variants.begin(), variants.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (auto& [l, v] : variants) g.variants.push_back(std::move(v));
+      read_grid_variants(node, origin, g);
     } else {
       fail(origin, line,
            fmt::format("unknown key '{}' (accepted: name, base, out, [set], [grid], [labels], [[rule]], [variant.NAME])", key));
@@ -367,14 +402,7 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
   }
   if (g.base_case.empty()) fail(origin, 0, "base = \"CASE.toml\" (the base case) is missing");
   if (!has_grid) fail(origin, 0, "[grid] (lists of values for dotted case keys) is missing");
-  if (const auto* labels = root.get("labels")) {
-    for (auto& [lk, lv] : settings(*labels, origin, "[labels]")) {
-      const std::string& key = lk;  // clang 14 cannot capture structured bindings
-      auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == key; });
-      if (it == g.axes.end()) fail(origin, line_of(labels->source()), fmt::format("[labels]: {} is not a [grid] key", lk));
-      it->label = std::get<std::string>(parse_value(lv));
-    }
-  }
+  apply_grid_labels(root, origin, g);
   std::set<std::string> keys;
   for (const auto& a : g.axes)
     if (!keys.insert(a.key).second) fail(origin, 0, fmt::format("[grid]: {} is given twice", a.key));
