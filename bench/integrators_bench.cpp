@@ -124,10 +124,8 @@ Outcome resume(const fs::path& prepared, const fs::path& scratch, double total, 
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  cap_solver_threads(solver_threads());
+// The command line (see the usage at the top).
+struct BenchOptions {
   fs::path out = "bench-out/integrators";
   std::vector<double> rates = {0.02, 1.0};
   double preshear = 0.5, window = 0.05, reference_rtol = 1e-8, preshear_rtol = 1e-3;
@@ -136,23 +134,149 @@ int main(int argc, char** argv) {
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6}, exact_rtols = rtols;
   std::string methods = "bdf-dae,predictor-corrector,euler,backward-euler";
   std::vector<double> disp_maxes = {1e-3}, dae_rtols = {1e-4};
-  try {
-    for (int k = 1; k < argc; ++k) {
-      const std::string a = argv[k];
-      if (a == "--quick") quick = true;
-      else if (a == "--preshear" && k + 1 < argc) preshear = std::atof(argv[++k]);
-      else if (a == "--max-wall" && k + 1 < argc) max_wall = static_cast<unsigned>(std::atof(argv[++k]));
-      else if (a == "--window" && k + 1 < argc) window = std::atof(argv[++k]);
-      else if (a == "--reference-rtol" && k + 1 < argc) reference_rtol = std::atof(argv[++k]);
-      else if (a == "--preshear-rtol" && k + 1 < argc) preshear_rtol = std::atof(argv[++k]);
-      else if (a == "--rates" && k + 1 < argc) rates = number_list(argv[++k], "--rates");
-      else if (a == "--rtols" && k + 1 < argc) rtols = number_list(argv[++k], "--rtols");
-      else if (a == "--exact-rtols" && k + 1 < argc) exact_rtols = number_list(argv[++k], "--exact-rtols");
-      else if (a == "--methods" && k + 1 < argc) methods = argv[++k];
-      else if (a == "--dae-rtols" && k + 1 < argc) dae_rtols = number_list(argv[++k], "--dae-rtols");
-      else if (a == "--disp-maxes" && k + 1 < argc) disp_maxes = number_list(argv[++k], "--disp-maxes");
-      else out = a;
+};
+
+// Throws InputError on a malformed number list; a bare argument is the output folder.
+BenchOptions parse_bench_arguments(int argc, char** argv) {
+  BenchOptions b;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--quick") b.quick = true;
+    else if (a == "--preshear" && k + 1 < argc) b.preshear = std::atof(argv[++k]);
+    else if (a == "--max-wall" && k + 1 < argc) b.max_wall = static_cast<unsigned>(std::atof(argv[++k]));
+    else if (a == "--window" && k + 1 < argc) b.window = std::atof(argv[++k]);
+    else if (a == "--reference-rtol" && k + 1 < argc) b.reference_rtol = std::atof(argv[++k]);
+    else if (a == "--preshear-rtol" && k + 1 < argc) b.preshear_rtol = std::atof(argv[++k]);
+    else if (a == "--rates" && k + 1 < argc) b.rates = number_list(argv[++k], "--rates");
+    else if (a == "--rtols" && k + 1 < argc) b.rtols = number_list(argv[++k], "--rtols");
+    else if (a == "--exact-rtols" && k + 1 < argc) b.exact_rtols = number_list(argv[++k], "--exact-rtols");
+    else if (a == "--methods" && k + 1 < argc) b.methods = argv[++k];
+    else if (a == "--dae-rtols" && k + 1 < argc) b.dae_rtols = number_list(argv[++k], "--dae-rtols");
+    else if (a == "--disp-maxes" && k + 1 < argc) b.disp_maxes = number_list(argv[++k], "--disp-maxes");
+    else b.out = a;
+  }
+  return b;
+}
+
+// BDF at the reference tolerance: the η_r series every variant is compared with.
+Variant reference_variant(double reference_rtol) {
+  return {fmt::format("reference bdf rtol {:.0e}", reference_rtol),
+          {fmt::format("integrator.rtol={}", reference_rtol), fmt::format("integrator.atol={}", reference_rtol * 1e-3)}};
+}
+
+// The benchmarked runs, in the order they are printed.
+std::vector<Variant> bench_variants(const BenchOptions& b) {
+  std::vector<Variant> variants;
+  for (double rtol : b.rtols)
+    variants.push_back({fmt::format("bdf rtol {:.0e} step-through", rtol),
+                        {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3)}});
+  for (double rtol : b.exact_rtols)
+    if (!b.quick || rtol == 1e-4)
+      variants.push_back({fmt::format("bdf rtol {:.0e} exact events", rtol),
+                          {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3),
+                           "integrator.events=exact"}});
+  auto wanted = [&](const std::string& m) { return ("," + b.methods + ",").find("," + m + ",") != std::string::npos; };
+  if (wanted("bdf-dae"))
+    for (double rtol : b.dae_rtols)
+      variants.push_back({fmt::format("bdf-dae rtol {:.0e}", rtol),
+                          {"integrator.method=bdf-dae", fmt::format("integrator.rtol={}", rtol),
+                           fmt::format("integrator.atol={}", rtol * 1e-3)}});
+  for (const char* m : {"predictor-corrector", "euler"})
+    if (wanted(m))
+      for (double d : b.disp_maxes)
+        variants.push_back({fmt::format("{} disp_max {:.0e}", m, d),
+                            {fmt::format("integrator.method={}", m), fmt::format("integrator.disp_max={}", d)}});
+  if (wanted("backward-euler"))
+    variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
+  return variants;
+}
+
+// The pre-sheared state every variant starts from, run once and cached as DIR/preshear.h5;
+// false when the pre-shear run failed.
+bool prepare_preshear(const fs::path& dir, const fs::path& prepared, double rate, const BenchOptions& b) {
+  if (fs::exists(prepared)) return true;
+  const fs::path case_file = dir / "case.toml";
+  std::FILE* f = std::fopen(case_file.c_str(), "w");
+  std::fputs(base_case(rate, b.preshear, b.preshear_rtol).c_str(), f);
+  std::fclose(f);
+  SimulationOptions o;
+  o.run_file = prepared;
+  o.progress = true;
+  Simulation pre(load_case(case_file), o);
+  if (pre.run() != 0) {
+    std::printf("pre-shear at rate %g failed: %s\n", rate, pre.record().diagnosis.c_str());
+    return false;
+  }
+  return true;
+}
+
+void print_table_header(double rate) {
+  std::printf("\nshear rate %g\n%-36s", rate, "method");
+  for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*s", counter_width(*c), std::string(c->name).c_str());
+  std::printf(" %10s %10s %6s\n", "s/strain", "eta err", "Z");
+}
+
+// One table row: counters, cost per strain, η_r error against the reference, contacts per particle.
+void print_outcome_row(const Variant& v, const Outcome& o, const std::vector<double>& reference, const fs::path& scratch,
+                       double preshear) {
+  double err = 0;
+  const std::size_t m = std::min(reference.size(), o.eta.size());
+  for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
+  const RunRecord r = read_run_file(scratch);
+  const double z = r.series.mean_since("contacts_per_particle", preshear);
+  const std::string note = o.code == 130 ? fmt::format("  (stopped at the wall cap after strain {:.4f})", o.strain)
+                           : o.code    ? std::string("  (failed)")
+                                       : std::string();
+  std::printf("%-36s", v.label.c_str());
+  for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*ld", counter_width(*c), o.stats.*c->count);
+  std::printf(" %10.1f %10.2e %6.2f%s\n", o.wall / std::max(o.strain, 1e-12), err, z, note.c_str());
+  std::fflush(stdout);
+}
+
+// Every variant at one shear rate, the reference first unless its series is cached.
+void bench_rate(double rate, const BenchOptions& b, const std::vector<Variant>& variants) {
+  const fs::path dir = b.out / fmt::format("rate{}", rate);
+  fs::create_directories(dir);
+  const fs::path prepared = dir / "preshear.h5";
+  if (!prepare_preshear(dir, prepared, rate, b)) return;
+  const double total = b.preshear + b.window;
+  const Variant reference_run = reference_variant(b.reference_rtol);
+  print_table_header(rate);
+  // The reference series: computed once per rate and tolerance, then read from its cache.
+  std::vector<double> reference;
+  const fs::path cache = dir / fmt::format("reference-rtol{:.0e}-window{}.txt", b.reference_rtol, b.window);
+  if (std::ifstream in(cache); in) {
+    for (double v; in >> v;) reference.push_back(v);
+    std::printf("%-36s (cached in %s)\n", reference_run.label.c_str(), cache.c_str());
+  }
+  const fs::path scratch = dir / fmt::format("scratch-{}.h5", ::getpid());  // one per process
+  std::vector<Variant> todo = variants;
+  if (reference.empty()) todo.insert(todo.begin(), reference_run);
+  for (const auto& v : todo) {
+    Outcome o;
+    try {
+      o = resume(prepared, scratch, total, v.sets, reference.empty() ? 0 : b.max_wall);
+    } catch (const std::exception& e) {
+      std::printf("%-36s failed: %s\n", v.label.c_str(), e.what());
+      continue;
     }
+    if (reference.empty()) {
+      reference = o.eta;
+      std::ofstream c(cache);
+      c.precision(17);
+      for (double e : reference) c << e << "\n";
+    }
+    print_outcome_row(v, o, reference, scratch, b.preshear);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cap_solver_threads(solver_threads());
+  BenchOptions b;
+  try {
+    b = parse_bench_arguments(argc, argv);
   } catch (const InputError& e) {
     std::fprintf(stderr, "integrators_bench: %s\n", e.what());
     return 2;
@@ -162,93 +286,9 @@ int main(int argc, char** argv) {
     std::puts("../shared/data/lfdem is absent: nothing to benchmark");
     return 0;
   }
-  fs::create_directories(out);
-  const Variant reference_variant{fmt::format("reference bdf rtol {:.0e}", reference_rtol),
-                                  {fmt::format("integrator.rtol={}", reference_rtol),
-                                   fmt::format("integrator.atol={}", reference_rtol * 1e-3)}};
-  std::vector<Variant> variants;
-  for (double rtol : rtols)
-    variants.push_back({fmt::format("bdf rtol {:.0e} step-through", rtol),
-                        {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3)}});
-  for (double rtol : exact_rtols)
-    if (!quick || rtol == 1e-4)
-      variants.push_back({fmt::format("bdf rtol {:.0e} exact events", rtol),
-                          {fmt::format("integrator.rtol={}", rtol), fmt::format("integrator.atol={}", rtol * 1e-3),
-                           "integrator.events=exact"}});
-  auto wanted = [&](const std::string& m) { return ("," + methods + ",").find("," + m + ",") != std::string::npos; };
-  if (wanted("bdf-dae"))
-    for (double rtol : dae_rtols)
-      variants.push_back({fmt::format("bdf-dae rtol {:.0e}", rtol),
-                          {"integrator.method=bdf-dae", fmt::format("integrator.rtol={}", rtol),
-                           fmt::format("integrator.atol={}", rtol * 1e-3)}});
-  for (const char* m : {"predictor-corrector", "euler"})
-    if (wanted(m))
-      for (double d : disp_maxes)
-        variants.push_back({fmt::format("{} disp_max {:.0e}", m, d),
-                            {fmt::format("integrator.method={}", m), fmt::format("integrator.disp_max={}", d)}});
-  if (wanted("backward-euler"))
-    variants.push_back({"backward-euler dt 1e-4", {"integrator.method=backward-euler", "integrator.dt=1e-4"}});
-
-  std::printf("integrators benchmark: n = 256, phi = 0.56, strain window %.3g after %.3g of pre-shear\n", window, preshear);
-  for (double rate : rates) {
-    const fs::path dir = out / fmt::format("rate{}", rate);
-    fs::create_directories(dir);
-    const fs::path prepared = dir / "preshear.h5";
-    if (!fs::exists(prepared)) {
-      const fs::path case_file = dir / "case.toml";
-      std::FILE* f = std::fopen(case_file.c_str(), "w");
-      std::fputs(base_case(rate, preshear, preshear_rtol).c_str(), f);
-      std::fclose(f);
-      SimulationOptions o;
-      o.run_file = prepared;
-      o.progress = true;
-      Simulation pre(load_case(case_file), o);
-      if (pre.run() != 0) {
-        std::printf("pre-shear at rate %g failed: %s\n", rate, pre.record().diagnosis.c_str());
-        continue;
-      }
-    }
-    const double total = preshear + window;
-    std::map<std::string, Outcome> results;
-    std::printf("\nshear rate %g\n%-36s", rate, "method");
-    for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*s", counter_width(*c), std::string(c->name).c_str());
-    std::printf(" %10s %10s %6s\n", "s/strain", "eta err", "Z");
-    // The reference series: computed once per rate and tolerance, then read from its cache.
-    std::vector<double> reference;
-    const fs::path cache = dir / fmt::format("reference-rtol{:.0e}-window{}.txt", reference_rtol, window);
-    if (std::ifstream in(cache); in) {
-      for (double v; in >> v;) reference.push_back(v);
-      std::printf("%-36s (cached in %s)\n", reference_variant.label.c_str(), cache.c_str());
-    }
-    const fs::path scratch = dir / fmt::format("scratch-{}.h5", ::getpid());  // one per process
-    std::vector<Variant> todo = variants;
-    if (reference.empty()) todo.insert(todo.begin(), reference_variant);
-    for (const auto& v : todo) {
-      Outcome o;
-      try {
-        o = resume(prepared, scratch, total, v.sets, reference.empty() ? 0 : max_wall);
-      } catch (const std::exception& e) {
-        std::printf("%-36s failed: %s\n", v.label.c_str(), e.what());
-        continue;
-      }
-      if (reference.empty()) {
-        reference = o.eta;
-        std::ofstream c(cache);
-        c.precision(17);
-        for (double e : reference) c << e << "\n";
-      }
-      double err = 0;
-      const std::size_t m = std::min(reference.size(), o.eta.size());
-      for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
-      const RunRecord r = read_run_file(scratch);
-      const double z = r.series.mean_since("contacts_per_particle", preshear);
-      const std::string note = o.code == 130 ? fmt::format("  (stopped at the wall cap after strain {:.4f})", o.strain)
-                               : o.code    ? std::string("  (failed)")
-                                           : std::string();
-      std::printf("%-36s", v.label.c_str());
-      for (const IntegratorCounter* c : kPrintedCounters) std::printf(" %*ld", counter_width(*c), o.stats.*c->count);
-      std::printf(" %10.1f %10.2e %6.2f%s\n", o.wall / std::max(o.strain, 1e-12), err, z, note.c_str());
-      std::fflush(stdout);
-    }
-  }
+  fs::create_directories(b.out);
+  const std::vector<Variant> variants = bench_variants(b);
+  std::printf("integrators benchmark: n = 256, phi = 0.56, strain window %.3g after %.3g of pre-shear\n", b.window,
+              b.preshear);
+  for (double rate : b.rates) bench_rate(rate, b, variants);
 }
