@@ -53,23 +53,38 @@ def check_includes(path, root):
     return out
 
 
+def function_starts(lines):
+    """(first line, line with the opening brace) of each function definition: a signature
+    that starts at column 0 and may continue over indented lines until its "{"."""
+    k = 0
+    while k < len(lines):
+        line = lines[k]
+        table = k > 0 and "(data table)" in lines[k - 1]
+        if FUNCTION_START.match(line) and not table:
+            yield k, k
+        elif re.match(r"^[A-Za-z_~][^;{}]*\(", line) and not line.rstrip().endswith(";") and not table:
+            j = k + 1  # a signature over several lines: find its "{" before any ";"
+            while j < len(lines) and j < k + 8 and lines[j].startswith(" ") and ";" not in lines[j]:
+                if lines[j].rstrip().endswith("{"):
+                    yield k, j
+                    break
+                j += 1
+        k += 1
+
+
 def long_functions(path, root):
     lines = path.read_text(encoding="utf-8").splitlines()
     out = []
-    k = 0
-    while k < len(lines):
-        table = k > 0 and "(data table)" in lines[k - 1]
-        if FUNCTION_START.match(lines[k]) and not table:
-            depth, start = 0, k
-            while k < len(lines):
-                depth += lines[k].count("{") - lines[k].count("}")
-                if depth <= 0:
-                    break
-                k += 1
-            length = k - start + 1
-            if length > MAX_FUNCTION_LINES:
-                out.append(f"{path.relative_to(root)}:{start + 1}: function of {length} lines (limit {MAX_FUNCTION_LINES})")
-        k += 1
+    for start, brace in function_starts(lines):
+        depth, k = 0, brace
+        while k < len(lines):
+            depth += lines[k].count("{") - lines[k].count("}")
+            if depth <= 0:
+                break
+            k += 1
+        length = k - start + 1
+        if length > MAX_FUNCTION_LINES:
+            out.append(f"{path.relative_to(root)}:{start + 1}: function of {length} lines (limit {MAX_FUNCTION_LINES})")
     return out
 
 
