@@ -23,8 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-static_assert(find_quantity("viscosity") != nullptr);
-static_assert(find_quantity("viscosty") == nullptr);  // a QuantityName("viscosty") would not compile
+static_assert(quantity_index("viscosity") != kNoQuantity);
+static_assert(quantity_index("viscosty") == kNoQuantity);  // a QuantityName("viscosty") would not compile
 static_assert(QuantityName("max_overlap").quantity().units == "mean radius");
 
 nlohmann::json::json_pointer pointer(std::string_view dotted_key) {

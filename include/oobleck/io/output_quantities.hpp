@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -136,10 +138,19 @@ inline constexpr OutputQuantity kOutputQuantities[] = {
 };
 // clang-format on
 
-constexpr const OutputQuantity* find_quantity(std::string_view name) {
-  for (const OutputQuantity& q : kOutputQuantities)
-    if (q.name == name) return &q;
-  return nullptr;
+// Row index of `name`, or kNoQuantity. Compile-time checks compare indices, not pointers:
+// GCC's -fsanitize=undefined makes a pointer comparison with nullptr non-constant.
+inline constexpr std::size_t kNoQuantity = static_cast<std::size_t>(-1);
+constexpr std::size_t quantity_index(std::string_view name) {
+  for (std::size_t k = 0; k < std::size(kOutputQuantities); ++k)
+    if (kOutputQuantities[k].name == name) return k;
+  return kNoQuantity;
+}
+
+// The row named `name`, or nullptr (for run-time names).
+inline const OutputQuantity* find_quantity(std::string_view name) {
+  const std::size_t k = quantity_index(name);
+  return k == kNoQuantity ? nullptr : &kOutputQuantities[k];
 }
 
 // Called only when a literal QuantityName names no row: the compiler then reports this name.
@@ -149,20 +160,20 @@ void no_such_output_quantity_in_kOutputQuantities();
 // string (a file's column) it throws std::invalid_argument if the table lacks it.
 class QuantityName {
  public:
-  consteval QuantityName(const char* name) : quantity_(find_quantity(name)) {
-    if (!quantity_) no_such_output_quantity_in_kOutputQuantities();
+  consteval QuantityName(const char* name) : index_(quantity_index(name)) {
+    if (index_ == kNoQuantity) no_such_output_quantity_in_kOutputQuantities();
   }
-  QuantityName(std::string_view name) : quantity_(find_quantity(name)) {
-    if (!quantity_) throw std::invalid_argument("'" + std::string(name) + "' is not an output quantity");
+  QuantityName(std::string_view name) : index_(quantity_index(name)) {
+    if (index_ == kNoQuantity) throw std::invalid_argument("'" + std::string(name) + "' is not an output quantity");
   }
   QuantityName(const std::string& name) : QuantityName(std::string_view(name)) {}
-  constexpr QuantityName(const OutputQuantity& q) : quantity_(&q) {}
+  QuantityName(const OutputQuantity& q) : index_(static_cast<std::size_t>(&q - kOutputQuantities)) {}
 
-  constexpr const OutputQuantity& quantity() const { return *quantity_; }
-  std::string str() const { return std::string(quantity_->name); }
+  constexpr const OutputQuantity& quantity() const { return kOutputQuantities[index_]; }
+  std::string str() const { return std::string(quantity().name); }
 
  private:
-  const OutputQuantity* quantity_;
+  std::size_t index_;
 };
 
 // Every quantity reported at least at level r, in table order.
