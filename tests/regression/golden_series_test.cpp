@@ -58,7 +58,7 @@ const GoldenCase kCases[] = {
      "[flow]\nstress = 1\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-4\natol = 1e-7\n[run]\nstrain = 0.004\n"},
 };
 
-fs::path golden_dir() { return testing::source_dir() / "tests" / "regression" / "golden"; }
+fs::path golden_dir() { return oobleck::testing::source_dir() / "tests" / "regression" / "golden"; }
 
 RunRecord run_case(const GoldenCase& c, const fs::path& conf) {
   std::ostringstream toml;
@@ -107,7 +107,7 @@ class PhysicsGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(PhysicsGolden, series_equal_the_stored_ones_to_1e_12) {
   const GoldenCase& c = GetParam();
-  const fs::path conf = testing::lfdem_file(c.file);
+  const fs::path conf = oobleck::testing::lfdem_file(c.file);
   if (conf.empty()) GTEST_SKIP() << "../shared/data/lfdem is absent";
   const RunRecord r = run_case(c, conf);
   const fs::path file = golden_dir() / (std::string(c.name) + ".csv");
