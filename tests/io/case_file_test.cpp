@@ -103,51 +103,58 @@ checkpoint_interval = 0.1
 
 }  // namespace
 
-TEST(CaseFile, defaults_fill_every_key) {
+// The defaults a user reads in docs/user-guide.md's key table (and interface.md's example),
+// written here as literals: a changed default in parameters.hpp must change the docs too.
+TEST(CaseFile, defaults_are_the_documented_values) {
   const CaseParameters p = parse_case(kMinimal, "minimal.toml");
-  const CaseParameters d;  // the defaults of parameters.hpp
-  EXPECT_EQ(p.name, "minimal");
+  EXPECT_EQ(p.name, "minimal");  // the file stem
   EXPECT_TRUE(p.system.configuration.empty());
   EXPECT_EQ(p.system.n, 16);
   EXPECT_DOUBLE_EQ(p.system.phi, 0.3);
-  EXPECT_EQ(p.system.size_ratio, d.system.size_ratio);
-  EXPECT_EQ(p.system.seed, d.system.seed);
-  EXPECT_EQ(p.system.box, d.system.box);
+  EXPECT_EQ(p.system.size_ratio, 1.4);
+  EXPECT_EQ(p.system.seed, 1u);
+  EXPECT_EQ(p.system.box, "cubic");
   EXPECT_EQ(p.flow.control, FlowControl::rate);
   EXPECT_DOUBLE_EQ(p.flow.reference_rate(), 0.1);
-  EXPECT_EQ(p.hydrodynamics.lubrication, d.hydrodynamics.lubrication);
-  EXPECT_EQ(p.hydrodynamics.regularization, d.hydrodynamics.regularization);
-  EXPECT_EQ(p.hydrodynamics.max_gap, d.hydrodynamics.max_gap);
-  EXPECT_EQ(p.hydrodynamics.stokes_drag, d.hydrodynamics.stokes_drag);
-  EXPECT_EQ(p.contact.kn, d.contact.kn);
+  EXPECT_EQ(p.hydrodynamics.lubrication, "tangential");
+  EXPECT_EQ(p.hydrodynamics.regularization, 1e-3);
+  EXPECT_EQ(p.hydrodynamics.max_gap, 0.5);
+  EXPECT_EQ(p.hydrodynamics.cutoff_width, 0.05);
+  EXPECT_TRUE(p.hydrodynamics.stokes_drag);
+  EXPECT_EQ(p.contact.kn, 1e5);
   EXPECT_FALSE(p.contact.kt.has_value());
-  EXPECT_EQ(p.contact.mu, d.contact.mu);
-  EXPECT_EQ(p.contact.relaxation_time, d.contact.relaxation_time);
-  EXPECT_EQ(p.repulsion.length, d.repulsion.length);
-  EXPECT_EQ(p.integrator.method, d.integrator.method);
-  EXPECT_EQ(p.integrator.rtol, d.integrator.rtol);
-  EXPECT_EQ(p.integrator.atol, d.integrator.atol);
-  EXPECT_EQ(p.integrator.events, d.integrator.events);
+  EXPECT_EQ(p.contact.tangential_stiffness(), 5e4);  // kn/2
+  EXPECT_EQ(p.contact.mu, 1.0);
+  EXPECT_EQ(p.contact.relaxation_time, 1e-3);
+  EXPECT_EQ(p.repulsion.length, 0.05);
+  EXPECT_EQ(p.integrator.method, "bdf");
+  EXPECT_EQ(p.integrator.rtol, 1e-5);
+  EXPECT_EQ(p.integrator.atol, 1e-8);
+  EXPECT_EQ(p.integrator.stretch_atol_scale, 1.0);
+  EXPECT_EQ(p.integrator.events, "step-through");
   EXPECT_FALSE(p.integrator.dt.has_value());
-  EXPECT_EQ(p.integrator.disp_max, d.integrator.disp_max);
-  EXPECT_EQ(p.integrator.skin, d.integrator.skin);
-  EXPECT_EQ(p.integrator.linear_solver, d.integrator.linear_solver);
-  EXPECT_EQ(p.integrator.newton_solver, d.integrator.newton_solver);
-  EXPECT_EQ(p.integrator.max_order, d.integrator.max_order);
-  EXPECT_EQ(p.integrator.max_steps, d.integrator.max_steps);
-  EXPECT_EQ(p.run.strain, d.run.strain);
-  EXPECT_EQ(p.run.output_interval, d.run.output_interval);
-  EXPECT_EQ(p.run.snapshot_interval, d.run.snapshot_interval);
-  EXPECT_EQ(p.run.checkpoint_interval, d.run.checkpoint_interval);
-  EXPECT_TRUE(p.output.dir.empty());
+  EXPECT_EQ(p.integrator.disp_max, 1e-3);
+  EXPECT_EQ(p.integrator.skin, 0.5);
+  EXPECT_EQ(p.integrator.linear_solver, "cholmod");
+  EXPECT_EQ(p.integrator.newton_solver, "gmres");
+  EXPECT_EQ(p.integrator.rhs_tolerance, 1e-8);
+  EXPECT_EQ(p.integrator.newton_tolerance, 1e-9);
+  EXPECT_EQ(p.integrator.max_order, 5);
+  EXPECT_EQ(p.integrator.max_newton_iterations, 4);
+  EXPECT_EQ(p.integrator.max_steps, 100000000);
+  EXPECT_EQ(p.run.strain, 5.0);
+  EXPECT_EQ(p.run.output_interval, 0.01);
+  EXPECT_EQ(p.run.snapshot_interval, 0.5);
+  EXPECT_EQ(p.run.checkpoint_interval, 0.1);
+  EXPECT_TRUE(p.output.dir.empty());  // out/<name>
   EXPECT_EQ(p.case_file, fs::absolute("minimal.toml"));
 
-  // Every key the struct has a default for is listed with it.
+  // flatten() lists the defaults with kt resolved.
   const auto flat = flatten(p);
   ASSERT_NE(find(flat, "contact.kt"), nullptr);
-  EXPECT_DOUBLE_EQ(std::get<double>(*find(flat, "contact.kt")), 0.5 * d.contact.kn);
+  EXPECT_EQ(std::get<double>(*find(flat, "contact.kt")), 5e4);
   EXPECT_EQ(std::get<std::string>(*find(flat, "integrator.method")), "bdf");
-  EXPECT_EQ(std::get<long>(*find(flat, "integrator.max_steps")), d.integrator.max_steps);
+  EXPECT_EQ(std::get<long>(*find(flat, "integrator.max_steps")), 100000000);
   EXPECT_EQ(std::get<std::string>(*find(flat, "output.dir")), "");
 }
 
