@@ -1,13 +1,16 @@
-// Rate and stress control through whole runs. Stress control: the shear rate is solved with
-// the velocities so the measured σ̃ equals the target at every row. Rate control: BDF at
-// rtol 1e-7 and predictor-corrector at a small step from the same LF_DEM configuration
-// (n = 200, φ = 0.45) give the same η_r series.
+// Rate and stress control through whole runs. Stress control: rate control at the shear rate
+// it found gives the target σ̃ back, and predictor-corrector follows BDF's rate series. Rate
+// control: BDF at rtol 1e-7 and predictor-corrector at a small step from the same LF_DEM
+// configuration (n = 200, φ = 0.45) give the same η_r series.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "integration_fixtures.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
@@ -43,32 +46,73 @@ strain = 0.05
 output_interval = 0.0025
 )";
 
-void expect_stress_on_target(const std::vector<std::string>& keys) {
-  const CaseParameters p = parse_case(kStressControlled, "stress_control.toml", keys);
-  Simulation s(p, in_memory());
-  const RunRecord& r = run_in_memory(s);
-  const auto& stress = r.series.column("stress");
-  const auto& rate = r.series.column("shear_rate");
-  ASSERT_GE(stress.size(), 20u);
-  for (std::size_t k = 0; k < stress.size(); ++k) {
-    EXPECT_NEAR(stress[k], 0.8, 0.8 * 1e-8) << keys[0] << ": row " << k;
-    EXPECT_GT(rate[k], 0) << "row " << k;
-  }
-  // The rate is free: it changes as the microstructure does.
-  EXPECT_NE(rate.front(), rate.back());
-}
-
 }  // namespace
 
-TEST(StressControl, bdf_holds_the_measured_stress_on_target_at_every_row) {
-  expect_stress_on_target({"integrator.method=bdf", "integrator.rtol=1e-5"});
+// Stress control picks Γ̇ from the affine split U = Γ̇ U_H + U_F. A different path to the same
+// numbers: rate control at the Γ̇ it found, on its configuration and contact stretches, with
+// the same physical springs and dashpot (k_n, k_t scale with the reference rate: k·σ̃ = k'·Γ̇;
+// the dashpot ζ_n = k_n ā t_n fixes k·t), must give σ̃ back and the same velocities. Checked at
+// three strains of a BDF run, where the rate differs; both problems solve R exactly
+// (rhs_tolerance = 0), so they agree to round-off (measured: σ̃ to 6e-16, U to 4e-15).
+TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_the_same_velocities) {
+  using namespace oobleck::integration_testing;
+  const double target = 0.8, kn = 2e4, relaxation = 1e-3;
+  const CaseParameters stress_case = parse_case(kStressControlled, "stress_control.toml",
+                                                {"integrator.method=bdf", "integrator.rtol=1e-5",
+                                                 "integrator.rhs_tolerance=0", "contact.relaxation_time=1e-3"});
+  Integration run(initial_configuration(stress_case), stress_case);
+  std::vector<double> rates;
+  for (double strain : {0.01, 0.02, 0.03}) {
+    SCOPED_TRACE(strain);
+    run.integrator->advance(strain);
+    const Observation held = run.observe();
+    const double found = held.shear_rate * target;  // Γ̇ = (γ̇/σ̃) σ̃
+    rates.push_back(found);
+    ASSERT_GT(held.counts.contacts, 0) << "no contact: the springs would not be tested";
+
+    const double scale = target / found;  // hydrodynamic units at Γ̇ instead of σ̃
+    CaseParameters rate_case = parse_case(
+        kStressControlled, "rate_control.toml",
+        {fmt::format("flow.shear_rate={:.17g}", found), fmt::format("contact.kn={:.17g}", kn * scale),
+         fmt::format("contact.kt={:.17g}", 0.5 * kn * scale), fmt::format("contact.relaxation_time={:.17g}", relaxation / scale),
+         "integrator.rhs_tolerance=0"});
+    Suspension rate_problem(run.configuration(), settings_from_case(rate_case),
+                            run.problem->stretches(run.state().data()));
+    const Observation o = rate_problem.observe(strain, rate_problem.state().data());
+    EXPECT_NEAR(o.rheology.viscosity * found, target, 1e-12 * target) << "σ̃ = η_r Γ̇ of the rate-controlled problem";
+    EXPECT_EQ(o.counts.contacts, held.counts.contacts);
+    // Velocities in units a1 γ̇_ref: U/σ̃ under stress control, U/Γ̇ under rate control.
+    const Eigen::VectorXd u_stress = run.problem->last_velocities() / held.shear_rate;
+    const Eigen::VectorXd& u_rate = rate_problem.last_velocities();
+    EXPECT_LT((u_stress - u_rate).lpNorm<Eigen::Infinity>(), 1e-12 * u_rate.lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_GT(std::abs(rates.back() / rates.front() - 1), 1e-3) << "the rate should change with the microstructure";
 }
 
-TEST(StressControl, predictor_corrector_holds_the_measured_stress_on_target_at_every_row) {
-  // The springs act at the actual rate, 1/η_r of the reference: k_n η_r ≈ 5e5 here, far
-  // beyond an explicit step of 5e-5 (the rate went negative). Softer springs, a shorter run.
-  expect_stress_on_target({"integrator.method=predictor-corrector", "integrator.dt=2e-5", "contact.kn=500",
-                           "run.strain=0.02", "run.output_interval=0.001"});
+// A different integrator on the same stress-controlled problem: the elapsed time ∫ dγ/Γ̇ of
+// predictor-corrector follows BDF's. The rate jumps by up to 10 % when a contact forms, and a
+// fixed step meets that switch up to one step (2e-5) late, so at strain 0.007 the time may be
+// off by ~0.1 · 2e-5/0.007 ≈ 3e-4 (measured 4.7e-4 at row 7, ≤ 1.4e-4 after): tolerance 1e-3.
+TEST(StressControl, predictor_corrector_follows_the_bdf_elapsed_time) {
+  // The springs act at the actual rate, 1/η_r of the reference: k_n η_r ≈ 5e5 with k_n = 2e4,
+  // far beyond an explicit step of 5e-5 (the rate went negative). Softer springs, a shorter run.
+  const std::vector<std::string> soft = {"contact.kn=500", "run.strain=0.02", "run.output_interval=0.001"};
+  auto run_with = [&](std::vector<std::string> keys) {
+    keys.insert(keys.end(), soft.begin(), soft.end());
+    Simulation s(parse_case(kStressControlled, "stress_control.toml", keys), in_memory());
+    return run_in_memory(s).series;
+  };
+  const auto bdf = run_with({"integrator.method=bdf", "integrator.rtol=1e-8", "integrator.atol=1e-11"});
+  const auto pc = run_with({"integrator.method=predictor-corrector", "integrator.dt=2e-5"});
+  const auto &time_bdf = bdf.column("time"), &time_pc = pc.column("time");
+  ASSERT_EQ(time_bdf.size(), time_pc.size());
+  ASSERT_GE(time_bdf.size(), 20u);
+  for (std::size_t k = 1; k < time_bdf.size(); ++k) {
+    EXPECT_GT(pc.column("shear_rate")[k], 0) << "row " << k;
+    EXPECT_NEAR(time_pc[k], time_bdf[k], 1e-3 * time_bdf[k]) << "row " << k;
+  }
+  const auto& rate = bdf.column("shear_rate");
+  EXPECT_GT(std::abs(rate.back() / rate.front() - 1), 1e-2);  // the rate is free: it changes with the microstructure
 }
 
 TEST(RateControl, bdf_and_predictor_corrector_agree_on_eta_from_an_lfdem_configuration) {
