@@ -79,12 +79,6 @@ void BlockSparseMatrix::add_diagonal(int bi, int local, double value) {
   values_[base + local * stride + local] += value;
 }
 
-double BlockSparseMatrix::coeff(Index64 row, Index64 col) const {
-  for (Index64 k = colptr_[col]; k < colptr_[col + 1]; ++k)
-    if (rowind_[k] == row) return values_[k];
-  return 0.0;
-}
-
 void BlockSparseMatrix::multiply(const double* x, double* y) const {
   const Index64 n = rows();
   std::fill(y, y + n, 0.0);

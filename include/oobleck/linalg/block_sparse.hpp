@@ -32,7 +32,6 @@ class BlockSparseMatrix {
   void add_block(int handle, const Block& b);
   void add_block_transposed(int handle, const Block& b);
   void add_diagonal(int bi, int local, double value);  // entry (6bi + local, 6bi + local)
-  double coeff(Index64 row, Index64 col) const;        // slow; tests only
 
   // y = A x
   void multiply(const double* x, double* y) const;
