@@ -1,9 +1,10 @@
-// Double-layer repulsion: contact value, exponential decay and clamping in contact.
+// Double-layer repulsion: contact value, exponential decay, clamping in contact, and its
+// place in the pair force.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "oobleck/forces/repulsion.hpp"
+#include "oobleck/forces/pair_interaction.hpp"
 
 using namespace oobleck;
 
@@ -28,5 +29,21 @@ TEST(Repulsion, is_held_at_its_contact_value_in_overlap_and_pushes_apart) {
   const RepulsionParameters p{1.0, 0.05};
   const auto g = make_pair_geometry<double>(Vec3(1.97, 0, 0), 1.0, 1.0);
   EXPECT_NEAR(repulsion_magnitude(g, p), 0.5, 1e-15);
-  EXPECT_LT(repulsion_force(g, p).x(), 0.0);  // on i, away from j
+}
+
+TEST(Repulsion, enters_the_pair_force_along_the_line_of_centres_pushing_apart) {
+  // The production path: a pair apart but in range, so its conservative force is the
+  // repulsion alone: −F_R n on i, +F_R n on j, no torques.
+  ModelParameters m;
+  m.repulsion = {1.0, 0.05};
+  const double h = 0.01;
+  const Vec3 n = Vec3(1, 2, 2) / 3;
+  const PairTerms t = evaluate_pair<double>((2.0 + h) * n, Vec3::Zero(), 1.0, 1.0, m, ContactMode::automatic);
+  ASSERT_FALSE(t.touching);
+  const Vec12T<double> f = t.conservative_force();
+  const double expected = 0.5 * std::exp(-h / 0.05);
+  // Round-off: the gap is |r| − 2, known to ~4e-16, amplified by 1/λ_D = 20.
+  EXPECT_NEAR((f.head<3>() + expected * n).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((f.segment<3>(6) - expected * n).norm(), 0.0, 1e-14);
+  EXPECT_EQ(f.segment<3>(3).norm() + f.tail<3>().norm(), 0.0);
 }

@@ -23,10 +23,4 @@ T repulsion_magnitude(const PairGeometryT<T>& g, const RepulsionParameters& p) {
   return p.amplitude * reduced_radius * exp(-g.gap / p.debye_length);
 }
 
-// Force on i (j receives the opposite): along −n, pushing the pair apart.
-template <class T>
-Vec3T<T> repulsion_force(const PairGeometryT<T>& g, const RepulsionParameters& p) {
-  return -repulsion_magnitude(g, p) * g.normal;
-}
-
 }  // namespace oobleck
