@@ -32,8 +32,6 @@ BoxShape parse_box_shape(std::string_view name) {
   throw std::invalid_argument(fmt::format("box shape \"{}\" is not known (accepted: cubic, slab)", name));
 }
 
-std::string_view box_shape_name(BoxShape shape) { return shape == BoxShape::cubic ? "cubic" : "slab"; }
-
 namespace {
 
 // The relaxation sees radii a + min_gap/2 + inflation but accepts the state as soon as every

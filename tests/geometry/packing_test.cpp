@@ -89,12 +89,12 @@ TEST(Packing, no_overlap_over_all_pairs_at_phi_0_45_and_0_58) {
 }
 
 TEST(Packing, no_overlap_at_phi_0_60_in_small_and_slab_boxes) {
-  for (BoxShape shape : {BoxShape::cubic, BoxShape::slab}) {
+  for (const char* shape : {"cubic", "slab"}) {
     for (int n : {16, 64, 256}) {
       PackingOptions o = options_for(n, 0.60, 3);
-      o.box = shape;
+      o.box = parse_box_shape(shape);
       const Configuration c = generate_packing(o);
-      EXPECT_GE(brute_force_min_gap(c), 0.0) << box_shape_name(shape) << " n " << n;
+      EXPECT_GE(brute_force_min_gap(c), 0.0) << shape << " n " << n;
       expect_inside_box(c);
     }
   }
@@ -155,7 +155,6 @@ TEST(Packing, bad_arguments_throw_invalid_argument) {
 TEST(Packing, box_shape_names_parse_and_unknown_names_list_both) {
   EXPECT_EQ(parse_box_shape("cubic"), BoxShape::cubic);
   EXPECT_EQ(parse_box_shape("slab"), BoxShape::slab);
-  EXPECT_EQ(parse_box_shape(box_shape_name(BoxShape::slab)), BoxShape::slab);
   try {
     parse_box_shape("cube");
     FAIL() << "no exception";

@@ -13,7 +13,6 @@ enum class BoxShape { cubic, slab };
 
 // "cubic" | "slab"; anything else throws std::invalid_argument naming both.
 BoxShape parse_box_shape(std::string_view name);
-std::string_view box_shape_name(BoxShape shape);
 
 struct PackingOptions {
   int n = 0;
