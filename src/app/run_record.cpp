@@ -100,12 +100,32 @@ IntegratorStats read_stats(const hdf5::Group& g) {
   return s;
 }
 
-void write_pairs(hdf5::Group& g, const std::vector<std::pair<PairId, Vec3>>& v) {
+// H values per pair (attribute history_size); files before contact laws had "stretches"
+// (n × 3, H = 3) under "stretch_pair_ids".
+void write_history(hdf5::Group& g, const ContactHistory& h) {
   std::vector<std::int64_t> ids;
-  std::vector<Vec3> values;
-  for (const auto& [id, x] : v) ids.push_back(static_cast<std::int64_t>(id)), values.push_back(x);
-  g.write("stretch_pair_ids", ids);
-  g.write("stretches", values);
+  for (const PairId id : h.ids) ids.push_back(static_cast<std::int64_t>(id));
+  g.write_attribute("history_size", static_cast<std::int64_t>(h.size));
+  g.write("history_pair_ids", ids);
+  g.write("history", h.values).write_attribute("units", "a1");
+}
+
+ContactHistory read_history(const hdf5::Group& g) {
+  ContactHistory h;
+  if (!g.has_attribute("history_size")) {
+    const auto ids = g.read_int64s("stretch_pair_ids");
+    const auto xs = g.read_vec3s("stretches");
+    for (std::size_t k = 0; k < ids.size(); ++k) h.add(static_cast<PairId>(ids[k]), xs[k].data());
+    return h;
+  }
+  h.size = static_cast<std::size_t>(g.read_attribute_int64("history_size"));
+  const auto ids = g.read_int64s("history_pair_ids");
+  h.values = g.read_doubles("history");
+  if (h.values.size() != h.size * ids.size())
+    throw hdf5::Error({}, "checkpoint/history",
+                      fmt::format("{} values, not {} per pair id", h.values.size(), h.size));
+  for (const auto id : ids) h.ids.push_back(static_cast<PairId>(id));
+  return h;
 }
 
 }  // namespace
@@ -166,7 +186,7 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
       g.write_attribute("next_snapshot", c.next_snapshot);
       g.write_attribute("next_checkpoint", c.next_checkpoint);
       write_configuration(g, c.configuration);
-      write_pairs(g, c.stretches);
+      write_history(g, c.history);
       std::vector<std::int64_t> mid;
       std::vector<std::int32_t> mode;
       for (const auto& [id, m] : c.modes) mid.push_back(static_cast<std::int64_t>(id)), mode.push_back(static_cast<int>(m));
@@ -239,9 +259,7 @@ RunRecord read_run_file(const fs::path& file) {
       c.next_snapshot = g.read_attribute_int64("next_snapshot");
       c.next_checkpoint = g.read_attribute_int64("next_checkpoint");
       c.configuration = read_configuration(g);
-      const auto ids = g.read_int64s("stretch_pair_ids");
-      const auto xs = g.read_vec3s("stretches");
-      for (std::size_t k = 0; k < ids.size(); ++k) c.stretches.emplace_back(static_cast<PairId>(ids[k]), xs[k]);
+      c.history = read_history(g);
       const auto mids = g.read_int64s("mode_pair_ids");
       const auto modes = g.read_int32s("modes");
       for (std::size_t k = 0; k < mids.size(); ++k)

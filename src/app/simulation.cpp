@@ -81,7 +81,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   const Checkpoint& c = *r.checkpoint;
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
-  s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.stretches, c.time);
+  s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.history, c.time);
   // Held event modes come from an exact-events checkpoint; a step-through checkpoint has
   // none, and the modes then stay as the geometry says (touching pairs stay in contact).
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
@@ -207,7 +207,7 @@ void Simulation::record_checkpoint(double t, long next_output, long next_snapsho
   c.strain = t;
   c.time = problem_->internal_time(t, y.data());  // exact: the state's own value
   c.configuration = problem_->configuration(t, y.data());
-  c.stretches = problem_->stretches(y.data());
+  c.history = problem_->contact_history(y.data());
   c.modes = problem_->modes_by_id();
   c.stats = current_stats();
   c.rows = record_.series.rows();

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -135,6 +136,30 @@ KeySpec only_if(KeySpec s, Given present) {
   return s;
 }
 
+// A key a contact law owns: stored by name, listed (flatten) only under its law.
+KeySpec law_key(const ContactLawInfo& law, const LawKey& k) {
+  KeySpec s;
+  s.section = "contact";
+  s.name = k.name;
+  s.kind = Kind::real;
+  s.bounds.lo_open = k.lo_open;
+  s.bounds.hi_open = k.hi_open;
+  if (std::isfinite(k.lo)) s.bounds.lo = k.lo;
+  if (std::isfinite(k.hi)) s.bounds.hi = k.hi;
+  s.note = k.note;
+  const std::string name(k.name);
+  const std::string_view owner = law.name;
+  s.store = [name](CaseParameters& p, const ParameterValue& v) { p.contact.law_values[name] = std::get<double>(v); };
+  s.fetch = [owner, k](const CaseParameters& p) -> std::optional<ParameterValue> {
+    if (p.contact.law != owner) return std::nullopt;
+    return law_value(p.contact.law_values, k);
+  };
+  s.given = [owner, name](const CaseParameters& p) {
+    return p.contact.law == owner && p.contact.law_values.count(name) > 0;
+  };
+  return s;
+}
+
 // Every case-file key in the order of interface.md; defaults live in parameters.hpp.
 const std::vector<KeySpec>& specs() {
   static const std::vector<KeySpec> table = [] {
@@ -193,6 +218,11 @@ const std::vector<KeySpec>& specs() {
     t.push_back(key(
         "hydrodynamics", "stokes_drag", Kind::boolean, {}, {}, "",
         [](auto& p) -> auto& { return p.hydrodynamics.stokes_drag; }));
+    std::vector<std::string_view> law_names;
+    for (const ContactLawInfo& law : contact_laws()) law_names.push_back(law.name);
+    t.push_back(choice(
+        "contact", "law", law_names, "contacts/contact_laws.hpp; the keys below kn..dashpot_onset are every law's",
+        [](auto& p) -> auto& { return p.contact.law; }));
     t.push_back(real(
         "contact", "kn", above(0), "hydrodynamic units at the reference rate",
         [](auto& p) -> auto& { return p.contact.kn; }));
@@ -210,6 +240,8 @@ const std::vector<KeySpec>& specs() {
         "contact", "dashpot_onset", from_to(0, 0.1),
         "overlap (reduced gap) over which the squeeze passes from lubrication to the dashpot; 0: at h = 0",
         [](auto& p) -> auto& { return p.contact.dashpot_onset; }));
+    for (const ContactLawInfo& law : contact_laws())
+      for (const LawKey& k : law.keys) t.push_back(law_key(law, k));
     t.push_back(real(
         "repulsion", "length", above(0), "Debye length / a1", [](auto& p) -> auto& { return p.repulsion.length; }));
     t.push_back(choice(
@@ -690,6 +722,19 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
     if (fs::is_directory(p.system.configuration, ec))
       fail(where, fmt::format("system.configuration = {}: {} is a folder, not a file", toml_string(written.string()),
                               p.system.configuration.string()));
+  }
+  // A law's own key under another law is a mistake (it would be silently ignored).
+  const ContactLawInfo& law = contact_law_info(p.contact.law);
+  for (const auto& [name, value] : p.contact.law_values) {
+    const bool owned = std::any_of(law.keys.begin(), law.keys.end(), [&](const LawKey& k) { return k.name == name; });
+    if (!owned) {
+      std::vector<std::string_view> owners;
+      for (const ContactLawInfo& other : contact_laws())
+        for (const LawKey& k : other.keys)
+          if (k.name == name) owners.push_back(other.name);
+      fail(where_of("contact." + name), fmt::format("contact.{} belongs to contact.law = {}, not {}", name,
+                                                    join(owners, " or "), p.contact.law));
+    }
   }
   if (given("output.dir")) p.output.dir = resolve(p.output.dir, where_of("output.dir"), case_folder);
   return p;

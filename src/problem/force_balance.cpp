@@ -17,7 +17,11 @@ Vec3 unit_vorticity_rotation() { return {0.0, 0.5, 0.0}; }
 
 ForceBalance::ForceBalance(const ModelParameters& model, std::vector<double> radii, const Box& box,
                            SolverBackend backend)
-    : model_(model), radii_(std::move(radii)), box_(box), solver_(make_sparse_solver(backend, true)) {
+    : model_(model),
+      radii_(std::move(radii)),
+      box_(box),
+      solver_(make_sparse_solver(backend, true)),
+      history_size_(static_cast<std::size_t>(oobleck::history_size(model.law))) {
   const std::size_t n = radii_.size();
   strain_forcing_ = Eigen::VectorXd::Zero(6 * n);
   conservative_ = Eigen::VectorXd::Zero(6 * n);
@@ -35,6 +39,7 @@ void ForceBalance::set_pairs(const PairList& pairs) {
   terms_.assign(pairs.size(), PairTerms{});
   has_factor_ = factor_fresh_ = false;  // a new pattern: the old factor does not apply
   stretch_.assign(pairs.size(), Vec3::Zero());
+  history_.assign(history_size_ * pairs.size(), 0.0);
   ScopedTimer t(costs_.factorization);
   solver_->analyze(matrix_);
 }
@@ -45,7 +50,7 @@ Vec3 ForceBalance::separation(std::size_t s, const double* x, double strain) con
   return xj - xi + box_.image_offset(slot.image, strain);
 }
 
-void ForceBalance::assemble(const double* x, double strain, const double* stretches, const ContactMode* modes) {
+void ForceBalance::assemble(const double* x, double strain, const double* histories, const ContactMode* modes) {
   ScopedTimer t(costs_.assembly);
   matrix_.set_zero();
   strain_forcing_.setZero();
@@ -58,15 +63,27 @@ void ForceBalance::assemble(const double* x, double strain, const double* stretc
         matrix_.add_diagonal(static_cast<int>(p), k, translational_drag(radii_[p]));
         matrix_.add_diagonal(static_cast<int>(p), 3 + k, rotational_drag(radii_[p]));
       }
+  std::visit([&](const auto& law) { assemble_pairs(law, x, strain, histories, modes); }, model_.law);
+}
+
+template <class Law>
+void ForceBalance::assemble_pairs(const Law& law, const double* x, double strain, const double* histories,
+                                  const ContactMode* modes) {
+  constexpr int H = Law::history_size;
+  using History = HistoryT<double, H>;
+  history_size_ = H;
+  history_.resize(H * pairs_.size());
   const Mat3 e = unit_rate_of_strain();
   Mat6T<double> ii, ij, jj;
   for (std::size_t s = 0; s < pairs_.size(); ++s) {
     const PairSlot& slot = pairs_[s];
     const Vec3 r = separation(s, x, strain);
-    stretch_[s] = stretches ? Vec3(Eigen::Map<const Vec3>(stretches + 3 * s)) : Vec3::Zero();
+    const History h = histories ? History(Eigen::Map<const History>(histories + H * s)) : History::Zero();
+    Eigen::Map<History>(history_.data() + H * s) = h;
+    stretch_[s] = h.template head<3>();
     const ContactMode mode = modes ? modes[s] : ContactMode::automatic;
     PairTerms& term = terms_[s];
-    term = evaluate_pair<double>(r, stretch_[s], radii_[slot.i], radii_[slot.j], model_, mode);
+    term = evaluate_pair<double>(r, h, radii_[slot.i], radii_[slot.j], model_, law, mode);
     if (!term.interacting) continue;
     if (term.resistance.active) {
       term.resistance.blocks(ii, ij, jj);

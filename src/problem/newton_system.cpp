@@ -131,37 +131,7 @@ void NewtonSystem::reassemble(double gamma) {
       }
     }
     matrix_.values() = resistance_values_;
-    const double c = lin.rate_scale;
-    const Eigen::Matrix3d lx = position_lambda_inverse(gamma);
-    stretch_lambda_inverse_.resize(pairs.size());
-    Eigen::Matrix<double, 12, 12> local;
-    BlockSparseMatrix::Block block;
-    for (std::size_t s = 0; s < pairs.size(); ++s) {
-      if (!lin.active[s]) {
-        stretch_lambda_inverse_[s] = Eigen::Matrix3d::Identity() / (1.0 + gamma * c * lin.stretch_decay);
-        continue;
-      }
-      const PairLinearization& p = (*lin.slots)[s];
-      const Eigen::Matrix3d lxi = (Eigen::Matrix3d::Identity() - gamma * c * p.rate_stretch).inverse();
-      stretch_lambda_inverse_[s] = lxi;
-      // Stretch rows of Λ⁻¹Q over (u_i, u_j); positions enter through the rate's r-dependence.
-      Eigen::Matrix<double, 3, 12> g = c * (lxi * p.rate_u);
-      const Eigen::Matrix3d through_positions = gamma * c * c * (lxi * p.rate_r * lx);
-      g.block<3, 3>(0, 0) -= through_positions;
-      g.block<3, 3>(0, 6) += through_positions;
-      local.noalias() = -gamma * (p.force_stretch * g);
-      const Eigen::Matrix<double, 12, 3> kr = gamma * c * (p.force_r * lx);
-      local.block<12, 3>(0, 0) += kr;  // −γ K_r (−1) c Lx⁻¹
-      local.block<12, 3>(0, 6) -= kr;
-      block = local.block<6, 6>(0, 0);
-      matrix_.add_block(handles_[s][0], block);
-      block = local.block<6, 6>(0, 6);
-      matrix_.add_block(handles_[s][1], block);
-      block = local.block<6, 6>(6, 0);
-      matrix_.add_block(handles_[s][2], block);
-      block = local.block<6, 6>(6, 6);
-      matrix_.add_block(handles_[s][3], block);
-    }
+    visit_history_size(lin.history_size, [&](auto h) { add_slot_blocks<decltype(h)::value>(gamma); });
   }
   valid_ = true;
   const bool reuse = (gmres_tolerance_ > 0 || method_ == NewtonMethod::gmres_symmetric) && !refactor_next_;
@@ -172,6 +142,48 @@ void NewtonSystem::reassemble(double gamma) {
   factor_fresh_ = true;
 }
 
+template <int H>
+void NewtonSystem::add_slot_blocks(double gamma) {
+  using MatH = Eigen::Matrix<double, H, H>;
+  const SystemLinearization& lin = lin_;
+  const std::size_t slots = lin.pairs->size();
+  const double c = lin.rate_scale;
+  const Eigen::Matrix3d lx = position_lambda_inverse(gamma);
+  history_lambda_inverse_.resize(slots);
+  Eigen::Matrix<double, 12, 12> local;
+  BlockSparseMatrix::Block block;
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (!lin.active[s]) {
+      history_lambda_inverse_[s] = MatH::Identity() / (1.0 + gamma * c * lin.stretch_decay);
+      continue;
+    }
+    const PairLinearization& p = (*lin.slots)[s];
+    const MatH rate_history = p.rate_history;
+    const Eigen::Matrix<double, H, 3> rate_r = p.rate_r;
+    const Eigen::Matrix<double, H, 12> rate_u = p.rate_u;
+    const Eigen::Matrix<double, 12, H> force_history = p.force_history;
+    const MatH lxi = (MatH::Identity() - gamma * c * rate_history).inverse();
+    history_lambda_inverse_[s] = lxi;
+    // History rows of Λ⁻¹Q over (u_i, u_j); positions enter through the rate's r-dependence.
+    Eigen::Matrix<double, H, 12> g = c * (lxi * rate_u);
+    const Eigen::Matrix<double, H, 3> through_positions = gamma * c * c * (lxi * rate_r * lx);
+    g.template block<H, 3>(0, 0) -= through_positions;
+    g.template block<H, 3>(0, 6) += through_positions;
+    local.noalias() = -gamma * (force_history * g);
+    const Eigen::Matrix<double, 12, 3> kr = gamma * c * (p.force_r * lx);
+    local.block<12, 3>(0, 0) += kr;  // −γ K_r (−1) c Lx⁻¹
+    local.block<12, 3>(0, 6) -= kr;
+    block = local.block<6, 6>(0, 0);
+    matrix_.add_block(handles_[s][0], block);
+    block = local.block<6, 6>(0, 6);
+    matrix_.add_block(handles_[s][1], block);
+    block = local.block<6, 6>(6, 0);
+    matrix_.add_block(handles_[s][2], block);
+    block = local.block<6, 6>(6, 6);
+    matrix_.add_block(handles_[s][3], block);
+  }
+}
+
 void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
   const StateLayout& layout = *lin_.layout;
   const Eigen::Matrix3d lx = position_lambda_inverse(gamma_);
@@ -179,31 +191,46 @@ void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
     const std::size_t o = layout.displacement(p);
     Eigen::Map<Eigen::Vector3d>(v + o) = lx * Eigen::Map<const Eigen::Vector3d>(b + o);
   }
-  const PairList& pairs = *lin_.pairs;
-  const double c = lin_.rate_scale;
-  for (std::size_t s = 0; s < layout.slots(); ++s) {
-    const std::size_t o = layout.stretch(s);
-    Eigen::Vector3d rhs = Eigen::Map<const Eigen::Vector3d>(b + o);
-    if (lin_.active[s]) {
-      const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(pairs[s].i)), vj(v + layout.displacement(pairs[s].j));
-      rhs += gamma_ * c * ((*lin_.slots)[s].rate_r * (vj - vi));
-    }
-    Eigen::Map<Eigen::Vector3d>(v + o) = stretch_lambda_inverse_[s] * rhs;
-  }
+  visit_history_size(lin_.history_size, [&](auto h) { apply_history_lambda_inverse<decltype(h)::value>(b, v); });
   if (layout.has_time()) v[layout.time()] = b[layout.time()];
 }
 
-void NewtonSystem::apply_k(const double* v, Eigen::VectorXd& f) const {
+template <int H>
+void NewtonSystem::apply_history_lambda_inverse(const double* b, double* v) const {
+  using VecH = Eigen::Matrix<double, H, 1>;
   const StateLayout& layout = *lin_.layout;
   const PairList& pairs = *lin_.pairs;
-  f.setZero(6 * layout.particles());
+  const double c = lin_.rate_scale;
+  for (std::size_t s = 0; s < layout.slots(); ++s) {
+    const std::size_t o = layout.history(s);
+    VecH rhs = Eigen::Map<const VecH>(b + o);
+    if (lin_.active[s]) {
+      const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(pairs[s].i)), vj(v + layout.displacement(pairs[s].j));
+      const Eigen::Matrix<double, H, 3> rate_r = (*lin_.slots)[s].rate_r;
+      rhs += gamma_ * c * (rate_r * (vj - vi));
+    }
+    const Eigen::Matrix<double, H, H> lxi = history_lambda_inverse_[s];
+    Eigen::Map<VecH>(v + o) = lxi * rhs;
+  }
+}
+
+void NewtonSystem::apply_k(const double* v, Eigen::VectorXd& f) const {
+  f.setZero(6 * lin_.layout->particles());
+  visit_history_size(lin_.history_size, [&](auto h) { apply_k_slots<decltype(h)::value>(v, f); });
+}
+
+template <int H>
+void NewtonSystem::apply_k_slots(const double* v, Eigen::VectorXd& f) const {
+  const StateLayout& layout = *lin_.layout;
+  const PairList& pairs = *lin_.pairs;
   for (std::size_t s = 0; s < layout.slots(); ++s) {
     if (!lin_.active[s]) continue;
     const int i = pairs[s].i, j = pairs[s].j;
     const PairLinearization& p = (*lin_.slots)[s];
-    const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(i)), vj(v + layout.displacement(j)),
-        vs(v + layout.stretch(s));
-    const Eigen::Matrix<double, 12, 1> df = p.force_r * (vj - vi) + p.force_stretch * vs;
+    const Eigen::Map<const Eigen::Vector3d> vi(v + layout.displacement(i)), vj(v + layout.displacement(j));
+    const Eigen::Map<const Eigen::Matrix<double, H, 1>> vs(v + layout.history(s));
+    const Eigen::Matrix<double, 12, H> force_history = p.force_history;
+    const Eigen::Matrix<double, 12, 1> df = p.force_r * (vj - vi) + force_history * vs;
     f.segment<6>(6 * i) += df.head<6>();
     f.segment<6>(6 * j) += df.tail<6>();
   }
@@ -211,15 +238,23 @@ void NewtonSystem::apply_k(const double* v, Eigen::VectorXd& f) const {
 
 void NewtonSystem::add_gamma_q(const Eigen::VectorXd& w, double* b) const {
   const StateLayout& layout = *lin_.layout;
-  const PairList& pairs = *lin_.pairs;
   const double gc = gamma_ * lin_.rate_scale;
   for (std::size_t p = 0; p < layout.particles(); ++p)
     Eigen::Map<Eigen::Vector3d>(b + layout.displacement(p)) += gc * w.segment<3>(6 * p);
+  visit_history_size(lin_.history_size, [&](auto h) { add_gamma_q_slots<decltype(h)::value>(w, b); });
+}
+
+template <int H>
+void NewtonSystem::add_gamma_q_slots(const Eigen::VectorXd& w, double* b) const {
+  const StateLayout& layout = *lin_.layout;
+  const PairList& pairs = *lin_.pairs;
+  const double gc = gamma_ * lin_.rate_scale;
   for (std::size_t s = 0; s < layout.slots(); ++s) {
     if (!lin_.active[s]) continue;
     Eigen::Matrix<double, 12, 1> ws;
     ws << w.segment<6>(6 * pairs[s].i), w.segment<6>(6 * pairs[s].j);
-    Eigen::Map<Eigen::Vector3d>(b + layout.stretch(s)) += gc * ((*lin_.slots)[s].rate_u * ws);
+    const Eigen::Matrix<double, H, 12> rate_u = (*lin_.slots)[s].rate_u;
+    Eigen::Map<Eigen::Matrix<double, H, 1>>(b + layout.history(s)) += gc * (rate_u * ws);
   }
 }
 

@@ -16,6 +16,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
                          c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width, c.contact.dashpot_onset};
   s.model.stokes_drag = c.hydrodynamics.stokes_drag;
   s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
+  s.model.law = make_contact_law(c.contact.law, c.contact.law_values);
   s.reference_rate = c.flow.reference_rate();
   // F_R* in hydrodynamic units at the reference rate: 6πη0 a1² γ̇_ref = Γ̇_ref F_R*.
   s.model.repulsion = {1.0 / s.reference_rate, c.repulsion.length};
@@ -36,7 +37,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
 }
 
 Suspension::Suspension(const Configuration& initial, const SuspensionSettings& settings,
-                       const std::vector<std::pair<PairId, Vec3>>& stretches_by_id, double time)
+                       const ContactHistory& history, double time)
     : settings_(settings),
       radii_(initial.radii),
       box_(initial.box),
@@ -45,11 +46,15 @@ Suspension::Suspension(const Configuration& initial, const SuspensionSettings& s
   initial.validate();
   balance_.set_iterative(settings.rhs_tolerance, 25);
   newton_.set_iterative(settings.newton_tolerance, 15);
-  build(initial.strain, initial.positions, stretches_by_id, time);
+  const std::size_t h = static_cast<std::size_t>(history_size(settings.model.law));
+  if (history.pairs() > 0 && history.size != h)
+    throw InputError(fmt::format("the contact history has {} values per pair; contact.law = {} needs {}", history.size,
+                                 law_name(settings.model.law), h));
+  build(initial.strain, initial.positions, history, time);
 }
 
-void Suspension::build(double strain, const std::vector<Vec3>& positions,
-                       const std::vector<std::pair<PairId, Vec3>>& stretches, double time) {
+void Suspension::build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history,
+                       double time) {
   const std::size_t n = radii_.size();
   std::vector<Vec3> wrapped(n);
   reference_positions_.resize(3 * n);
@@ -61,102 +66,22 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions,
   const PairList list(wrapped, radii_, box_, strain, settings_.model.lubrication.max_gap, settings_.skin);
   balance_.set_pairs(list);
   newton_.set_pattern(balance_.resistance());
-  layout_ = StateLayout(n, list.size(), settings_.control == FlowControl::stress);
+  const std::size_t h = static_cast<std::size_t>(history_size(settings_.model.law));
+  layout_ = StateLayout(n, list.size(), h, settings_.control == FlowControl::stress);
   state_.assign(layout_.size(), 0.0);
-  for (const auto& [id, stretch] : stretches) {
-    const int i = static_cast<int>(id / n), j = static_cast<int>(id % n);
-    const int s = list.find(i, j);
+  for (std::size_t k = 0; k < history.pairs(); ++k) {
+    const PairId id = history.ids[k];
+    const int s = list.find(static_cast<int>(id / n), static_cast<int>(id % n));
     if (s < 0) continue;  // no longer a pair: the contact has ended
-    for (int k = 0; k < 3; ++k) state_[layout_.stretch(s) + k] = stretch[k];
+    std::copy(history.of(k), history.of(k) + h, state_.begin() + static_cast<std::ptrdiff_t>(layout_.history(s)));
   }
   if (layout_.has_time()) state_[layout_.time()] = time;
-  linearization_.assign(list.size(), PairLinearization{});
+  linearization_.assign(list.size(), PairLinearization(static_cast<int>(h)));
   linearization_valid_ = false;
   modes_.assign(list.size(), ContactMode::automatic);
   held_ = false;
   // Exact events hold each pair's state between switches; start from the geometry.
-  if (settings_.exact_events) modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.stretch_begin());
-  invalidate();
-}
-
-void Suspension::modes_from_geometry(double strain, const double* x, const double* stretches) {
-  const PairList& list = balance_.pairs();
-  for (std::size_t s = 0; s < list.size(); ++s) {
-    const PairGeometry g =
-        make_pair_geometry<double>(balance_.separation(s, x, strain), radii_[list[s].i], radii_[list[s].j]);
-    if (!g.in_contact()) {
-      modes_[s] = ContactMode::separated;
-      continue;
-    }
-    const Vec3 xi(stretches + 3 * s);
-    const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
-    modes_[s] = ts > 0 && ts >= settings_.model.contact.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
-  }
-}
-
-std::vector<std::pair<PairId, ContactMode>> Suspension::modes_by_id() const {
-  std::vector<std::pair<PairId, ContactMode>> out;
-  if (!settings_.exact_events) return out;
-  for (std::size_t s = 0; s < modes_.size(); ++s)
-    if (modes_[s] != ContactMode::separated) out.emplace_back(balance_.pairs().id(s), modes_[s]);
-  return out;
-}
-
-void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes) {
-  if (!settings_.exact_events) return;
-  std::fill(modes_.begin(), modes_.end(), ContactMode::separated);
-  const std::size_t n = radii_.size();
-  for (const auto& [id, mode] : modes) {
-    const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
-    if (s >= 0) modes_[s] = mode;
-  }
-  invalidate();
-}
-
-void Suspension::hold_modes(double t, const double* y) {
-  if (settings_.exact_events) return;  // already held between events
-  std::vector<double> x(3 * radii_.size());
-  for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
-  const PairList& list = balance_.pairs();
-  const double max_gap = settings_.model.lubrication.max_gap;
-  const ContactParameters& contact = settings_.model.contact;
-  // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
-  // the last Newton iterate of the step just taken) are close enough for its sign.
-  const bool have_velocities = velocity_.size() == static_cast<Eigen::Index>(6 * radii_.size());
-  bool changed = !held_;
-  for (std::size_t s = 0; s < list.size(); ++s) {
-    const PairGeometry g =
-        make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[list[s].i], radii_[list[s].j]);
-    ContactMode m;
-    if (!g.in_contact()) {
-      m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
-    } else {
-      const Vec3 xi(y + layout_.stretch(s));
-      const Vec3 ts = xi - g.normal * g.normal.dot(xi);
-      const double cone = contact.cone(g.gap);
-      if (held_ && modes_[s] == ContactMode::held_slip && have_velocities && ts.norm() > 0) {
-        const Vec12T<double> v = balance_.pair_velocity(s, velocity_);
-        Vec3 relative = v.segment<3>(6) - v.head<3>();
-        relative.x() += shear_rate_ * g.r.z();
-        const Vec3 spin(0, 0.5 * shear_rate_, 0);
-        const Vec3 rotation = g.ai * (v.segment<3>(3) + spin) + g.aj * (v.tail<3>() + spin);
-        const double outward = raw_stretch_rate<double>(g, xi, relative, rotation).dot(ts.normalized());
-        m = outward < 0 ? ContactMode::held_stick : ContactMode::held_slip;  // reversal: sticks again
-      } else {
-        m = ts.norm() > 0 && ts.norm() >= cone ? ContactMode::held_slip : ContactMode::held_stick;
-      }
-    }
-    changed |= m != modes_[s];
-    modes_[s] = m;
-  }
-  held_ = true;
-  if (changed) invalidate();
-}
-
-void Suspension::release_modes() {
-  if (settings_.exact_events || !held_) return;
-  std::fill(modes_.begin(), modes_.end(), ContactMode::automatic);
-  held_ = false;
+  if (settings_.exact_events) modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.history_begin());
   invalidate();
 }
 
@@ -177,12 +102,13 @@ Configuration Suspension::configuration(double t, const double* y) const {
   return c;
 }
 
-std::vector<std::pair<PairId, Vec3>> Suspension::stretches(const double* y) const {
-  std::vector<std::pair<PairId, Vec3>> out;
+ContactHistory Suspension::contact_history(const double* y) const {
+  ContactHistory out;
+  out.size = layout_.history_size();
   const PairList& pairs = balance_.pairs();
   for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const Vec3 xi(y + layout_.stretch(s));
-    if (xi.squaredNorm() > 0) out.emplace_back(pairs.id(s), xi);
+    const double* h = y + layout_.history(s);
+    if (std::any_of(h, h + out.size, [](double v) { return v != 0; })) out.add(pairs.id(s), h);
   }
   return out;
 }
@@ -197,7 +123,7 @@ void Suspension::assemble_only(double t, const double* y) {
   const std::size_t n3 = 3 * radii_.size();
   positions_scratch_.resize(n3);
   for (std::size_t k = 0; k < n3; ++k) positions_scratch_[k] = reference_positions_[k] + y[k];
-  balance_.assemble(positions_scratch_.data(), t, y + layout_.stretch_begin(), uses_modes() ? modes_.data() : nullptr);
+  balance_.assemble(positions_scratch_.data(), t, y + layout_.history_begin(), uses_modes() ? modes_.data() : nullptr);
 }
 
 std::size_t Suspension::contact_signature(bool with_sliding) const {
@@ -206,6 +132,7 @@ std::size_t Suspension::contact_signature(bool with_sliding) const {
   for (std::size_t s = 0; s < terms.size(); ++s) {
     if (!terms[s].touching) continue;
     h = (h ^ (2 * s + (with_sliding && terms[s].contact.sliding ? 1 : 0))) * 1099511628211ull;
+    if (with_sliding && terms[s].contact.rolling_capped) h = (h ^ ~s) * 1099511628211ull;
   }
   return h;
 }
@@ -259,26 +186,38 @@ void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_r
     ydot[o] += z;  // the imposed flow γ̇ z x̂, per unit strain
     speed = std::max(speed, u.segment<3>(6 * p).norm());
   }
+  std::visit([&](const auto& law) { speed = std::max(speed, history_rates(law, y, u, shear_rate, ydot)); },
+             settings_.model.law);
+  if (layout_.has_time()) ydot[layout_.time()] = c;
+  max_speed_ = c * speed;  // per unit strain
+}
+
+template <class Law>
+double Suspension::history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
+                                 double* ydot) const {
+  constexpr int H = Law::history_size;
+  using History = HistoryT<double, H>;
+  const double c = 1.0 / shear_rate;
   const auto& terms = balance_.terms();
   const auto& pairs = balance_.pairs();
+  double speed = 0;  // of sliding histories
   for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const std::size_t o = layout_.stretch(s);
-    const Vec3 xi(y + o);
-    Vec3 rate;
+    const std::size_t o = layout_.history(s);
+    const History xi = Eigen::Map<const History>(y + o);
+    History rate;
     if (terms[s].touching || xi.squaredNorm() > 0) {
       Vec12T<double> v;
       v << u.segment<6>(6 * pairs[s].i), u.segment<6>(6 * pairs[s].j);
       const ContactMode mode = uses_modes() ? modes_[s] : ContactMode::automatic;
-      rate = slot_stretch_rate<double>(terms[s].geometry, terms[s].touching, xi, v, shear_rate,
-                                       settings_.model.contact, mode);
+      rate = law.template rate<double>(terms[s].geometry, terms[s].touching, xi, v, shear_rate, settings_.model.contact,
+                                       mode);
       if (terms[s].contact.sliding) speed = std::max(speed, rate.norm());
     } else {
       rate.setZero();
     }
-    for (int k = 0; k < 3; ++k) ydot[o + k] = c * rate[k];
+    for (int k = 0; k < H; ++k) ydot[o + k] = c * rate[k];
   }
-  if (layout_.has_time()) ydot[layout_.time()] = c;
-  max_speed_ = c * speed;  // per unit strain
+  return speed;
 }
 
 void Suspension::rhs(double t, const double* y, double* ydot) {
@@ -291,18 +230,20 @@ void Suspension::rhs(double t, const double* y, double* ydot) {
 void Suspension::absolute_tolerances(double atol, double* out) const {
   // Displacements and stretches are both lengths in a1; the stretches' atol may be scaled
   // (measured not to pay at equal η_r error: docs/numerics.md). The time row keeps atol.
-  std::fill(out, out + layout_.stretch_begin(), atol);
-  std::fill(out + layout_.stretch_begin(), out + layout_.size(), atol * settings_.stretch_atol_scale);
+  std::fill(out, out + layout_.history_begin(), atol);
+  std::fill(out + layout_.history_begin(), out + layout_.size(), atol * settings_.stretch_atol_scale);
   if (layout_.has_time()) out[layout_.time()] = atol;
 }
 
 std::string Suspension::component_name(std::size_t k) const {
   static const char axis[] = {'x', 'y', 'z'};
   if (layout_.has_time() && k == layout_.time()) return "time";
-  if (k < layout_.stretch_begin()) return fmt::format("displacement {}{}", k / 3, axis[k % 3]);
-  const std::size_t offset = k - layout_.stretch_begin(), s = offset / 3;
+  if (k < layout_.history_begin()) return fmt::format("displacement {}{}", k / 3, axis[k % 3]);
+  const std::size_t offset = k - layout_.history_begin(), s = offset / layout_.history_size();
+  const std::size_t component = offset % layout_.history_size();
   const auto& t = balance_.terms()[s];
-  return fmt::format("stretch {}{} of pair {}-{} ({}{})", s, axis[offset % 3],
+  const std::string_view vector = contact_law_info(law_name(settings_.model.law)).history_vectors[component / 3];
+  return fmt::format("{} {}{} of pair {}-{} ({}{})", vector, s, axis[component % 3],
                      balance_.pairs()[s].i, balance_.pairs()[s].j, t.touching ? "touching" : "apart",
                      t.contact.sliding ? ", sliding" : "");
 }
@@ -311,7 +252,8 @@ SlotInputs Suspension::slot_inputs(std::size_t s) const {
   const auto& t = balance_.terms()[s];
   SlotInputs in;
   in.r = t.geometry.r;
-  in.stretch = balance_.stretches()[s];
+  in.history = Eigen::Map<const Eigen::VectorXd>(balance_.history(s),
+                                                 static_cast<Eigen::Index>(balance_.history_size()));
   in.ai = radii_[balance_.pairs()[s].i];
   in.aj = radii_[balance_.pairs()[s].j];
   in.mode = uses_modes() ? modes_[s] : ContactMode::automatic;
@@ -322,7 +264,8 @@ SlotInputs Suspension::slot_inputs(std::size_t s) const {
 
 std::uint8_t Suspension::slot_state(std::size_t s) const {
   const auto& t = balance_.terms()[s];
-  return static_cast<std::uint8_t>((t.touching ? 1 : 0) | (t.contact.sliding ? 2 : 0) | (t.interacting ? 4 : 0));
+  return static_cast<std::uint8_t>((t.touching ? 1 : 0) | (t.contact.sliding ? 2 : 0) | (t.interacting ? 4 : 0) |
+                                   (t.contact.rolling_capped ? 8 : 0));
 }
 
 void Suspension::linearize(double, const double*) {
@@ -358,6 +301,7 @@ SystemLinearization make_linearization(const StateLayout& layout, const ForceBal
   lin.pairs = &balance.pairs();
   lin.resistance = &balance.resistance();
   lin.slots = &slots;
+  lin.history_size = static_cast<int>(layout.history_size());
   lin.active.resize(slots.size());
   for (std::size_t s = 0; s < slots.size(); ++s) lin.active[s] = balance.terms()[s].interacting ? 1 : 0;
   lin.rate_scale = 1.0 / shear_rate;
@@ -463,83 +407,6 @@ double Suspension::algebraic_scale() const {
   return std::max({1.0, settings_.model.repulsion.amplitude, 1e-2 * settings_.model.contact.kn});
 }
 
-int Suspension::root_count() const {
-  return settings_.exact_events ? static_cast<int>(2 * layout_.slots()) : 0;
-}
-
-void Suspension::roots(double t, const double* y, double* g) {
-  const auto& pairs = balance_.pairs();
-  bool need_velocities = false;
-  for (auto m : modes_) need_velocities |= (m == ContactMode::slip);
-  if (need_velocities) evaluate(t, y);
-  const std::size_t n3 = 3 * radii_.size();
-  std::vector<double> x(n3);
-  for (std::size_t k = 0; k < n3; ++k) x[k] = reference_positions_[k] + y[k];
-  for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const PairGeometry geo =
-        make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[pairs[s].i], radii_[pairs[s].j]);
-    // Hysteresis of kEventHysteresis (reduced units) on the gap root: contact starts at
-    // h = −εā and ends at h = +εā. Without it, right after a switch the new mode's gap
-    // root sat at round-off noise around 0 (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of
-    // strain after a separation): CVODE reported a spurious crossing there, then stopped
-    // with CV_ILL_INPUT "Root found at and very near t" (two-sphere collision test,
-    // tests/integrators). Now the new root starts 2ε away from zero. ε is far above the
-    // round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
-    constexpr double kEventHysteresis = 1e-10;
-    g[2 * s] = geo.gap / geo.mean_radius() + (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
-    const Vec3 xi(y + layout_.stretch(s));
-    const Vec3 ts = xi - geo.normal * geo.normal.dot(xi);
-    switch (modes_[s]) {
-      case ContactMode::stick:  // sticks while |ξ_t| < cone
-        g[2 * s + 1] = (settings_.model.contact.cone(geo.gap) - ts.norm()) / geo.mean_radius();
-        break;
-      case ContactMode::slip: {  // slides while the raw slip points outwards
-        Vec12T<double> v = balance_.pair_velocity(s, velocity_);
-        Vec3 relative = v.segment<3>(6) - v.head<3>();
-        relative.x() += shear_rate_ * geo.r.z();
-        const Vec3 spin(0, 0.5 * shear_rate_, 0);
-        const Vec3 rotation = geo.ai * (v.segment<3>(3) + spin) + geo.aj * (v.tail<3>() + spin);
-        const Vec3 raw = raw_stretch_rate<double>(geo, xi, relative, rotation);
-        g[2 * s + 1] = ts.norm() > 0 ? -raw.dot(ts.normalized()) : 1.0;
-        break;
-      }
-      default: g[2 * s + 1] = 1.0;
-    }
-  }
-}
-
-int Suspension::handle_roots(double t, double* y, const int* which) {
-  int switches = 0;
-  const auto& pairs = balance_.pairs();
-  const std::size_t n3 = 3 * radii_.size();
-  std::vector<double> x(n3);
-  for (std::size_t k = 0; k < n3; ++k) x[k] = reference_positions_[k] + y[k];
-  for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const int gap_root = which[2 * s], coulomb_root = which[2 * s + 1];
-    if (!gap_root && !coulomb_root) continue;
-    double* xi = y + layout_.stretch(s);
-    const PairGeometry geo =
-        make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[pairs[s].i], radii_[pairs[s].j]);
-    const ContactMode before = modes_[s];
-    if (gap_root < 0 && before == ContactMode::separated) {
-      modes_[s] = ContactMode::stick;  // contact starts with zero stretch
-      std::fill(xi, xi + 3, 0.0);
-    } else if (gap_root > 0 && before != ContactMode::separated) {
-      modes_[s] = ContactMode::separated;  // contact ends: the stretch is dropped
-      std::fill(xi, xi + 3, 0.0);
-    } else if (coulomb_root < 0 && before == ContactMode::stick) {
-      modes_[s] = ContactMode::slip;
-      const Vec3 p = project_stretch(geo, Vec3(xi), settings_.model.contact);
-      for (int k = 0; k < 3; ++k) xi[k] = p[k];
-    } else if (coulomb_root > 0 && before == ContactMode::slip) {
-      modes_[s] = ContactMode::stick;
-    }
-    switches += modes_[s] != before;
-  }
-  if (switches) invalidate();
-  return switches;
-}
-
 bool Suspension::needs_restart(double t, const double* y) const {
   // Relative vectors change by at most 2 max|non-affine displacement| + |Δγ| r (see docs/numerics.md).
   const double dgamma = t - reference_strain_;
@@ -556,9 +423,10 @@ bool Suspension::needs_restart(double t, const double* y) const {
 
 void Suspension::restart(double t, const double* y) {
   const double time = layout_.has_time() ? y[layout_.time()] : 0.0;
-  // Keep the stretches (and, with exact events, the held modes) of touching pairs only:
-  // a separated pair's stretch is dropped.
-  std::vector<std::pair<PairId, Vec3>> keep;
+  // Keep the contact histories (and, with exact events, the held modes) of touching pairs
+  // only: a separated pair's history is dropped.
+  ContactHistory keep;
+  keep.size = layout_.history_size();
   std::vector<std::pair<PairId, ContactMode>> held;
   const auto& pairs = balance_.pairs();
   const std::vector<Vec3> x = positions(y);
@@ -567,10 +435,10 @@ void Suspension::restart(double t, const double* y) {
     const bool touching = settings_.exact_events ? modes_[s] != ContactMode::separated
                                                  : r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j];
     if (settings_.exact_events && touching) held.emplace_back(pairs.id(s), modes_[s]);
-    const Vec3 xi(y + layout_.stretch(s));
-    if (touching && xi.squaredNorm() > 0) keep.emplace_back(pairs.id(s), xi);
+    const double* h = y + layout_.history(s);
+    if (touching && std::any_of(h, h + keep.size, [](double v) { return v != 0; })) keep.add(pairs.id(s), h);
   }
-  build(t, x, keep, time);
+  build(t, x, keep, time);  // the law's H is unchanged: no size check
   if (settings_.exact_events) {
     for (auto& m : modes_) m = ContactMode::separated;
     const std::size_t n = radii_.size();
@@ -580,21 +448,6 @@ void Suspension::restart(double t, const double* y) {
     }
   }
   ++rebuilds_;
-}
-
-void Suspension::project(double t, double* y) {
-  const auto& pairs = balance_.pairs();
-  const std::size_t n3 = 3 * radii_.size();
-  std::vector<double> x(n3);
-  for (std::size_t k = 0; k < n3; ++k) x[k] = reference_positions_[k] + y[k];
-  for (std::size_t s = 0; s < pairs.size(); ++s) {
-    double* xi = y + layout_.stretch(s);
-    const PairGeometry geo =
-        make_pair_geometry<double>(balance_.separation(s, x.data(), t), radii_[pairs[s].i], radii_[pairs[s].j]);
-    const Vec3 p = project_stretch(geo, Vec3(xi), settings_.model.contact);
-    for (int k = 0; k < 3; ++k) xi[k] = p[k];
-  }
-  invalidate();
 }
 
 IntegratorStats Suspension::costs() const {

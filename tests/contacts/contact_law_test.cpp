@@ -1,7 +1,7 @@
 // Contact springs, the Coulomb cap, torques and the stretch rate of the contact law.
 #include <gtest/gtest.h>
 
-#include "oobleck/contacts/contact_law.hpp"
+#include "oobleck/contacts/coulomb.hpp"
 
 using namespace oobleck;
 

@@ -15,11 +15,13 @@ namespace {
 struct SmallSystem {
   Configuration conf;
   SuspensionSettings settings;
-  std::vector<std::pair<PairId, Vec3>> stretches;
+  ContactHistory history;
 };
 
-SmallSystem small_system(unsigned seed, double mu = 1.0) {
+SmallSystem small_system(unsigned seed, double mu = 1.0, const ContactLaw& law = CoulombLaw{}) {
   SmallSystem s;
+  s.settings.model.law = law;
+  s.history.size = static_cast<std::size_t>(history_size(law));
   s.conf = oobleck::testing::random_configuration(30, 0.3, seed);
   const double shrink = 0.82;
   s.conf.box = Box(s.conf.box.lx() * shrink, s.conf.box.ly() * shrink, s.conf.box.lz() * shrink);
@@ -31,14 +33,17 @@ SmallSystem small_system(unsigned seed, double mu = 1.0) {
   s.settings.model.lubrication.max_gap = 0.25;
   s.settings.rhs_tolerance = 0;  // exact solves: the finite differences need a smooth RHS
   s.settings.newton_tolerance = 0;
-  // Random stretches on touching pairs, some beyond the Coulomb cone (sliding).
+  // Random histories on touching pairs, some beyond the Coulomb cone (sliding).
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-4e-3, 4e-3);
   const std::size_t n = s.conf.size();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
       const Vec3 r = s.conf.box.minimum_image(s.conf.positions[j] - s.conf.positions[i], s.conf.strain);
-      if (r.norm() < s.conf.radii[i] + s.conf.radii[j]) s.stretches.emplace_back(pair_id(i, j, n), Vec3(u(rng), u(rng), u(rng)));
+      if (r.norm() >= s.conf.radii[i] + s.conf.radii[j]) continue;
+      std::vector<double> h(s.history.size);
+      for (double& v : h) v = u(rng);
+      s.history.add(pair_id(i, j, n), h.data());
     }
   return s;
 }
@@ -66,7 +71,7 @@ TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
     // Seed 21: direct UMFPACK factorization of N; seed 22: GMRES on CHOLMOD of sym(N).
     sys.settings.newton_method = seed == 21 ? NewtonMethod::direct : NewtonMethod::gmres_symmetric;
     sys.settings.newton_tolerance = seed == 21 ? 0.0 : 1e-13;
-    Suspension p(sys.conf, sys.settings, sys.stretches);
+    Suspension p(sys.conf, sys.settings, sys.history);
     const double t = sys.conf.strain;
     std::vector<double> y = p.state();
     // Move off the rebuild point so displacements are nonzero.
@@ -90,11 +95,39 @@ TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
   }
 }
 
+// The rolling law's 6-value history gives 12×6, 6×6 and 6×12 blocks: the same check.
+TEST(NewtonSystem, rolling_law_newton_solve_matches_finite_difference_jacobian) {
+  CoulombRollingLaw rolling;
+  rolling.kr = 200.0;
+  rolling.mu_r = 0.3;  // some rolling displacements beyond the cap
+  SmallSystem sys = small_system(24, 1.0, rolling);
+  sys.settings.newton_method = NewtonMethod::direct;
+  Suspension p(sys.conf, sys.settings, sys.history);
+  ASSERT_EQ(p.layout().history_size(), 6u);
+  const double t = sys.conf.strain;
+  std::vector<double> y = p.state();
+  for (std::size_t k = 0; k < 3 * sys.conf.size(); ++k) y[k] = 1e-3 * std::sin(1.0 + k);
+  std::vector<double> f(y.size());
+  p.rhs(t, y.data(), f.data());
+  int capped = 0;
+  for (const auto& term : p.force_balance().terms()) capped += term.contact.rolling_capped;
+  ASSERT_GT(capped, 0);
+  const Eigen::MatrixXd j = fd_jacobian(p, t, y, 1e-7);
+  const double gamma = 1e-2;
+  const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(y.size(), y.size()) - gamma * j;
+  Eigen::VectorXd b = Eigen::VectorXd::Random(y.size());
+  const Eigen::VectorXd expected = m.partialPivLu().solve(b);
+  p.newton_setup(t, y.data(), gamma);
+  Eigen::VectorXd z(y.size());
+  p.newton_solve(b.data(), z.data());
+  EXPECT_LT((z - expected).norm(), 1e-7 * expected.norm());
+}
+
 TEST(NewtonSystem, dae_newton_solve_matches_finite_difference_jacobian) {
   SmallSystem sys = small_system(23);
   sys.settings.newton_method = NewtonMethod::gmres_symmetric;
   sys.settings.newton_tolerance = 1e-13;
-  Suspension p(sys.conf, sys.settings, sys.stretches);
+  Suspension p(sys.conf, sys.settings, sys.history);
   const double t = sys.conf.strain;
   std::vector<double> y = p.state();
   const std::size_t ny = y.size(), nu = p.algebraic_size();

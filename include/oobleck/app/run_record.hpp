@@ -14,6 +14,7 @@
 #include "oobleck/geometry/pair_list.hpp"
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/state/contact_history.hpp"
 
 namespace oobleck {
 
@@ -57,7 +58,7 @@ struct Snapshot {
 struct Checkpoint {
   double strain = 0, time = 0;
   Configuration configuration;  // reference positions, wrapped at `strain`
-  std::vector<std::pair<PairId, Vec3>> stretches;
+  ContactHistory history;  // the contact law's H values per touching pair, by pair id
   std::vector<std::pair<PairId, ContactMode>> modes;  // exact events only
   IntegratorStats stats;
   std::size_t rows = 0, snapshots = 0;

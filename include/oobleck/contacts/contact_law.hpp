@@ -1,17 +1,36 @@
-// Spring-dashpot contact with Coulomb friction: normal and tangential springs, the
-// Coulomb cone, torques and the tangential-stretch rate. Not the dashpot resistance
-// itself (folded into the resistance matrix by hydrodynamics/lubrication.hpp).
+// What every contact law shares and must provide: the spring-dashpot base parameters,
+// the pair's discrete contact mode, the forces a law returns, the per-contact history
+// vector and the declaration of a law's own case keys. Not a law: coulomb.hpp and
+// coulomb_rolling.hpp are laws; contact_laws.hpp is the registry that names them.
 //
-// Units: hydrodynamic (force 6πη0 a1² γ̇_ref); k_n, k_t are forces per length a1.
+// A law is a class with
+//   static constexpr std::string_view name, description;
+//   static constexpr int history_size;                        // H values per pair slot
+//   static constexpr std::array<std::string_view, H/3> history_vectors;  // 3-vector names
+//   static std::span<const LawKey> keys();                    // its own case keys
+//   explicit Law(const LawValues&);                           // from those keys
+//   template <class T> ContactForceT<T> force(g, HistoryT<T, H>, ContactParameters, mode);
+//   template <class T> HistoryT<T, H> rate(g, touching, history, PairVelocityT<T> velocity,
+//                                          shear_rate, ContactParameters, mode);
+//   void project(g, double* history, ContactParameters);      // fixed-step projection
+//   and its stick/slip mode machine: held_mode, mode_from_state, friction_root,
+//   root_needs_velocities, after_root (see coulomb.hpp for what each decides).
+// Units: hydrodynamic (force 6πη0 a1² γ̇_ref); stiffnesses are forces per length a1.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <map>
+#include <string>
+#include <string_view>
 
 #include "oobleck/pairs/pair_geometry.hpp"
 
 namespace oobleck {
 
+// The spring-dashpot base every law shares (the normal spring and dashpot also set the
+// squeeze resistance in contact and the DAE scaling): case keys contact.kn, kt, mu,
+// relaxation_time.
 struct ContactParameters {
   double kn = 1e4;                // normal stiffness: F_n = k_n ā (−h)
   double kt = 5e3;                // tangential stiffness: F_t = k_t ā ξ_t
@@ -24,6 +43,22 @@ struct ContactParameters {
     return mu * kn * (-gap) / kt;
   }
 };
+
+// One case key a law owns (section [contact]): its accepted interval and default.
+struct LawKey {
+  std::string_view name;
+  double fallback;  // the value when the case does not give the key
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  std::string_view note;
+};
+
+// The values of a law's own keys given by a case, by key name (absent: the key's fallback).
+using LawValues = std::map<std::string, double, std::less<>>;
+inline double law_value(const LawValues& values, const LawKey& key) {
+  const auto it = values.find(key.name);
+  return it == values.end() ? key.fallback : it->second;
+}
 
 // How a pair's discrete state is decided. `automatic` reads it off the geometry (h < 0,
 // Coulomb cap, lubrication range) at every evaluation. Step-through integration holds
@@ -46,15 +81,6 @@ inline bool automatic_friction(ContactMode mode) { return mode == ContactMode::a
 inline bool held_sliding(ContactMode mode) { return mode == ContactMode::slip || mode == ContactMode::held_slip; }
 inline bool held_sticking(ContactMode mode) { return mode == ContactMode::stick || mode == ContactMode::held_stick; }
 
-template <class T>
-struct ContactForceT {
-  T normal_force = T(0);                         // spring magnitude, ≥ 0 while overlapping
-  Vec3T<T> tangential_force = Vec3T<T>::Zero();  // on i, in the tangent plane
-  Vec3T<T> force_i = Vec3T<T>::Zero();           // spring force on i (j gets the opposite)
-  Vec3T<T> torque_i = Vec3T<T>::Zero(), torque_j = Vec3T<T>::Zero();
-  bool sliding = false;                          // the Coulomb cap is active
-};
-
 inline bool touching(ContactMode mode, double gap) {
   switch (mode) {
     case ContactMode::automatic: return gap < 0;
@@ -72,71 +98,33 @@ inline bool in_range(ContactMode mode, double reduced_gap, double max_gap) {
   return reduced_gap < max_gap;
 }
 
-// Spring forces for a touching pair with tangential stretch `stretch` (only its tangential
-// part counts). The tangential force is capped at μ F_n (sliding).
-template <class T>
-ContactForceT<T> contact_force(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const ContactParameters& p,
-                               ContactMode mode = ContactMode::automatic) {
-  using std::sqrt;
-  ContactForceT<T> c;
-  if (!touching(mode, value_of(g.gap))) return c;
-  const double abar = g.mean_radius();
-  const Vec3T<T>& n = g.normal;
-  c.normal_force = -p.kn * abar * g.gap;
-  const Vec3T<T> tangential_stretch = stretch - n * n.dot(stretch);
-  Vec3T<T> ft = p.kt * abar * tangential_stretch;
-  const T ft_norm2 = ft.squaredNorm();
-  const T cap = p.mu * c.normal_force;
-  const bool over_cap = value_of(ft_norm2) > value_of(cap * cap);
-  if ((automatic_friction(mode) && over_cap) || (held_sliding(mode) && value_of(ft_norm2) > 0)) {
-    c.sliding = true;
-    ft *= cap / sqrt(ft_norm2);
-  }
-  c.tangential_force = ft;
-  c.force_i = -c.normal_force * n + ft;
-  c.torque_i = g.ai * n.cross(ft);
-  c.torque_j = g.aj * n.cross(ft);
-  return c;
-}
+// A law's per-contact history (H values: the tangential stretch first, then its own).
+template <class T, int H>
+using HistoryT = Eigen::Matrix<T, H, 1>;
 
-// Tangential relative surface velocity and the rotation of n, from U_j − U_i (Lees-Edwards
-// shift included) and a_i Ω_i + a_j Ω_j. The raw stretch rate, before any sliding rule.
 template <class T>
-Vec3T<T> raw_stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const Vec3T<T>& relative_velocity,
-                          const Vec3T<T>& surface_rotation) {
-  const Vec3T<T>& n = g.normal;
-  const Vec3T<T> slip = relative_velocity - surface_rotation.cross(n);
-  const Vec3T<T> normal_turn = (relative_velocity - n * n.dot(relative_velocity)) / g.distance;  // dn/dt
-  // The term along n keeps ξ·n constant as n turns, so the stretch stays tangent.
-  return slip - n * n.dot(slip) - n * stretch.dot(normal_turn);
-}
+struct ContactForceT {
+  T normal_force = T(0);                         // spring magnitude, ≥ 0 while overlapping
+  Vec3T<T> tangential_force = Vec3T<T>::Zero();  // on i, in the tangent plane
+  Vec3T<T> force_i = Vec3T<T>::Zero();           // spring force on i (j gets the opposite)
+  Vec3T<T> torque_i = Vec3T<T>::Zero(), torque_j = Vec3T<T>::Zero();
+  bool sliding = false;                          // the Coulomb cap is active
+  bool rolling_capped = false;                   // a rolling law's cap μ_r F_n is active
+};
 
-// Rate of the tangential stretch of a touching pair. While sliding, the outward part is
-// removed and any excess over the cone relaxes onto it in t_n, so the state stays
-// continuous (no jumps) and the stretch tracks the cone.
+// A pair's velocity (U_i, Ω_i, U_j, Ω_j) relative to U∞ (the same type as Vec12T).
 template <class T>
-Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const Vec3T<T>& relative_velocity,
-                      const Vec3T<T>& surface_rotation, const ContactParameters& p,
-                      ContactMode mode = ContactMode::automatic) {
-  using std::sqrt;
-  Vec3T<T> rate = raw_stretch_rate(g, stretch, relative_velocity, surface_rotation);
-  if (held_sticking(mode)) return rate;  // stuck until the cone is reached (decided between steps)
-  const Vec3T<T>& n = g.normal;
-  const Vec3T<T> ts = stretch - n * n.dot(stretch);
-  const T ts_norm = sqrt(ts.squaredNorm());
-  const T cone = p.cone(g.gap);
-  const bool on_cone = value_of(ts_norm) > 0 && value_of(ts_norm) >= value_of(cone);
-  if (held_sliding(mode) ? value_of(ts_norm) > 0 : on_cone) {
-    const Vec3T<T> dir = ts / ts_norm;
-    const T outward = rate.dot(dir);
-    if (held_sliding(mode) || value_of(outward) > 0) rate -= outward * dir;
-    rate -= (ts_norm - cone) / p.relaxation_time * dir;
-  }
-  return rate;
-}
+using PairVelocityT = Eigen::Matrix<T, 12, 1>;
 
-// A stretch brought onto the Coulomb cone and into the tangent plane (fixed-step
-// integrators apply it after each step; zero for a pair out of contact).
-Vec3 project_stretch(const PairGeometry& g, const Vec3& stretch, const ContactParameters& p);
+// The relative motion of a pair from its velocity (U_i, Ω_i, U_j, Ω_j) relative to U∞:
+// U_j − U_i with the imposed flow's difference γ̇ r_z x̂, and a_i Ω_i + a_j Ω_j with Ω∞.
+template <class T>
+void pair_motion(const PairGeometryT<T>& g, const PairVelocityT<T>& velocity, double shear_rate, Vec3T<T>& relative,
+                 Vec3T<T>& rotation) {
+  relative = velocity.template segment<3>(6) - velocity.template head<3>();
+  relative.x() += shear_rate * g.r.z();  // U∞(x_j + image) − U∞(x_i) = γ̇ r_z x̂
+  const Vec3T<T> spin = Vec3T<T>(T(0), T(0.5 * shear_rate), T(0));
+  rotation = g.ai * (velocity.template segment<3>(3) + spin) + g.aj * (velocity.template tail<3>() + spin);
+}
 
 }  // namespace oobleck

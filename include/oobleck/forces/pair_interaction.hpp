@@ -1,9 +1,9 @@
 // Everything one pair contributes, composed from the laws (lubrication or dashpot,
-// contact springs, repulsion): resistance coefficients, forces, torques, stretch rate.
+// the chosen contact law, repulsion): resistance coefficients, forces, torques.
 // Not assembly into the global system (problem/force_balance.hpp).
 #pragma once
 
-#include "oobleck/contacts/contact_law.hpp"
+#include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/forces/repulsion.hpp"
 #include "oobleck/hydrodynamics/lubrication.hpp"
 
@@ -12,7 +12,8 @@ namespace oobleck {
 struct ModelParameters {
   LubricationParameters lubrication;
   bool stokes_drag = true;
-  ContactParameters contact;
+  ContactParameters contact;  // the spring-dashpot base every contact law shares
+  ContactLaw law;             // contact.law (default: coulomb)
   RepulsionParameters repulsion;
 };
 
@@ -34,9 +35,10 @@ struct PairTermsT {
   }
 };
 
-template <class T>
-PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const Vec3T<T>& stretch, double ai, double aj,
-                            const ModelParameters& m, ContactMode mode) {
+// The pair at separation r with contact history `history` under contact law `law`.
+template <class T, class Law>
+PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const HistoryT<T, Law::history_size>& history, double ai, double aj,
+                            const ModelParameters& m, const Law& law, ContactMode mode) {
   PairTermsT<T> t;
   t.geometry = make_pair_geometry<T>(r, ai, aj);
   const double gap = value_of(t.geometry.gap);
@@ -45,7 +47,7 @@ PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const Vec3T<T>& stretch, double a
   if (!t.interacting) return t;
   t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(t.geometry.mean_radius()), t.touching,
                                  mode == ContactMode::held_apart_near);
-  t.contact = contact_force(t.geometry, stretch, m.contact, mode);
+  t.contact = law.template force<T>(t.geometry, history, m.contact, mode);
   // The pair range (and its taper) is shared by every law, so leaving it is smooth.
   t.repulsion = repulsion_magnitude(t.geometry, m.repulsion);
   if (!t.touching) t.repulsion *= range_taper(t.geometry.reduced_gap, m.lubrication.max_gap, m.lubrication.cutoff_width);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -37,6 +38,8 @@ struct HydrodynamicsParameters {
 };
 
 struct ContactCaseParameters {
+  std::string law = "coulomb";    // a name from contacts/contact_laws.hpp's registry
+  std::map<std::string, double, std::less<>> law_values;  // the given keys the law owns (e.g. kr), by name
   double kn = 1e5;                // hydrodynamic units at the reference rate, > 0
   std::optional<double> kt;       // default 0.5 kn, ≥ 0
   double mu = 1.0;                // ≥ 0

@@ -45,9 +45,10 @@ class ForceBalance {
   // Pair separation of slot s for absolute (unwrapped) positions x (3n) at this strain.
   Vec3 separation(std::size_t s, const double* x, double strain) const;
 
-  // Evaluate every pair at positions x (3n) and stretches (3 per slot), fill R and the
-  // force vectors. `modes` (one per slot) may be null: contact read off the geometry.
-  void assemble(const double* x, double strain, const double* stretches, const ContactMode* modes = nullptr);
+  // Evaluate every pair at positions x (3n) and contact histories (H per slot, H of the
+  // model's law; null: zero), fill R and the force vectors. `modes` (one per slot) may
+  // be null: contact read off the geometry.
+  void assemble(const double* x, double strain, const double* histories, const ContactMode* modes = nullptr);
   void factorize();
   // Reuse the last factorization as a preconditioner (PCG) unless the contact set
   // changed since it was made or the last solve needed too many iterations; otherwise
@@ -65,7 +66,9 @@ class ForceBalance {
   const Eigen::VectorXd& strain_forcing() const { return strain_forcing_; }  // unit rate, 6n
   const Eigen::VectorXd& conservative_force() const { return conservative_; }  // springs + repulsion
   const std::vector<PairTerms>& terms() const { return terms_; }
-  const std::vector<Vec3>& stretches() const { return stretch_; }  // as assembled
+  const std::vector<Vec3>& stretches() const { return stretch_; }  // tangential stretches, as assembled
+  const double* history(std::size_t s) const { return history_.data() + history_size_ * s; }  // as assembled
+  std::size_t history_size() const { return history_size_; }
 
   // Relative velocity U_j − U_i (image shift included) and a_i Ω_i + a_j Ω_j of slot s.
   void pair_kinematics(std::size_t s, const Eigen::VectorXd& u, double shear_rate, Vec3& relative_velocity,
@@ -89,7 +92,12 @@ class ForceBalance {
   std::unique_ptr<SparseSolver> solver_;
   std::vector<std::array<int, 2>> pair_blocks_;  // handles of (i, j) and (j, i)
   std::vector<PairTerms> terms_;
-  std::vector<Vec3> stretch_;
+  std::vector<Vec3> stretch_;     // the first 3 history values of each slot
+  std::vector<double> history_;   // H per slot
+  std::size_t history_size_ = 3;
+  template <class Law>
+  void assemble_pairs(const Law& law, const double* x, double strain, const double* histories,
+                      const ContactMode* modes);
   Eigen::VectorXd strain_forcing_, conservative_;
   CostBreakdown costs_;
   double pcg_tolerance_ = 0;

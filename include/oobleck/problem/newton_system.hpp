@@ -23,9 +23,10 @@ struct SystemLinearization {
   const PairList* pairs = nullptr;
   const BlockSparseMatrix* resistance = nullptr;  // R at the state
   const std::vector<PairLinearization>* slots = nullptr;
+  int history_size = 3;      // H of the contact law: the slots' Λ blocks are H × H
   std::vector<char> active;  // slot has forces or a velocity-dependent rate
   double rate_scale = 1;     // c = γ̇_ref/γ̇: rates are c·(kinematic rate)
-  double stretch_decay = 1e3;  // 1/t_n for slots out of contact
+  double stretch_decay = 1e3;  // 1/t_n: the history decay of slots out of contact
 };
 
 // How the Newton matrix N is solved: a direct factorization of N (UMFPACK or KLU), or
@@ -66,6 +67,15 @@ class NewtonSystem {
   void solve_matrix(const Eigen::VectorXd& f, double* w);          // w = N⁻¹ f
 
   void factor_preconditioner();
+  // The per-slot kernels, instantiated for each law's history size H.
+  template <int H>
+  void add_slot_blocks(double gamma);
+  template <int H>
+  void apply_history_lambda_inverse(const double* b, double* v) const;
+  template <int H>
+  void apply_k_slots(const double* v, Eigen::VectorXd& f) const;
+  template <int H>
+  void add_gamma_q_slots(const Eigen::VectorXd& w, double* b) const;
 
   SolverBackend backend_;
   NewtonMethod method_;
@@ -77,7 +87,10 @@ class NewtonSystem {
   std::vector<std::array<int, 4>> handles_;  // (ii, ij, ji, jj) per slot
   SystemLinearization lin_;
   std::vector<double> resistance_values_;  // R at the last linearization
-  std::vector<Eigen::Matrix3d> stretch_lambda_inverse_;  // (I − γ c ∂rate/∂ξ)⁻¹ per slot
+  // (I − γ c ∂rate/∂ξ)⁻¹ per slot, H × H
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxContactHistory,
+                            kMaxContactHistory>>
+      history_lambda_inverse_;
   double gamma_ = 0;
   std::size_t signature_ = 0;
   CostBreakdown costs_;

@@ -18,6 +18,7 @@
 #include "oobleck/io/parameters.hpp"
 #include "oobleck/problem/force_balance.hpp"
 #include "oobleck/problem/newton_system.hpp"
+#include "oobleck/state/contact_history.hpp"
 #include "oobleck/state/state_layout.hpp"
 
 namespace oobleck {
@@ -52,9 +53,10 @@ struct Observation {
 
 class Suspension final : public OdeProblem {
  public:
-  // `stretches_by_id` restores contact stretches (restart); `time` the elapsed time.
-  Suspension(const Configuration& initial, const SuspensionSettings& settings,
-             const std::vector<std::pair<PairId, Vec3>>& stretches_by_id = {}, double time = 0);
+  // `history` restores the contact law's history by pair id (restart; its size must be
+  // the law's, else InputError); `time` the elapsed time.
+  Suspension(const Configuration& initial, const SuspensionSettings& settings, const ContactHistory& history = {},
+             double time = 0);
 
   // OdeProblem
   std::size_t size() const override { return layout_.size(); }
@@ -89,8 +91,8 @@ class Suspension final : public OdeProblem {
   std::vector<Vec3> positions(const double* y) const;
   // The configuration at (t, y), wrapped into the box.
   Configuration configuration(double t, const double* y) const;
-  // Stretch of every touching slot, by persistent pair id (checkpoints, snapshots).
-  std::vector<std::pair<PairId, Vec3>> stretches(const double* y) const;
+  // The contact history of every slot that has one, by persistent pair id (checkpoints).
+  ContactHistory contact_history(const double* y) const;
   double elapsed_time(double t, const double* y) const;  // units 6πη0 a1²/F_R*
   double internal_time(double t, const double* y) const {  // units 1/γ̇_ref (the state's)
     return layout_.has_time() ? y[layout_.time()] : t;
@@ -114,8 +116,7 @@ class Suspension final : public OdeProblem {
   double reference_strain() const { return reference_strain_; }
 
  private:
-  void build(double strain, const std::vector<Vec3>& positions, const std::vector<std::pair<PairId, Vec3>>& stretches,
-             double time);
+  void build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history, double time);
   void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
   // Re-differentiates only the slots whose discrete state changed since the last
@@ -123,7 +124,13 @@ class Suspension final : public OdeProblem {
   std::size_t linearize_changed();
   std::uint8_t slot_state(std::size_t s) const;
   std::size_t contact_signature(bool with_sliding = true) const;
-  void modes_from_geometry(double strain, const double* x, const double* stretches);
+  void modes_from_geometry(double strain, const double* x, const double* histories);
+  std::vector<double> absolute_positions(const double* y) const;  // reference + displacement, 3n
+  PairGeometry slot_geometry(std::size_t s, const double* x, double strain) const;
+  // The history rows of ydot for law `law`; returns the largest sliding history rate.
+  template <class Law>
+  double history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
+                       double* ydot) const;
   bool uses_modes() const { return settings_.exact_events || held_; }
   SlotInputs slot_inputs(std::size_t s) const;
   // dy/dγ for velocities u (relative to U∞) at the last assembled geometry.

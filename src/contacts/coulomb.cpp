@@ -1,0 +1,78 @@
+#include "oobleck/contacts/coulomb.hpp"
+
+#include <algorithm>
+
+namespace oobleck {
+
+Vec3 project_stretch(const PairGeometry& g, const Vec3& stretch, const ContactParameters& p) {
+  if (!g.in_contact()) return Vec3::Zero();
+  const Vec3& n = g.normal;
+  Vec3 ts = stretch - n * n.dot(stretch);
+  const double cone = p.cone(g.gap);
+  const double norm = ts.norm();
+  if (norm > cone) ts *= (norm > 0 ? cone / norm : 0.0);
+  return ts;
+}
+
+namespace {
+// The rate of the stretch along itself before any sliding rule: < 0 winds it back.
+double outward_slip(const PairGeometry& g, const Vec3& xi, const Vec3& ts, const PairVelocityT<double>& v,
+                    double shear_rate) {
+  Vec3 relative, rotation;
+  pair_motion<double>(g, v, shear_rate, relative, rotation);
+  return raw_stretch_rate<double>(g, xi, relative, rotation).dot(ts.normalized());
+}
+}  // namespace
+
+ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, ContactMode previous,
+                              const PairVelocityT<double>* velocity, double shear_rate, const ContactParameters& p) {
+  const Vec3 xi(stretch);
+  const Vec3 ts = xi - g.normal * g.normal.dot(xi);
+  const double cone = p.cone(g.gap);
+  // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
+  // the last Newton iterate of the step just taken) are close enough for its sign.
+  if (previous == ContactMode::held_slip && velocity && ts.norm() > 0)
+    return outward_slip(g, xi, ts, *velocity, shear_rate) < 0 ? ContactMode::held_stick  // reversal: sticks again
+                                                               : ContactMode::held_slip;
+  return ts.norm() > 0 && ts.norm() >= cone ? ContactMode::held_slip : ContactMode::held_stick;
+}
+
+ContactMode coulomb_mode_from_state(const PairGeometry& g, const double* stretch, const ContactParameters& p) {
+  const Vec3 xi(stretch);
+  const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
+  return ts > 0 && ts >= p.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
+}
+
+double coulomb_friction_root(const PairGeometry& g, const double* stretch, ContactMode mode,
+                             const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) {
+  const Vec3 xi(stretch);
+  const Vec3 ts = xi - g.normal * g.normal.dot(xi);
+  switch (mode) {
+    case ContactMode::stick:  // sticks while |ξ_t| < cone
+      return (p.cone(g.gap) - ts.norm()) / g.mean_radius();
+    case ContactMode::slip:  // slides while the raw slip points outwards
+      return ts.norm() > 0 ? -outward_slip(g, xi, ts, velocity, shear_rate) : 1.0;
+    default: return 1.0;
+  }
+}
+
+ContactMode coulomb_after_root(const PairGeometry& g, double* history, int history_size, ContactMode before,
+                               int gap_root, int friction_root, const ContactParameters& p) {
+  if (gap_root < 0 && before == ContactMode::separated) {
+    std::fill(history, history + history_size, 0.0);  // contact starts with zero history
+    return ContactMode::stick;
+  }
+  if (gap_root > 0 && before != ContactMode::separated) {
+    std::fill(history, history + history_size, 0.0);  // contact ends: the history is dropped
+    return ContactMode::separated;
+  }
+  if (friction_root < 0 && before == ContactMode::stick) {
+    const Vec3 projected = project_stretch(g, Vec3(history), p);
+    for (int k = 0; k < 3; ++k) history[k] = projected[k];
+    return ContactMode::slip;
+  }
+  if (friction_root > 0 && before == ContactMode::slip) return ContactMode::stick;
+  return before;
+}
+
+}  // namespace oobleck

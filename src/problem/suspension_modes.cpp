@@ -1,0 +1,155 @@
+// The Suspension's discrete contact state: modes held over steps (step-through), the
+// exact-event roots and switches, and the fixed-step projection. Each pair's decision is
+// its contact law's (contacts/); this file only loops over slots and keeps the range.
+#include <algorithm>
+
+#include "oobleck/problem/suspension.hpp"
+
+namespace oobleck {
+
+std::vector<double> Suspension::absolute_positions(const double* y) const {
+  std::vector<double> x(3 * radii_.size());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
+  return x;
+}
+
+PairGeometry Suspension::slot_geometry(std::size_t s, const double* x, double strain) const {
+  const PairList& list = balance_.pairs();
+  return make_pair_geometry<double>(balance_.separation(s, x, strain), radii_[list[s].i], radii_[list[s].j]);
+}
+
+void Suspension::modes_from_geometry(double strain, const double* x, const double* histories) {
+  const std::size_t h = layout_.history_size();
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+          const PairGeometry g = slot_geometry(s, x, strain);
+          modes_[s] = g.in_contact() ? law.mode_from_state(g, histories + h * s, settings_.model.contact)
+                                     : ContactMode::separated;
+        }
+      },
+      settings_.model.law);
+}
+
+std::vector<std::pair<PairId, ContactMode>> Suspension::modes_by_id() const {
+  std::vector<std::pair<PairId, ContactMode>> out;
+  if (!settings_.exact_events) return out;
+  for (std::size_t s = 0; s < modes_.size(); ++s)
+    if (modes_[s] != ContactMode::separated) out.emplace_back(balance_.pairs().id(s), modes_[s]);
+  return out;
+}
+
+void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes) {
+  if (!settings_.exact_events) return;
+  std::fill(modes_.begin(), modes_.end(), ContactMode::separated);
+  const std::size_t n = radii_.size();
+  for (const auto& [id, mode] : modes) {
+    const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
+    if (s >= 0) modes_[s] = mode;
+  }
+  invalidate();
+}
+
+void Suspension::hold_modes(double t, const double* y) {
+  if (settings_.exact_events) return;  // already held between events
+  const std::vector<double> x = absolute_positions(y);
+  const double max_gap = settings_.model.lubrication.max_gap;
+  // The law's slip → stick decision reads the velocities of the last evaluation.
+  const bool have_velocities = velocity_.size() == static_cast<Eigen::Index>(6 * radii_.size());
+  bool changed = !held_;
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+          const PairGeometry g = slot_geometry(s, x.data(), t);
+          ContactMode m;
+          if (!g.in_contact()) {
+            m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
+          } else {
+            const ContactMode previous = held_ ? modes_[s] : ContactMode::automatic;
+            Vec12T<double> v;
+            if (have_velocities) v = balance_.pair_velocity(s, velocity_);
+            m = law.held_mode(g, y + layout_.history(s), previous, have_velocities ? &v : nullptr, shear_rate_,
+                              settings_.model.contact);
+          }
+          changed |= m != modes_[s];
+          modes_[s] = m;
+        }
+      },
+      settings_.model.law);
+  held_ = true;
+  if (changed) invalidate();
+}
+
+void Suspension::release_modes() {
+  if (settings_.exact_events || !held_) return;
+  std::fill(modes_.begin(), modes_.end(), ContactMode::automatic);
+  held_ = false;
+  invalidate();
+}
+
+int Suspension::root_count() const {
+  return settings_.exact_events ? static_cast<int>(2 * layout_.slots()) : 0;
+}
+
+void Suspension::roots(double t, const double* y, double* g) {
+  std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        bool need_velocities = false;
+        for (auto m : modes_) need_velocities |= Law::root_needs_velocities(m);
+        if (need_velocities) evaluate(t, y);
+        const std::vector<double> x = absolute_positions(y);
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+          const PairGeometry geo = slot_geometry(s, x.data(), t);
+          // Hysteresis of kEventHysteresis (reduced units) on the gap root: contact starts at
+          // h = −εā and ends at h = +εā. Without it, right after a switch the new mode's gap
+          // root sat at round-off noise around 0 (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of
+          // strain after a separation): CVODE reported a spurious crossing there, then stopped
+          // with CV_ILL_INPUT "Root found at and very near t" (two-sphere collision test,
+          // tests/integrators). Now the new root starts 2ε away from zero. ε is far above the
+          // round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
+          constexpr double kEventHysteresis = 1e-10;
+          g[2 * s] = geo.gap / geo.mean_radius() +
+                     (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
+          const Vec12T<double> v =
+              Law::root_needs_velocities(modes_[s]) ? balance_.pair_velocity(s, velocity_) : Vec12T<double>::Zero();
+          g[2 * s + 1] = modes_[s] == ContactMode::separated
+                             ? 1.0
+                             : law.friction_root(geo, y + layout_.history(s), modes_[s], v, shear_rate_,
+                                                 settings_.model.contact);
+        }
+      },
+      settings_.model.law);
+}
+
+int Suspension::handle_roots(double t, double* y, const int* which) {
+  int switches = 0;
+  const std::vector<double> x = absolute_positions(y);
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+          const int gap_root = which[2 * s], friction_root = which[2 * s + 1];
+          if (!gap_root && !friction_root) continue;
+          const ContactMode before = modes_[s];
+          modes_[s] = law.after_root(slot_geometry(s, x.data(), t), y + layout_.history(s), before, gap_root,
+                                     friction_root, settings_.model.contact);
+          switches += modes_[s] != before;
+        }
+      },
+      settings_.model.law);
+  if (switches) invalidate();
+  return switches;
+}
+
+void Suspension::project(double t, double* y) {
+  const std::vector<double> x = absolute_positions(y);
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s)
+          law.project(slot_geometry(s, x.data(), t), y + layout_.history(s), settings_.model.contact);
+      },
+      settings_.model.law);
+  invalidate();
+}
+
+}  // namespace oobleck
