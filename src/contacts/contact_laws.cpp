@@ -14,7 +14,8 @@ const std::vector<ContactLawInfo>& contact_laws() {
                     std::variant_alternative_t<k, ContactLaw>::history_vectors,
                     std::variant_alternative_t<k, ContactLaw>::keys()}),
        ...);
-    }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+    }
+    (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
     return t;
   }();
   return table;
@@ -30,10 +31,10 @@ ContactLaw make_contact_law(std::string_view name, const LawValues& values) {
   ContactLaw law;
   bool found = false;
   [&]<std::size_t... k>(std::index_sequence<k...>) {
-    (void)((std::variant_alternative_t<k, ContactLaw>::name == name
-                ? (law.emplace<k>(values), found = true)
-                : false) || ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+    (void)((std::variant_alternative_t<k, ContactLaw>::name == name ? (law.emplace<k>(values), found = true) : false) ||
+           ...);
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
   if (!found) throw std::invalid_argument("unknown contact law '" + std::string(name) + "'");
   return law;
 }

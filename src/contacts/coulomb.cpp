@@ -33,7 +33,7 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
   // the last Newton iterate of the step just taken) are close enough for its sign.
   if (previous == ContactMode::held_slip && velocity && ts.norm() > 0)
     return outward_slip(g, xi, ts, *velocity, shear_rate) < 0 ? ContactMode::held_stick  // reversal: sticks again
-                                                               : ContactMode::held_slip;
+                                                              : ContactMode::held_slip;
   return ts.norm() > 0 && ts.norm() >= cone ? ContactMode::held_slip : ContactMode::held_stick;
 }
 
@@ -52,7 +52,8 @@ double coulomb_friction_root(const PairGeometry& g, const double* stretch, Conta
       return (p.cone(g.gap) - ts.norm()) / g.mean_radius();
     case ContactMode::slip:  // slides while the raw slip points outwards
       return ts.norm() > 0 ? -outward_slip(g, xi, ts, velocity, shear_rate) : 1.0;
-    default: return 1.0;
+    default:
+      return 1.0;
   }
 }
 

@@ -200,7 +200,7 @@ double Suspension::history_rates(const Law& law, const double* y, const Eigen::V
   const double c = 1.0 / shear_rate;
   const auto& terms = balance_.terms();
   const auto& pairs = balance_.pairs();
-  double speed = 0;  // of sliding histories
+  double speed = 0;  // of the histories the law's step rule counts
   for (std::size_t s = 0; s < pairs.size(); ++s) {
     const std::size_t o = layout_.history(s);
     const History xi = Eigen::Map<const History>(y + o);
@@ -211,7 +211,7 @@ double Suspension::history_rates(const Law& law, const double* y, const Eigen::V
       const ContactMode mode = uses_modes() ? modes_[s] : ContactMode::automatic;
       rate = law.template rate<double>(terms[s].geometry, terms[s].touching, xi, v, shear_rate, settings_.model.contact,
                                        mode);
-      if (terms[s].contact.sliding) speed = std::max(speed, rate.norm());
+      if (terms[s].touching) speed = std::max(speed, law.step_speed(terms[s].contact, rate));
     } else {
       rate.setZero();
     }

@@ -87,9 +87,7 @@ void Suspension::release_modes() {
   invalidate();
 }
 
-int Suspension::root_count() const {
-  return settings_.exact_events ? static_cast<int>(2 * layout_.slots()) : 0;
-}
+int Suspension::root_count() const { return settings_.exact_events ? static_cast<int>(2 * layout_.slots()) : 0; }
 
 void Suspension::roots(double t, const double* y, double* g) {
   std::visit(
@@ -113,10 +111,10 @@ void Suspension::roots(double t, const double* y, double* g) {
                      (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
           const Vec12T<double> v =
               Law::root_needs_velocities(modes_[s]) ? balance_.pair_velocity(s, velocity_) : Vec12T<double>::Zero();
-          g[2 * s + 1] = modes_[s] == ContactMode::separated
-                             ? 1.0
-                             : law.friction_root(geo, y + layout_.history(s), modes_[s], v, shear_rate_,
-                                                 settings_.model.contact);
+          g[2 * s + 1] =
+              modes_[s] == ContactMode::separated
+                  ? 1.0
+                  : law.friction_root(geo, y + layout_.history(s), modes_[s], v, shear_rate_, settings_.model.contact);
         }
       },
       settings_.model.law);

@@ -504,6 +504,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "hydrodynamics.max_gap",
       "hydrodynamics.cutoff_width",
       "hydrodynamics.stokes_drag",
+      "contact.law",
       "contact.kn",
       "contact.kt",
       "contact.mu",

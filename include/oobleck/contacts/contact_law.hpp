@@ -1,7 +1,7 @@
 // What every contact law shares and must provide: the spring-dashpot base parameters,
 // the pair's discrete contact mode, the forces a law returns, the per-contact history
 // vector and the declaration of a law's own case keys. Not a law: coulomb.hpp and
-// coulomb_rolling.hpp are laws; contact_laws.hpp is the registry that names them.
+// its neighbours are laws; contact_laws.hpp is the registry that names them.
 //
 // A law is a class with
 //   static constexpr std::string_view name, description;
@@ -12,6 +12,7 @@
 //   template <class T> ContactForceT<T> force(g, HistoryT<T, H>, ContactParameters, mode);
 //   template <class T> HistoryT<T, H> rate(g, touching, history, PairVelocityT<T> velocity,
 //                                          shear_rate, ContactParameters, mode);
+//   double step_speed(ContactForceT<double>, HistoryT<double, H> rate);  // disp_max rule
 //   void project(g, double* history, ContactParameters);      // fixed-step projection
 //   and its stick/slip mode machine: held_mode, mode_from_state, friction_root,
 //   root_needs_velocities, after_root (see coulomb.hpp for what each decides).

@@ -17,19 +17,19 @@
 #include <vector>
 
 #include "oobleck/contacts/coulomb.hpp"
-#include "oobleck/contacts/coulomb_rolling.hpp"
 
 namespace oobleck {
 
 // Every law, the default first: the registry table.
-using ContactLaw = std::variant<CoulombLaw, CoulombRollingLaw>;
+using ContactLaw = std::variant<CoulombLaw>;
 
 // The largest history size of any law (fixed-capacity per-slot buffers).
 inline constexpr int kMaxContactHistory = [] {
   int h = 0;
   [&]<std::size_t... k>(std::index_sequence<k...>) {
     ((h = std::max(h, std::variant_alternative_t<k, ContactLaw>::history_size)), ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
   return h;
 }();
 
@@ -63,7 +63,8 @@ void visit_history_size(int h, F&& f) {
                    done = true)
                 : false) ||
            ...);
-  }(std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
+  }
+  (std::make_index_sequence<std::variant_size_v<ContactLaw>>{});
   if (!done) throw std::invalid_argument("no contact law has history size " + std::to_string(h));
 }
 

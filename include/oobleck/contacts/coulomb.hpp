@@ -134,6 +134,11 @@ class CoulombLaw {
                       ContactMode mode) const {
     return slot_stretch_rate<T>(g, touching, history, velocity, shear_rate, p, mode);
   }
+  // The speed of this touching pair's history that the fixed-step disp_max rule keeps
+  // below disp_max per step: the stretch rate while sliding.
+  double step_speed(const ContactForceT<double>& c, const HistoryT<double, 3>& rate) const {
+    return c.sliding ? rate.norm() : 0.0;
+  }
   void project(const PairGeometry& g, double* history, const ContactParameters& p) const {
     const Vec3 projected = project_stretch(g, Vec3(history), p);
     for (int k = 0; k < 3; ++k) history[k] = projected[k];

@@ -127,7 +127,7 @@ class Suspension final : public OdeProblem {
   void modes_from_geometry(double strain, const double* x, const double* histories);
   std::vector<double> absolute_positions(const double* y) const;  // reference + displacement, 3n
   PairGeometry slot_geometry(std::size_t s, const double* x, double strain) const;
-  // The history rows of ydot for law `law`; returns the largest sliding history rate.
+  // The history rows of ydot for law `law`; returns the largest speed its step rule counts.
   template <class Law>
   double history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
                        double* ydot) const;
