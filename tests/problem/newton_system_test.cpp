@@ -95,6 +95,34 @@ TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
   }
 }
 
+// The rolling law's 6-value history gives 12×6, 6×6 and 6×12 blocks: the same check.
+TEST(NewtonSystem, rolling_law_newton_solve_matches_finite_difference_jacobian) {
+  CoulombRollingLaw rolling;
+  rolling.kr = 200.0;
+  rolling.mu_r = 0.3;  // some rolling displacements beyond the cap
+  SmallSystem sys = small_system(24, 1.0, rolling);
+  sys.settings.newton_method = NewtonMethod::direct;
+  Suspension p(sys.conf, sys.settings, sys.history);
+  ASSERT_EQ(p.layout().history_size(), 6u);
+  const double t = sys.conf.strain;
+  std::vector<double> y = p.state();
+  for (std::size_t k = 0; k < 3 * sys.conf.size(); ++k) y[k] = 1e-3 * std::sin(1.0 + k);
+  std::vector<double> f(y.size());
+  p.rhs(t, y.data(), f.data());
+  int capped = 0;
+  for (const auto& term : p.force_balance().terms()) capped += term.contact.rolling_capped;
+  ASSERT_GT(capped, 0);
+  const Eigen::MatrixXd j = fd_jacobian(p, t, y, 1e-7);
+  const double gamma = 1e-2;
+  const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(y.size(), y.size()) - gamma * j;
+  Eigen::VectorXd b = Eigen::VectorXd::Random(y.size());
+  const Eigen::VectorXd expected = m.partialPivLu().solve(b);
+  p.newton_setup(t, y.data(), gamma);
+  Eigen::VectorXd z(y.size());
+  p.newton_solve(b.data(), z.data());
+  EXPECT_LT((z - expected).norm(), 1e-7 * expected.norm());
+}
+
 TEST(NewtonSystem, dae_newton_solve_matches_finite_difference_jacobian) {
   SmallSystem sys = small_system(23);
   sys.settings.newton_method = NewtonMethod::gmres_symmetric;

@@ -17,11 +17,12 @@
 #include <vector>
 
 #include "oobleck/contacts/coulomb.hpp"
+#include "oobleck/contacts/coulomb_rolling.hpp"
 
 namespace oobleck {
 
 // Every law, the default first: the registry table.
-using ContactLaw = std::variant<CoulombLaw>;
+using ContactLaw = std::variant<CoulombLaw, CoulombRollingLaw>;
 
 // The largest history size of any law (fixed-capacity per-slot buffers).
 inline constexpr int kMaxContactHistory = [] {
