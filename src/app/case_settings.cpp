@@ -8,6 +8,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
                          c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width, c.contact.dashpot_onset};
   s.model.stokes_drag = c.hydrodynamics.stokes_drag;
   s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
+  s.model.law = make_contact_law(c.contact.law, c.contact.law_values);
   s.reference_rate = c.flow.reference_rate();
   // F_R* in hydrodynamic units at the reference rate: 6πη0 a1² γ̇_ref = Γ̇_ref F_R*.
   s.model.repulsion = {1.0 / s.reference_rate, c.repulsion.length};
