@@ -127,6 +127,12 @@ void BackwardEuler::step(double dt, int halvings) {
   std::copy(w + ny, w + ny + nu, u_.begin());
   last_step_ = dt;
   ++done_.steps;
+  stall_guard_.after_step(t_, t_out_, name(), [&] {
+    std::vector<double> rate(ry.size());  // ry = -g(y_n): the rates at the step start
+    for (std::size_t k = 0; k < ry.size(); ++k) rate[k] = -ry[k];
+    return fmt::format("the fixed integrator.dt (step {:.3g}, halved {} times); at its start {}", dt, halvings,
+                       fastest_component(problem_, rate));
+  });
 }
 
 void BackwardEuler::settle() {
@@ -136,6 +142,7 @@ void BackwardEuler::settle() {
 
 void BackwardEuler::advance(double t_out) {
   WallTimer timer;
+  t_out_ = t_out;
   while (t_ < t_out) {
     check_interrupt();
     double dt = *params_.dt;

@@ -77,17 +77,18 @@ void CvodeBdf::trace_step(double t_reached) const {
   require(CVodeGetNumErrTestFails(mem, &netf), "CVodeGetNumErrTestFails");
   require(CVodeGetNumNonlinSolvIters(mem, &nni), "CVodeGetNumNonlinSolvIters");
   require(CVodeGetNumLinSolvSetups(mem, &nsetups), "CVodeGetNumLinSolvSetups");
-  // The component with the largest weighted local error estimate: what limits h.
-  sundials::Vector ele(y_.size(), ctx_), ewt(y_.size(), ctx_);
-  require(CVodeGetEstLocalErrors(mem, ele.get()), "CVodeGetEstLocalErrors");
-  require(CVodeGetErrWeights(mem, ewt.get()), "CVodeGetErrWeights");
-  std::size_t worst = 0;
-  double worst_error = -1;
-  for (std::size_t k = 0; k < y_.size(); ++k)
-    if (const double e = std::abs(ele.data()[k] * ewt.data()[k]); e > worst_error) worst_error = e, worst = k;
+  const StepLimit limit = step_limit();
   std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld err=%.2f at %s\n",
-               t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, worst_error,
-               problem_.component_name(worst).c_str());
+               t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, limit.weighted_error,
+               problem_.component_name(limit.component).c_str());
+}
+
+void CvodeBdf::weighted_local_errors(std::vector<double>& out) const {
+  sundials::Vector ele(y_.size(), ctx_), ewt(y_.size(), ctx_);
+  require(CVodeGetEstLocalErrors(mem_.get(), ele.get()), "CVodeGetEstLocalErrors");
+  require(CVodeGetErrWeights(mem_.get(), ewt.get()), "CVodeGetErrWeights");
+  out.resize(y_.size());
+  for (std::size_t k = 0; k < y_.size(); ++k) out[k] = std::abs(ele.data()[k] * ewt.data()[k]);
 }
 
 int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) {

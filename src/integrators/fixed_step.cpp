@@ -12,7 +12,7 @@
 namespace oobleck {
 
 ExplicitStepper::ExplicitStepper(OdeProblem& problem, const IntegratorParameters& p, double t0, Scheme scheme)
-    : problem_(problem), params_(p), scheme_(scheme), t_(t0), y_(problem.state()) {}
+    : problem_(problem), params_(p), scheme_(scheme), t_(t0), y_(problem.state()), stall_guard_(p, t0) {}
 
 void ExplicitStepper::restart() {
   problem_.restart(t_, y_.data());
@@ -57,6 +57,12 @@ void ExplicitStepper::advance(double t_out) {
     problem_.project(t_, y_.data());
     last_step_ = dt;
     ++stats_.steps;
+    stall_guard_.after_step(t_, t_out, name(), [&] {
+      const std::string rule = params_.dt ? "the fixed integrator.dt"
+                                          : fmt::format("integrator.disp_max = {:.3g} over the largest relative speed {:.3g}",
+                                                        params_.disp_max, problem_.max_relative_speed());
+      return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(problem_, f0_));
+    });
     if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
   }
   stats_.wall_seconds += timer.seconds();

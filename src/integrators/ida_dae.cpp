@@ -2,6 +2,8 @@
 
 #include <ida/ida.h>
 
+#include <cmath>
+
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -69,6 +71,15 @@ double IdaDae::last_step_size() const {
   double h = 0;
   require(IDAGetLastStep(mem_.get(), &h), "IDAGetLastStep");
   return h;
+}
+
+void IdaDae::weighted_local_errors(std::vector<double>& out) const {
+  // The velocities are not error-tested (SetSuppressAlg): their entries are left out.
+  sundials::Vector ele(yy_->size(), ctx_), ewt(yy_->size(), ctx_);
+  require(IDAGetEstLocalErrors(mem_.get(), ele.get()), "IDAGetEstLocalErrors");
+  require(IDAGetErrWeights(mem_.get(), ewt.get()), "IDAGetErrWeights");
+  out.resize(y_.size());
+  for (std::size_t k = 0; k < y_.size(); ++k) out[k] = std::abs(ele.data()[k] * ewt.data()[k]);
 }
 
 int IdaDae::residual_callback(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* self_ptr) {

@@ -8,7 +8,7 @@
 namespace oobleck {
 
 SundialsIntegrator::SundialsIntegrator(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : problem_(problem), params_(p), t_(t0), y_(problem.state()) {}
+    : problem_(problem), params_(p), t_(t0), y_(problem.state()), stall_guard_(p, t0) {}
 
 void SundialsIntegrator::reinitialize() {
   problem_.restart(t_, y_.data());
@@ -65,6 +65,7 @@ void SundialsStepper::advance(double t_out) {
     last_step_ = last_step_size();
     trace_step(t_reached);
     t_ = t_reached;
+    stall_guard_.after_step(t_, t_out, name(), [this] { return describe_step_limit(); });
     std::copy(solution(), solution() + y_.size(), y_.begin());
     if (roots_found(flag, which)) {
       ++done_.root_events;
@@ -80,6 +81,21 @@ void SundialsStepper::advance(double t_out) {
     }
   }
   wall_ += timer.seconds();
+}
+
+SundialsStepper::StepLimit SundialsStepper::step_limit() const {
+  std::vector<double> weighted;
+  weighted_local_errors(weighted);
+  StepLimit worst{0, -1};
+  for (std::size_t k = 0; k < y_.size(); ++k)
+    if (weighted[k] > worst.weighted_error) worst = {k, weighted[k]};
+  return worst;
+}
+
+std::string SundialsStepper::describe_step_limit() const {
+  const StepLimit limit = step_limit();
+  return fmt::format("{} (weighted local error {:.3g}; last step {:.3g})", problem_.component_name(limit.component),
+                     limit.weighted_error, last_step_);
 }
 
 IntegratorStats SundialsStepper::stats() const {

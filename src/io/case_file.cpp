@@ -272,6 +272,9 @@ const std::vector<KeySpec>& specs() {
         "integrator", "max_steps", above(0), "per run segment",
         [](auto& p) -> auto& { return p.integrator.max_steps; }));
     t.push_back(real(
+        "integrator", "min_step", above(0), "stall floor: mean step over 200 steps, times max(1, |strain|)",
+        [](auto& p) -> auto& { return p.integrator.min_step; }));
+    t.push_back(real(
         "run", "strain", above(0), "total strain", [](auto& p) -> auto& { return p.run.strain; }));
     t.push_back(real(
         "run", "output_interval", above(0), "strain between time-series rows",

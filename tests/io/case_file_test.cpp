@@ -531,6 +531,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.max_order",
       "integrator.max_newton_iterations",
       "integrator.max_steps",
+      "integrator.min_step",
       "run.strain",
       "run.output_interval",
       "run.snapshot_interval",

@@ -28,6 +28,7 @@ class BackwardEuler final : public SundialsIntegrator {
 
   std::unique_ptr<sundials::Vector> w_, uscale_, fscale_;
   double dt_ = 0;
+  double t_out_ = 0;  // the strain advance() is heading for (the stall check's end)
   std::vector<double> u_, y_old_;
   long iterations_done_ = 0, setups_done_ = 0;
 };

@@ -24,6 +24,7 @@ class CvodeBdf final : public SundialsStepper {
   const double* solution() const override { return y_vec_->data(); }
   bool roots_found(int flag, std::vector<int>& which) const override;
   void trace_step(double t_reached) const override;
+  void weighted_local_errors(std::vector<double>& out) const override;
   void harvest(IntegratorStats& into) const override;
   static int rhs_callback(double t, N_Vector y, N_Vector ydot, void* self);
   static int linsys_callback(double t, N_Vector y, N_Vector fy, SUNMatrix a, booleantype jok, booleantype* jcur,

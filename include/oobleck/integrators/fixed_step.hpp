@@ -4,6 +4,7 @@
 #pragma once
 
 #include "oobleck/integrators/integrator.hpp"
+#include "oobleck/integrators/stall_guard.hpp"
 
 namespace oobleck {
 
@@ -27,6 +28,7 @@ class ExplicitStepper final : public Integrator {
   double t_ = 0, last_step_ = 0;
   std::vector<double> y_, f0_, f1_, y1_;
   IntegratorStats stats_;
+  StallGuard stall_guard_;
 };
 
 // Largest step of LF_DEM's rule (strain units) when the speeds are tiny (dilute systems).

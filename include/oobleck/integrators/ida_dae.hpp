@@ -22,6 +22,7 @@ class IdaDae final : public SundialsStepper {
   double last_step_size() const override;
   const double* solution() const override { return yy_->data(); }
   bool roots_found(int, std::vector<int>&) const override { return false; }  // no root functions (exact events: bdf)
+  void weighted_local_errors(std::vector<double>& out) const override;
   void harvest(IntegratorStats& into) const override;
   static int residual_callback(double t, N_Vector yy, N_Vector yp, N_Vector rr, void* self);
   static int jacobian_callback(double t, double cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix, void* self,

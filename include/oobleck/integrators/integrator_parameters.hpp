@@ -23,6 +23,9 @@ struct IntegratorParameters {
   int max_order = 5;               // bdf: 1..5
   int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
   long max_steps = 100000000;      // per run segment, > 0
+  // Stall floor on the mean step over StallGuard::kWindow steps, times max(1, |strain|), > 0.
+  // 1e-11: the benchmark runs' windows stay far above it (docs/user-guide.md); k_n = 1e8 stalls at ~1e-12.
+  double min_step = 1e-11;
 };
 
 }  // namespace oobleck

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "oobleck/integrators/integrator.hpp"
+#include "oobleck/integrators/stall_guard.hpp"
 #include "oobleck/integrators/sundials_support.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -68,6 +69,7 @@ class SundialsIntegrator : public Integrator {
   sundials::SolverMemory mem_;  // after ls_: freed first (it refers to the linear solver)
   double t_ = 0, last_step_ = 0;
   std::vector<double> y_;
+  StallGuard stall_guard_;  // integrator.max_steps and min_step over this object's steps
   IntegratorStats done_;  // counters of SUNDIALS instances already freed, and the integrator's own
   long refreshes_ = 0;    // Newton re-linearizations inside a solve (contact set changed)
   std::exception_ptr pending_;
@@ -95,6 +97,15 @@ class SundialsStepper : public SundialsIntegrator {
   // True if `flag` says root functions crossed zero; then which[k] is ±1 for those found.
   virtual bool roots_found(int flag, std::vector<int>& which) const = 0;
   virtual void trace_step(double t_reached) const { (void)t_reached; }  // per-step diagnostics
+  // |estimated local error x error weight| of the last step, per unknown (y_.size() first).
+  virtual void weighted_local_errors(std::vector<double>& out) const = 0;
+  // What limits h: the differential unknown with the largest weighted local error of the last step.
+  struct StepLimit {
+    std::size_t component = 0;
+    double weighted_error = 0;
+  };
+  StepLimit step_limit() const;
+  std::string describe_step_limit() const;  // its name (pair and contact state) and error
   // Adds the package's counters of the current instance.
   virtual void harvest(IntegratorStats& into) const = 0;
   // Keeps the counters, then frees the memory and the linear solver.
