@@ -24,7 +24,8 @@ struct IntegratorParameters {
   int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
   long max_steps = 100000000;      // per run segment, > 0
   // Stall floor on the mean step over StallGuard::kWindow steps, times max(1, |strain|), > 0.
-  // 1e-11: the benchmark runs' windows stay far above it (docs/user-guide.md); k_n = 1e8 stalls at ~1e-12.
+  // 1e-11: measured smallest window means 3e-5 (quickstart, bdf) and 6e-6 (predictor-corrector,
+  // k_n = 1e6), 1e5x above it; the k_n = 1e8 collapse of issue 9 is at ~1e-12.
   double min_step = 1e-11;
 };
 
