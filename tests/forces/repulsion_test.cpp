@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "oobleck/contacts/coulomb.hpp"
 #include "oobleck/forces/pair_interaction.hpp"
 
 using namespace oobleck;
@@ -38,7 +39,7 @@ TEST(Repulsion, enters_the_pair_force_along_the_line_of_centres_pushing_apart) {
   m.repulsion = {1.0, 0.05};
   const double h = 0.01;
   const Vec3 n = Vec3(1, 2, 2) / 3;
-  const PairTerms t = evaluate_pair<double>((2.0 + h) * n, Vec3::Zero(), 1.0, 1.0, m, ContactMode::automatic);
+  const auto t = evaluate_pair<double>(Vec3((2.0 + h) * n), Vec3(Vec3::Zero()), 1.0, 1.0, m, CoulombLaw{}, ContactMode::automatic);
   ASSERT_FALSE(t.touching);
   const Vec12T<double> f = t.conservative_force();
   const double expected = 0.5 * std::exp(-h / 0.05);

@@ -77,7 +77,7 @@ TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_t
          fmt::format("contact.kt={:.17g}", 0.5 * kn * scale), fmt::format("contact.relaxation_time={:.17g}", relaxation / scale),
          "integrator.rhs_tolerance=0"});
     Suspension rate_problem(run.configuration(), settings_from_case(rate_case),
-                            run.problem->stretches(run.state().data()));
+                            run.problem->contact_history(run.state().data()));
     const Observation o = rate_problem.observe(strain, rate_problem.state().data());
     EXPECT_NEAR(o.rheology.viscosity * found, target, 1e-12 * target) << "σ̃ = η_r Γ̇ of the rate-controlled problem";
     EXPECT_EQ(o.counts.contacts, held.counts.contacts);
