@@ -738,7 +738,8 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   }
   // A law's own key under another law is a mistake (it would be silently ignored).
   const ContactLawInfo& law = contact_law_info(p.contact.law);
-  for (const auto& [name, value] : p.contact.law_values) {
+  for (const auto& entry : p.contact.law_values) {  // not a structured binding: clang 14 cannot capture one
+    const std::string& name = entry.first;
     const bool owned = std::any_of(law.keys.begin(), law.keys.end(), [&](const LawKey& k) { return k.name == name; });
     if (!owned) {
       std::vector<std::string_view> owners;
