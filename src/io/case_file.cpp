@@ -598,6 +598,26 @@ std::vector<std::string> alternatives_of(const std::string& dotted) {
   return {};
 }
 
+// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF), as TOML requires.
+bool valid_utf8(std::string_view s) {
+  std::size_t k = 0;
+  while (k < s.size()) {
+    const auto c = static_cast<unsigned char>(s[k]);
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    if (extra < 0 || k + extra >= s.size() + (extra == 0 ? 1 : 0)) return false;
+    unsigned long code = extra == 0 ? c : c & (0x3F >> extra);
+    for (int e = 1; e <= extra; ++e) {
+      const auto t = static_cast<unsigned char>(s[k + e]);
+      if ((t >> 6) != 0x2) return false;
+      code = (code << 6) | (t & 0x3F);
+    }
+    static constexpr unsigned long smallest[] = {0, 0x80, 0x800, 0x10000};
+    if (code < smallest[extra] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    k += static_cast<std::size_t>(extra) + 1;
+  }
+  return true;
+}
+
 // Resolves a relative path against the case file's folder (file values) or the working
 // directory (--set values, as shell users expect).
 fs::path resolve(const fs::path& p, const Where& where, const fs::path& case_folder) {
@@ -677,6 +697,8 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
     }
     const bool wants_string = spec->kind == Kind::text || spec->kind == Kind::path || spec->kind == Kind::choice;
     if (parsed.size() != 1 || !parsed.contains("v") || (wants_string && !parsed["v"].is_string())) {
+      // Bare text must be what a TOML file can hold, or to_toml's case (run.h5, restart) would not read back.
+      if (!valid_utf8(value)) fail(where, "the value is not valid UTF-8 text");
       parsed = toml::table{};
       parsed.insert("v", value);
     }

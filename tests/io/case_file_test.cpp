@@ -393,6 +393,15 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
   EXPECT_NE(parse_error(kMinimal, {"flow.stress=2", "flow.shear_rate=1"}).find("not both"), std::string::npos);
 }
 
+// Found by tests/fuzz/case_file_fuzz: a bare --set value with invalid UTF-8 was accepted, and
+// the to_toml text stored in run.h5 then did not parse back (restart would have failed).
+TEST(CaseFile, set_value_that_is_not_utf8_is_an_error_and_valid_text_round_trips) {
+  EXPECT_EQ(parse_error(kMinimal, {"name=\xff\x50"}), "--set name=\xff\x50: the value is not valid UTF-8 text");
+  EXPECT_EQ(parse_error(kMinimal, {"name=a\xc0\xaf"}), "--set name=a\xc0\xaf: the value is not valid UTF-8 text");  // overlong
+  const CaseParameters p = parse_case(kMinimal, "minimal.toml", {"name=phi_0.56_\xce\xb3"});  // "γ" is fine
+  EXPECT_EQ(parse_case(to_toml(p), "again.toml").name, p.name);
+}
+
 TEST(CaseFile, set_override_of_unknown_key_is_an_error) {
   EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rat=0.1"}),
             "--set flow.shear_rat=0.1: unknown key flow.shear_rat; did you mean shear_rate? (accepted in [flow]: "
