@@ -4,7 +4,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace oobleck::testing {
 
@@ -23,6 +26,24 @@ std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+int run_binary(const std::vector<std::string>& args, bool wait_for_it, int* child) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(OOBLECK_BINARY)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execv(OOBLECK_BINARY, argv.data());
+    _exit(127);
+  }
+  if (child) *child = pid;
+  if (!wait_for_it) return 0;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 Configuration random_configuration(int n, double phi, unsigned seed, double min_gap) {

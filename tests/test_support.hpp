@@ -16,6 +16,10 @@ std::filesystem::path shared_data_dir();      // ../shared/data (may be absent)
 std::filesystem::path lfdem_file(const std::string& name);  // empty if ../shared is absent
 std::filesystem::path temp_dir(const std::string& name);   // fresh per call
 
+// Exit code of the oobleck binary run with `args`, its output discarded (-1: killed by a
+// signal). With wait_for_it false it returns 0 at once and the child's pid goes to *child.
+int run_binary(const std::vector<std::string>& args, bool wait_for_it = true, int* child = nullptr);
+
 // n spheres (bidisperse 1 / 1.4 alternating) at random positions with no overlap deeper
 // than min_gap (simple random sequential addition; for small dense-ish test systems).
 Configuration random_configuration(int n, double phi, unsigned seed, double min_gap = 0.0);

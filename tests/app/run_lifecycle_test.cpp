@@ -36,33 +36,15 @@ snapshot_interval = 0.05
 checkpoint_interval = 0.02
 )";
 
-int run_binary(const std::vector<std::string>& args, bool wait_for_it = true, pid_t* child = nullptr) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv{const_cast<char*>(OOBLECK_BINARY)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    execv(OOBLECK_BINARY, argv.data());
-    _exit(127);
-  }
-  if (child) *child = pid;
-  if (!wait_for_it) return 0;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 }  // namespace
 
 TEST(RunLifecycle, sigint_exits_130_and_restart_repeats_the_uninterrupted_rows) {
   const fs::path dir = oobleck::testing::temp_dir("lifecycle_sigint");
   const fs::path case_file = dir / "case.toml";
   std::ofstream(case_file) << kCase;
-  ASSERT_EQ(run_binary({"run", case_file.string(), "--out", (dir / "whole").string()}), 0);
+  ASSERT_EQ(oobleck::testing::run_binary({"run", case_file.string(), "--out", (dir / "whole").string()}), 0);
   pid_t pid = 0;
-  run_binary({"run", case_file.string(), "--out", (dir / "cut").string()}, false, &pid);
+  oobleck::testing::run_binary({"run", case_file.string(), "--out", (dir / "cut").string()}, false, &pid);
   // Wait until the first checkpoints are on disk, then interrupt.
   const fs::path cut = dir / "cut" / "run.h5";
   for (int k = 0; k < 400; ++k) {
@@ -79,7 +61,7 @@ TEST(RunLifecycle, sigint_exits_130_and_restart_repeats_the_uninterrupted_rows) 
   const oobleck::RunRecord partial = oobleck::read_run_file(cut);
   EXPECT_EQ(partial.status, "interrupted");
   ASSERT_TRUE(partial.checkpoint.has_value());
-  ASSERT_EQ(run_binary({"restart", cut.string()}), 0);
+  ASSERT_EQ(oobleck::testing::run_binary({"restart", cut.string()}), 0);
   const oobleck::RunRecord a = oobleck::read_run_file(dir / "whole" / "run.h5");
   const oobleck::RunRecord b = oobleck::read_run_file(cut);
   EXPECT_EQ(b.status, "finished");
@@ -98,7 +80,7 @@ TEST(RunLifecycle, solver_failure_exits_3_keeping_rows_checkpoint_and_a_diagnosi
   text.replace(text.find("shear_rate = 0.5"), 16, "shear_rate = 50");
   text.replace(text.find("strain = 0.2"), 12, "strain = 3.0");
   std::ofstream(case_file) << text;
-  EXPECT_EQ(run_binary({"run", case_file.string(), "--out", (dir / "out").string()}), 3);
+  EXPECT_EQ(oobleck::testing::run_binary({"run", case_file.string(), "--out", (dir / "out").string()}), 3);
   const oobleck::RunRecord r = oobleck::read_run_file(dir / "out" / "run.h5");
   EXPECT_EQ(r.status, "failed");
   EXPECT_NE(r.diagnosis.find("overlap"), std::string::npos) << r.diagnosis;

@@ -31,30 +31,13 @@ output_interval = 0.01
 checkpoint_interval = 0.02
 )";
 
-// Exit code of the oobleck binary run with `args` (its output discarded).
-int run_binary(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv{const_cast<char*>(OOBLECK_BINARY)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stderr);
-    freopen("/dev/null", "w", stdout);
-    execv(OOBLECK_BINARY, argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // Runs kCase with --set overrides in a fresh directory: the exit code and the run file.
 std::pair<int, oobleck::RunRecord> run_case(const std::string& name, const std::vector<std::string>& sets) {
   const fs::path dir = oobleck::testing::temp_dir(name);
   std::ofstream(dir / "case.toml") << kCase;
   std::vector<std::string> args{"run", (dir / "case.toml").string(), "--out", (dir / "out").string()};
   for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-  const int code = run_binary(args);
+  const int code = oobleck::testing::run_binary(args);
   return {code, oobleck::read_run_file(dir / "out" / "run.h5")};
 }
 
