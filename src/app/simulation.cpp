@@ -130,11 +130,22 @@ void Simulation::record_row(double t) {
   const QuantitySample sample{o, problem_->settings().reference_rate, clusters, st, integrator_->last_step()};
   std::map<std::string, double> row;
   for (const OutputQuantity& q : kOutputQuantities) row[std::string(q.name)] = q.value(sample);
-  record_.series.append(row);
+  // A blown-up state is not kept as a row: the series ends with the last valid one.
   if (o.counts.max_overlap > options_.overlap_limit)
     throw SolverError(fmt::format("overlap {:.3g} of the mean radius exceeds the limit {} (k_n too small for this rate?)",
                                   o.counts.max_overlap, options_.overlap_limit));
   if (!std::isfinite(o.rheology.viscosity)) throw SolverError("the viscosity is not finite");
+  // The solvent alone dissipates η_r = 1 and every particle term adds to it (model.md): below 1
+  // the step injected energy, the signature of an unstable explicit step.
+  if (o.rheology.viscosity < 1) {
+    const ContactRelaxation stiffest = problem_->stiffest_contact();
+    throw SolverError(fmt::format(
+        "unstable at strain {:.9g}: the viscosity {:.4g} is below the solvent's 1 (negative dissipation); the last "
+        "step {:.3g} against the stiffest contact's relaxation time {:.3g} ({}): explicit steps are stable below 2x it",
+        t, o.rheology.viscosity, integrator_->last_step(), stiffest.time,
+        stiffest.contact.empty() ? "none touching" : stiffest.contact));
+  }
+  record_.series.append(row);
 }
 
 void Simulation::record_snapshot(double t) {

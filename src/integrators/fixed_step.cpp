@@ -17,8 +17,36 @@ ExplicitStepper::ExplicitStepper(OdeProblem& problem, const IntegratorParameters
 void ExplicitStepper::restart() {
   problem_.restart(t_, y_.data());
   y_ = problem_.state();
+  oscillation_.reset();
   ++stats_.rebuilds;
   ++stats_.reinits;
+}
+
+double ExplicitStepper::step_size(double t_out) {
+  capped_ = false;
+  double dt = params_.dt ? *params_.dt
+                         : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));
+  if (!params_.dt && params_.stability_cap) {
+    stiffest_ = problem_.stiffest_contact();
+    const double cap = kStabilityFraction * stiffest_.time;
+    if (cap < dt) dt = cap, capped_ = true;
+  }
+  // Land exactly on the output strain (no sliver step just before it).
+  if (t_ + dt > t_out - 1e-9 * dt) dt = t_out - t_;
+  return dt;
+}
+
+std::string ExplicitStepper::describe_step_limit(double dt) const {
+  std::string rule;
+  if (params_.dt)
+    rule = "the fixed integrator.dt";
+  else if (capped_)
+    rule = fmt::format("integrator.stability_cap: {} x the relaxation time {:.3g} of {}", kStabilityFraction,
+                       stiffest_.time, stiffest_.contact);
+  else
+    rule = fmt::format("integrator.disp_max = {:.3g} over the largest relative speed {:.3g}", params_.disp_max,
+                       problem_.max_relative_speed());
+  return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(problem_, f0_));
 }
 
 void ExplicitStepper::advance(double t_out) {
@@ -39,10 +67,8 @@ void ExplicitStepper::advance(double t_out) {
     // integrates one model and the cross-checks compare integrators, not friction rules.
     problem_.hold_modes(t_, y_.data());
     eval(t_, y_, f0_);
-    double dt = params_.dt ? *params_.dt
-                           : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));
-    // Land exactly on the output strain (no sliver step just before it).
-    if (t_ + dt > t_out - 1e-9 * dt) dt = t_out - t_;
+    const double dt = step_size(t_out);
+    y_before_ = y_;
     const std::size_t n = y_.size();
     if (scheme_ == Scheme::euler) {
       for (std::size_t k = 0; k < n; ++k) y_[k] += dt * f0_[k];
@@ -57,12 +83,16 @@ void ExplicitStepper::advance(double t_out) {
     problem_.project(t_, y_.data());
     last_step_ = dt;
     ++stats_.steps;
-    stall_guard_.after_step(t_, t_out, name(), [&] {
-      const std::string rule = params_.dt ? "the fixed integrator.dt"
-                                          : fmt::format("integrator.disp_max = {:.3g} over the largest relative speed {:.3g}",
-                                                        params_.disp_max, problem_.max_relative_speed());
-      return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(problem_, f0_));
-    });
+    if (const auto k = params_.stability_cap ? oscillation_.after_step(y_before_, y_) : std::nullopt) {
+      const ContactRelaxation stiffest = problem_.stiffest_contact();
+      throw SolverError(fmt::format(
+          "{} unstable at strain {:.9g}: {} alternates in sign with growing amplitude over {} steps (last increment "
+          "{:.3g}, step {:.3g}); explicit steps are stable below 2 x the relaxation time {:.3g} of the stiffest "
+          "contact, {}",
+          name(), t_, problem_.component_name(*k), GrowingOscillation::kSteps, y_[*k] - y_before_[*k], dt,
+          stiffest.time, stiffest.contact.empty() ? "none touching" : stiffest.contact));
+    }
+    stall_guard_.after_step(t_, t_out, name(), [&] { return describe_step_limit(dt); });
     if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
   }
   stats_.wall_seconds += timer.seconds();

@@ -307,6 +307,17 @@ const std::vector<KeySpec>& specs() {
         "integrator", "min_step", above(0), "stall floor: mean step over 200 steps, times max(1, |strain|)",
         [](auto& p) -> auto& { return p.integrator.min_step; }));
     t.push_back(real(
+        "integrator", "stall_seconds", above(0), "stall window of wall time (every method): see stall_strain",
+        [](auto& p) -> auto& { return p.integrator.stall_seconds; }));
+    t.push_back(real(
+        "integrator", "stall_strain", above(0), "stall: less strain than this, times max(1, |strain|), per stall_seconds",
+        [](auto& p) -> auto& { return p.integrator.stall_strain; }));
+    t.push_back(key(
+        "integrator", "stability_cap", Kind::boolean, {}, {},
+        note(disp_max_rule + ": cap the disp_max step by the stiffest contact, stop on a growing oscillation; "
+             "false: LF_DEM's plain stepping"),
+        [](auto& p) -> auto& { return p.integrator.stability_cap; }));
+    t.push_back(real(
         "run", "strain", above(0), "total strain", [](auto& p) -> auto& { return p.run.strain; }));
     t.push_back(real(
         "run", "output_interval", above(0), "strain between time-series rows",

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#include <Eigen/Cholesky>
 #include <fmt/format.h>
+
+#include "oobleck/hydrodynamics/stokes_drag.hpp"
 
 #include "oobleck/util/errors.hpp"
 
@@ -220,6 +223,58 @@ std::string Suspension::component_name(std::size_t k) const {
   return fmt::format("{} {}{} of pair {}-{} ({}{})", vector, s, axis[component % 3],
                      balance_.pairs()[s].i, balance_.pairs()[s].j, t.touching ? "touching" : "apart",
                      t.contact.sliding ? ", sliding" : "");
+}
+
+ContactRelaxation Suspension::stiffest_contact() const {
+  // Each touching pair alone: the spring's unit force pattern b (its mode) against the pair's
+  // 12 x 12 resistance (drags, dashpot, tangential lubrication at contact) relaxes at the rate
+  // λ = k ā bᵀR⁻¹b (docs/numerics.md); a sliding stretch relaxes onto the cone in t_n.
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  const ContactParameters& cp = settings_.model.contact;
+  const auto& terms = balance_.terms();
+  const auto& pairs = balance_.pairs();
+  ContactRelaxation stiffest;
+  const auto consider = [&](double rate, std::size_t s, const char* mode) {
+    const double time = shear_rate_ / rate;  // in strain: d/dγ = (γ̇_ref/γ̇) d/dt
+    if (!(time < stiffest.time)) return;
+    stiffest.time = time;
+    stiffest.contact = fmt::format("pair {}-{} (touching, {}): {}", pairs[s].i, pairs[s].j,
+                                   terms[s].contact.sliding ? "sliding" : "stuck", mode);
+  };
+  for (std::size_t s = 0; s < terms.size(); ++s) {
+    const PairTerms& t = terms[s];
+    if (!t.touching) continue;
+    const PairGeometry& g = t.geometry;
+    Mat6T<double> ii, ij, jj;
+    t.resistance.blocks(ii, ij, jj);
+    Mat12 r;
+    r << ii, ij, ij.transpose(), jj;
+    if (settings_.model.stokes_drag)
+      for (int k = 0; k < 3; ++k) {
+        r(k, k) += translational_drag(g.ai), r(6 + k, 6 + k) += translational_drag(g.aj);
+        r(3 + k, 3 + k) += rotational_drag(g.ai), r(9 + k, 9 + k) += rotational_drag(g.aj);
+      }
+    const Eigen::LDLT<Mat12> mobility(r);
+    if (mobility.info() != Eigen::Success) continue;
+    const Vec3 n = g.normal;
+    Vec12T<double> squeeze = Vec12T<double>::Zero();  // overlap rate −n·(U_j − U_i)
+    squeeze << n, Vec3::Zero(), -n, Vec3::Zero();
+    const double normal_mobility = squeeze.dot(mobility.solve(squeeze));
+    if (normal_mobility > 0) consider(cp.kn * g.mean_radius() * normal_mobility, s, "normal spring against the dashpot");
+    if (t.contact.sliding) {
+      consider(1.0 / cp.relaxation_time, s, "stretch relaxing onto the Coulomb cone");
+    } else if (cp.kt > 0) {
+      // Stretch rate along e ⊥ n: e·(U_j − U_i) − (a_iΩ_i + a_jΩ_j)·(n × e); the spring's force
+      // and torques have the same pattern (the lubrication is axisymmetric: any e will do).
+      const Vec3 e = n.unitOrthogonal(), ne = n.cross(e);
+      Vec12T<double> slip;
+      slip << e, g.ai * ne, -e, g.aj * ne;
+      const double tangential_mobility = slip.dot(mobility.solve(slip));
+      if (tangential_mobility > 0)
+        consider(cp.kt * g.mean_radius() * tangential_mobility, s, "tangential spring against the tangential resistance");
+    }
+  }
+  return stiffest;
 }
 
 SlotInputs Suspension::slot_inputs(std::size_t s) const {

@@ -113,3 +113,45 @@ TEST(Stall, bursts_of_tiny_steps_after_reinitializations_do_not_trip_the_window_
   }
   EXPECT_LT(taken, 2 * StallGuard::kWindow);
 }
+
+TEST(Stall, no_strain_progress_over_a_wall_window_ends_every_integrator_naming_the_limit) {
+  // A window of 1e-9 s ends after every step, and no step advances the strain by 10.
+  for (auto overrides : kEveryMethod) {
+    overrides.insert(overrides.end(), {"integrator.stall_seconds=1e-9", "integrator.stall_strain=10"});
+    const std::string m = stall_message(overrides, 1.0);
+    SCOPED_TRACE(overrides[0]);
+    EXPECT_TRUE(contains(m, "stalled at strain")) << m;
+    EXPECT_TRUE(contains(m, "integrator.stall_strain = 10")) << m;
+    EXPECT_TRUE(contains(m, "displacement") || contains(m, "stretch")) << m;
+  }
+}
+
+TEST(Stall, the_wall_window_measures_progress_on_its_clock_not_on_the_machine) {
+  IntegratorParameters p;
+  p.stall_seconds = 10;
+  p.stall_strain = 1e-3;
+  double now = 0;
+  StallGuard guard(p, 0.0, [&] { return now += 1.0; });  // one second per step
+  const auto no_limit = [] { return std::string("nothing"); };
+  double t = 0;
+  for (int k = 0; k < 100; ++k) ASSERT_NO_THROW(guard.after_step(t += 2e-4, 100.0, "test", no_limit)) << k;
+  // 2e-4 per step: 2e-3 in every 10 s is enough; then 1e-5 per step is not.
+  long taken = 0;
+  try {
+    for (; taken < 30; ++taken) guard.after_step(t += 1e-5, 100.0, "test", no_limit);
+  } catch (const SolverError& e) {
+    EXPECT_TRUE(contains(e.what(), "in the last 10 s of wall time")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "integrator.stall_seconds = 10 s")) << e.what();
+  }
+  EXPECT_LT(taken, 20);
+  EXPECT_GE(taken, 9);
+}
+
+TEST(Stall, the_diagnosis_names_the_pair_and_contact_state_of_a_limiting_stretch) {
+  // Pressed into frictional contact by strain 1.7: a stretch component names its pair and state.
+  Integration run(colliding_pair(), case_from(sheared_pair_case(1.0), {"integrator.method=bdf"}));
+  run.integrator->advance(1.7);
+  ASSERT_TRUE(run.observe().counts.contacts == 1);
+  const std::string name = run.problem->component_name(run.problem->layout().history(0));
+  EXPECT_TRUE(contains(name, "of pair 0-1 (touching")) << name;
+}

@@ -47,10 +47,13 @@ const GoldenCase kCases[] = {
      "[run]\nstrain = 0.0005\n"},
     {"dst256_bdf_dae", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"bdf-dae\"\nrtol = 1e-3\natol = 1e-6\n[run]\nstrain = 0.002\n"},
+    // Both explicit cases keep LF_DEM's plain stepping, as stored: the cap binds on the first and the
+    // second oscillates (dt = 5e-5 beyond the limit of its stiffest stuck contacts: docs/numerics.md).
     {"dst256_predictor_corrector", "n256_thickened.dat",
-     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"predictor-corrector\"\ndisp_max = 1e-3\n[run]\nstrain = 0.004\n"},
+     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"predictor-corrector\"\ndisp_max = 1e-3\n"
+     "stability_cap = false\n[run]\nstrain = 0.004\n"},
     {"dst256_euler", "n256_thickened.dat",
-     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"euler\"\ndt = 5e-5\n[run]\nstrain = 0.002\n"},
+     "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"euler\"\ndt = 5e-5\nstability_cap = false\n[run]\nstrain = 0.002\n"},
     {"dst256_backward_euler", "n256_thickened.dat",
      "[flow]\nshear_rate = 1\n[integrator]\nmethod = \"backward-euler\"\ndt = 2e-4\n[run]\nstrain = 0.001\n"},
     {"onset256_bdf", "n256_thickened.dat",

@@ -1,6 +1,7 @@
 // Fixed-step integrators on the same right-hand side: explicit Euler and LF_DEM's
-// predictor-corrector (Heun), with a fixed dt or LF_DEM's rule dt = disp_max / max speed,
-// and the Coulomb projection after each step. Not adaptive error control.
+// predictor-corrector (Heun), with a fixed dt or LF_DEM's rule dt = disp_max / max speed (by
+// default capped by the stiffest contact's stability limit), the Coulomb projection after each
+// step, and a watch for the growing oscillation of an unstable step. Not adaptive error control.
 #pragma once
 
 #include "oobleck/integrators/integrator.hpp"
@@ -22,16 +23,27 @@ class ExplicitStepper final : public Integrator {
   std::string name() const override { return scheme_ == Scheme::euler ? "euler" : "predictor-corrector"; }
 
  private:
+  // The step at (t_, y_) after its first evaluation, landing on t_out; sets cap_ and capped_.
+  double step_size(double t_out);
+  std::string describe_step_limit(double dt) const;
+
   OdeProblem& problem_;
   IntegratorParameters params_;
   Scheme scheme_;
   double t_ = 0, last_step_ = 0;
-  std::vector<double> y_, f0_, f1_, y1_;
+  std::vector<double> y_, f0_, f1_, y1_, y_before_;
   IntegratorStats stats_;
   StallGuard stall_guard_;
+  GrowingOscillation oscillation_;
+  ContactRelaxation stiffest_;  // at the last step's start (with the stability cap)
+  bool capped_ = false;         // the last step was set by the stability cap
 };
 
 // Largest step of LF_DEM's rule (strain units) when the speeds are tiny (dilute systems).
 inline constexpr double kMaxAdaptiveStep = 1e-2;
+// integrator.stability_cap: dt ≤ kStabilityFraction × the stiffest contact's relaxation time τ.
+// Euler and Heun are stable on a relaxing mode for dt < 2τ; the margin of 4 covers a contact
+// network stiffer than its stiffest pair alone (docs/numerics.md).
+inline constexpr double kStabilityFraction = 0.5;
 
 }  // namespace oobleck

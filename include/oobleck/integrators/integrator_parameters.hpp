@@ -27,6 +27,15 @@ struct IntegratorParameters {
   // 1e-11: measured smallest window means 3e-5 (quickstart, bdf) and 6e-6 (predictor-corrector,
   // k_n = 1e6), 1e5x above it; the k_n = 1e8 collapse of issue 9 is at ~1e-12.
   double min_step = 1e-11;
+  // Wall-clock stall window (every method): less strain than stall_strain x max(1, |strain|)
+  // over stall_seconds of wall time is a stall. 120 s / 1e-6: a run that slow needs months per
+  // unit strain; the k_n = 1e8 collapse of issue 9 advanced ~1e-9 in 300 s.
+  double stall_seconds = 120;  // > 0
+  double stall_strain = 1e-6;  // > 0
+  // euler, predictor-corrector: cap the disp_max rule at a fraction of the stiffest contact's
+  // relaxation time and end a run whose steps oscillate with growing amplitude (docs/numerics.md);
+  // false: LF_DEM's plain stepping, neither.
+  bool stability_cap = true;
 };
 
 }  // namespace oobleck

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,13 @@ namespace oobleck {
 // Failure inside a callback that a smaller step may cure (singular matrix, NaN).
 struct RecoverableFailure {
   std::string what;
+};
+
+// The stiffest contact: the shortest relaxation time (strain units) of a contact spring against
+// the pair's resistance, and which contact and mode it is (explicit stability, diagnostics).
+struct ContactRelaxation {
+  double time = std::numeric_limits<double>::infinity();  // none: no contact
+  std::string contact;                                     // e.g. "pair 3-7 (touching, stuck): tangential spring"
 };
 
 class OdeProblem {
@@ -81,6 +89,9 @@ class OdeProblem {
 
   // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
   virtual double max_relative_speed() const { return 0.0; }
+  // The contact with the shortest relaxation time at the last RHS evaluation (explicit steps
+  // are stable below twice it): infinite time when there is none.
+  virtual ContactRelaxation stiffest_contact() const { return {}; }
 };
 
 }  // namespace oobleck

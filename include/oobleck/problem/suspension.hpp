@@ -80,6 +80,7 @@ class Suspension final : public OdeProblem {
   void hold_modes(double t, const double* y) override;
   void release_modes() override;
   double max_relative_speed() const override { return max_speed_; }
+  ContactRelaxation stiffest_contact() const override;
 
   // Observables of the state y at strain t (one force-balance solve).
   Observation observe(double t, const double* y);
