@@ -40,11 +40,14 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
 ContactMode coulomb_mode_from_state(const PairGeometry& g, const double* stretch, const ContactParameters& p) {
   const Vec3 xi(stretch);
   const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
-  return ts > 0 && ts >= p.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
+  // μ = 0: the cone is zero at every overlap, so a frictionless contact only ever slides.
+  return p.mu == 0 || (ts > 0 && ts >= p.cone(g.gap)) ? ContactMode::slip : ContactMode::stick;
 }
 
 double coulomb_friction_root(const PairGeometry& g, const double* stretch, ContactMode mode,
                              const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) {
+  // μ = 0: nothing to locate (a stick root cone − |ξ_t| = −|ξ_t| starts at zero and never changes sign).
+  if (p.mu == 0) return 1.0;
   const Vec3 xi(stretch);
   const Vec3 ts = xi - g.normal * g.normal.dot(xi);
   switch (mode) {
@@ -61,7 +64,7 @@ ContactMode coulomb_after_root(const PairGeometry& g, double* history, int histo
                                int gap_root, int friction_root, const ContactParameters& p) {
   if (gap_root < 0 && before == ContactMode::separated) {
     std::fill(history, history + history_size, 0.0);  // contact starts with zero history
-    return ContactMode::stick;
+    return p.mu > 0 ? ContactMode::stick : ContactMode::slip;  // frictionless: slides from the start
   }
   if (gap_root > 0 && before != ContactMode::separated) {
     std::fill(history, history + history_size, 0.0);  // contact ends: the history is dropped

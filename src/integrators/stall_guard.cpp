@@ -48,6 +48,8 @@ std::optional<std::size_t> GrowingOscillation::after_step(const std::vector<doub
     first_.assign(n, 0.0);
     run_.assign(n, 0);
   }
+  double largest = 0;
+  for (std::size_t k = 0; k < n; ++k) largest = std::max(largest, std::abs(after[k] - before[k]));
   std::optional<std::size_t> worst;
   double worst_increment = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -58,7 +60,8 @@ std::optional<std::size_t> GrowingOscillation::after_step(const std::vector<doub
       run_[k] = 0;
     }
     last_[k] = d;
-    if (run_[k] >= kSteps && size > kGrowth * first_[k] && size > kNoise && size > worst_increment) {
+    if (run_[k] >= kSteps && size > kGrowth * first_[k] && size > kNoise && size >= kDominance * largest &&
+        size > worst_increment) {
       worst = k;
       worst_increment = size;
     }

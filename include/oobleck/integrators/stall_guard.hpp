@@ -70,6 +70,10 @@ class GrowingOscillation {
   static constexpr int kSteps = 8;          // consecutive alternating increments, each larger than the last
   static constexpr double kGrowth = 10;     // and the last kGrowth times the first of the run
   static constexpr double kNoise = 1e-12;   // a1: increments below this are round-off, not an instability
+  // and at least this fraction of the step's largest increment: a blow-up dominates the step,
+  // while stick/slip chatter of a small component (measured 3e-8 against 1e-4 steps on the
+  // two-sphere collision at dt = 1e-4) is bounded by the cone.
+  static constexpr double kDominance = 0.1;
 
   // After one step from `before` to `after`: the component oscillating with growing amplitude
   // (the largest, if several), if any. A change of size (a restart) starts afresh.
