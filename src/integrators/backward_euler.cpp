@@ -13,17 +13,17 @@
 
 namespace oobleck {
 
-BackwardEuler::BackwardEuler(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : SundialsIntegrator(problem, p, t0) {
+BackwardEuler::BackwardEuler(const SundialsProblem& problem, DaeSystem& dae, const IntegratorParameters& p, double t0)
+    : SundialsIntegrator(problem, p, t0), dae_(dae) {
   if (!p.dt) throw InputError("integrator.method = backward-euler needs integrator.dt (a fixed strain step)");
   dt_ = *p.dt;
   create();
 }
 
 void BackwardEuler::create() {
-  const std::size_t ny = y_.size(), nu = problem_.algebraic_size();
+  const std::size_t ny = y_.size(), nu = dae_.algebraic_size();
   u_.resize(nu);
-  problem_.algebraic_state(t_, y_.data(), u_.data());
+  dae_.algebraic_state(t_, y_.data(), u_.data());
   w_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
   uscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
   fscale_ = std::make_unique<sundials::Vector>(ny + nu, ctx_);
@@ -37,7 +37,7 @@ void BackwardEuler::create() {
     // J_BE = diag(dt, 1) · J_DAE(α = 1/dt): rescale the state rows.
     std::vector<double> by(b, b + ny);
     for (double& v : by) v /= dt_;
-    problem_.dae_solve(by.data(), b + ny, x, x + ny);
+    dae_.dae_solve(by.data(), b + ny, x, x + ny);
   });
   require(KINSetLinearSolver(mem, ls_->solver(), ls_->matrix()), "KINSetLinearSolver");
   require(KINSetJacFn(mem, jacobian_callback), "KINSetJacFn");
@@ -71,12 +71,12 @@ void BackwardEuler::step(double dt, int halvings) {
   // dt = 1e-4 from the predictor, after 42 steps from y_n), while in smooth stretches with
   // a tight atol y_n is too far for KINSOL's step-length limit.
   std::vector<double> ry(ny), ru(nu), zero(ny, 0.0);
-  problem_.dae_residual(t_, y_.data(), zero.data(), u_.data(), ry.data(), ru.data());
+  dae_.dae_residual(t_, y_.data(), zero.data(), u_.data(), ry.data(), ru.data());
   ++done_.rhs_evals;
   double* w = w_->data();
   // Scales: state rows in units of atol; force rows so that a residual r moves the state
   // by about dt·r (R ≥ drag ~ 1): their floor is stiffness × round-off, far below this.
-  const double force_scale = problem_.algebraic_scale();
+  const double force_scale = dae_.algebraic_scale();
   for (std::size_t k = 0; k < ny; ++k) uscale_->data()[k] = fscale_->data()[k] = 1.0 / params_.atol;
   for (std::size_t k = ny; k < ny + nu; ++k) {
     uscale_->data()[k] = dt / params_.atol;
@@ -84,7 +84,7 @@ void BackwardEuler::step(double dt, int halvings) {
   }
   // Contact and stick/slip states are decided at the start of the step (as LF_DEM does):
   // the step's nonlinear system is then smooth and Newton converges.
-  problem_.hold_modes(t_, y_.data());
+  steps_.hold_modes(t_, y_.data());
   t_ += dt;  // the residual is evaluated at the new time
   int flag = 0;
   long iterations = 0;
@@ -131,13 +131,13 @@ void BackwardEuler::step(double dt, int halvings) {
     std::vector<double> rate(ry.size());  // ry = -g(y_n): the rates at the step start
     for (std::size_t k = 0; k < ry.size(); ++k) rate[k] = -ry[k];
     return fmt::format("the fixed integrator.dt (step {:.3g}, halved {} times); at its start {}", dt, halvings,
-                       fastest_component(problem_, rate));
+                       fastest_component(ode_, rate));
   });
 }
 
 void BackwardEuler::settle() {
-  problem_.project(t_, y_.data());
-  problem_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
+  steps_.project(t_, y_.data());
+  dae_.algebraic_state(t_, y_.data(), u_.data());  // consistent velocities after the projection
 }
 
 void BackwardEuler::advance(double t_out) {
@@ -151,7 +151,7 @@ void BackwardEuler::advance(double t_out) {
     step(dt);
     if (last) t_ = t_out;
     settle();
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) restart();
   }
   done_.wall_seconds += timer.seconds();
 }
@@ -164,7 +164,7 @@ int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
     double* g = N_VGetArrayPointer(gv);
     std::vector<double> yp(ny);
     for (std::size_t k = 0; k < ny; ++k) yp[k] = (w[k] - self->y_old_[k]) / self->dt_;
-    self->problem_.dae_residual(self->t_, w, yp.data(), w + ny, g, g + ny);
+    self->dae_.dae_residual(self->t_, w, yp.data(), w + ny, g, g + ny);
     for (std::size_t k = 0; k < ny; ++k) g[k] *= self->dt_;
     ++self->done_.rhs_evals;
   });
@@ -174,7 +174,7 @@ int BackwardEuler::jacobian_callback(N_Vector wv, N_Vector, SUNMatrix, void* sel
   auto* self = static_cast<BackwardEuler*>(self_ptr);
   return self->guarded([&] {
     const double* w = N_VGetArrayPointer(wv);
-    self->problem_.dae_setup(self->t_, w, w + self->y_.size(), self->dt_);
+    self->dae_.dae_setup(self->t_, w, w + self->y_.size(), self->dt_);
     ++self->setups_done_;
   });
 }

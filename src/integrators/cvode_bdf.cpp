@@ -9,7 +9,9 @@
 
 namespace oobleck {
 
-CvodeBdf::CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0) : SundialsStepper(problem, p, t0) {
+CvodeBdf::CvodeBdf(const SundialsProblem& problem, OdeNewtonSystem& newton, RootEvents* events,
+                   const IntegratorParameters& p, double t0)
+    : SundialsStepper(problem, events, p, t0), newton_(newton) {
   create();
 }
 
@@ -18,8 +20,8 @@ void CvodeBdf::create() {
   y_vec_ = std::make_unique<sundials::Vector>(n, ctx_);
   atol_vec_ = std::make_unique<sundials::Vector>(n, ctx_);
   std::copy(y_.begin(), y_.end(), y_vec_->data());
-  problem_.absolute_tolerances(params_.atol, atol_vec_->data());
-  problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
+  ode_.absolute_tolerances(params_.atol, atol_vec_->data());
+  steps_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
   mem_ = sundials::SolverMemory::cvode_bdf(ctx_);
   void* mem = mem_.get();
   require(CVodeSetErrHandlerFn(mem, error_callback, handler_data()), "CVodeSetErrHandlerFn");
@@ -31,10 +33,12 @@ void CvodeBdf::create() {
   require(CVodeSetMaxConvFails(mem, 50), "CVodeSetMaxConvFails");
   require(CVodeSetMaxNonlinIters(mem, params_.max_newton_iterations), "CVodeSetMaxNonlinIters");
   require(CVodeSetMaxErrTestFails(mem, 50), "CVodeSetMaxErrTestFails");
-  make_newton_solver([this](const double* b, double* x) { problem_.newton_solve(b, x); });
+  make_newton_solver([this](const double* b, double* x) { newton_.newton_solve(b, x); });
   require(CVodeSetLinearSolver(mem, ls_->solver(), ls_->matrix()), "CVodeSetLinearSolver");
   require(CVodeSetLinSysFn(mem, linsys_callback), "CVodeSetLinSysFn");
-  if (problem_.root_count() > 0) require(CVodeRootInit(mem, problem_.root_count(), root_callback), "CVodeRootInit");
+  // Asked at every creation: a rebuilt pair list may bring the first pairs (and roots).
+  if (events_ && events_->root_count() > 0)
+    require(CVodeRootInit(mem, events_->root_count(), root_callback), "CVodeRootInit");
 }
 
 void CvodeBdf::harvest(IntegratorStats& s) const {
@@ -62,7 +66,7 @@ double CvodeBdf::last_step_size() const {
 
 bool CvodeBdf::roots_found(int flag, std::vector<int>& which) const {
   if (flag != CV_ROOT_RETURN) return false;
-  which.assign(static_cast<std::size_t>(problem_.root_count()), 0);
+  which.assign(static_cast<std::size_t>(events_->root_count()), 0);
   require(CVodeGetRootInfo(mem_.get(), which.data()), "CVodeGetRootInfo");
   return true;
 }
@@ -80,7 +84,7 @@ void CvodeBdf::trace_step(double t_reached) const {
   const StepLimit limit = step_limit();
   std::fprintf(stderr, "step t=%.8f h=%.3e q=%d nni=%ld ncf=%ld netf=%ld setups=%ld refresh=%ld err=%.2f at %s\n",
                t_reached, last_step_, order, nni, ncf, netf, nsetups, refreshes_, limit.weighted_error,
-               problem_.component_name(limit.component).c_str());
+               ode_.component_name(limit.component).c_str());
 }
 
 void CvodeBdf::weighted_local_errors(std::vector<double>& out) const {
@@ -93,7 +97,7 @@ void CvodeBdf::weighted_local_errors(std::vector<double>& out) const {
 
 int CvodeBdf::rhs_callback(double t, N_Vector y, N_Vector ydot, void* self_ptr) {
   auto* self = static_cast<CvodeBdf*>(self_ptr);
-  return self->guarded([&] { self->problem_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  return self->guarded([&] { self->ode_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
 }
 
 int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, booleantype jok, booleantype* jcur,
@@ -102,14 +106,14 @@ int CvodeBdf::linsys_callback(double t, N_Vector y, N_Vector, SUNMatrix, boolean
   return self->guarded([&] {
     // A fresh linearization unless CVODE says the Jacobian is still good and the contact
     // set is unchanged (then only γ is new).
-    *jcur = self->problem_.newton_setup(t, N_VGetArrayPointer(y), gamma, jok == SUNTRUE) ? SUNTRUE : SUNFALSE;
+    *jcur = self->newton_.newton_setup(t, N_VGetArrayPointer(y), gamma, jok == SUNTRUE) ? SUNTRUE : SUNFALSE;
   });
 }
 
 int CvodeBdf::root_callback(double t, N_Vector y, double* g, void* self_ptr) {
   auto* self = static_cast<CvodeBdf*>(self_ptr);
   try {
-    self->problem_.roots(t, N_VGetArrayPointer(y), g);
+    self->events_->roots(t, N_VGetArrayPointer(y), g);
     return 0;
   } catch (...) {  // CVODE has no recoverable root-function failure: every one is rethrown
     self->pending_ = std::current_exception();

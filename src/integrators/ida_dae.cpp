@@ -8,13 +8,13 @@
 
 namespace oobleck {
 
-IdaDae::IdaDae(OdeProblem& problem, const IntegratorParameters& p, double t0) : SundialsStepper(problem, p, t0) {
-  if (problem.root_count() > 0) throw InputError("integrator.events = exact needs integrator.method = bdf");
+IdaDae::IdaDae(const SundialsProblem& problem, DaeSystem& dae, const IntegratorParameters& p, double t0)
+    : SundialsStepper(problem, nullptr, p, t0), dae_(dae) {
   create();
 }
 
 void IdaDae::create() {
-  const std::size_t ny = y_.size(), nu = problem_.algebraic_size(), n = ny + nu;
+  const std::size_t ny = y_.size(), nu = dae_.algebraic_size(), n = ny + nu;
   yy_ = std::make_unique<sundials::Vector>(n, ctx_);
   yp_ = std::make_unique<sundials::Vector>(n, ctx_);
   atol_ = std::make_unique<sundials::Vector>(n, ctx_);
@@ -23,11 +23,11 @@ void IdaDae::create() {
   double* yy = yy_->data();
   double* yp = yp_->data();
   std::copy(y_.begin(), y_.end(), yy);
-  problem_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
-  problem_.algebraic_state(t_, y_.data(), yy + ny);
-  problem_.rhs(t_, y_.data(), yp);
+  steps_.hold_modes(t_, y_.data());  // discrete pair states are switched between steps
+  dae_.algebraic_state(t_, y_.data(), yy + ny);
+  ode_.rhs(t_, y_.data(), yp);
   std::fill(yp + ny, yp + n, 0.0);
-  problem_.absolute_tolerances(params_.atol, atol_->data());
+  ode_.absolute_tolerances(params_.atol, atol_->data());
   // Velocities: a velocity error δu moves the state by ~h δu; same absolute scale.
   std::fill(atol_->data() + ny, atol_->data() + n, params_.atol);
   std::fill(id_->data(), id_->data() + ny, 1.0);
@@ -45,7 +45,7 @@ void IdaDae::create() {
   require(IDASetMaxConvFails(mem, 50), "IDASetMaxConvFails");
   require(IDASetMaxNonlinIters(mem, params_.max_newton_iterations), "IDASetMaxNonlinIters");
   require(IDASetMaxErrTestFails(mem, 50), "IDASetMaxErrTestFails");
-  make_newton_solver([this, ny](const double* b, double* x) { problem_.dae_solve(b, b + ny, x, x + ny); });
+  make_newton_solver([this, ny](const double* b, double* x) { dae_.dae_solve(b, b + ny, x, x + ny); });
   require(IDASetLinearSolver(mem, ls_->solver(), ls_->matrix()), "IDASetLinearSolver");
   require(IDASetJacFn(mem, jacobian_callback), "IDASetJacFn");
 }
@@ -88,7 +88,7 @@ int IdaDae::residual_callback(double t, N_Vector yy, N_Vector yp, N_Vector rr, v
     const std::size_t ny = self->y_.size();
     const double* y = N_VGetArrayPointer(yy);
     double* r = N_VGetArrayPointer(rr);
-    self->problem_.dae_residual(t, y, N_VGetArrayPointer(yp), y + ny, r, r + ny);
+    self->dae_.dae_residual(t, y, N_VGetArrayPointer(yp), y + ny, r, r + ny);
   });
 }
 
@@ -97,7 +97,7 @@ int IdaDae::jacobian_callback(double t, double cj, N_Vector yy, N_Vector, N_Vect
   auto* self = static_cast<IdaDae*>(self_ptr);
   return self->guarded([&] {
     const double* y = N_VGetArrayPointer(yy);
-    self->problem_.dae_setup(t, y, y + self->y_.size(), 1.0 / cj);
+    self->dae_.dae_setup(t, y, y + self->y_.size(), 1.0 / cj);
   });
 }
 

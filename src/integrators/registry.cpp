@@ -13,14 +13,31 @@ namespace oobleck {
 
 namespace {
 
-template <class Method>
-std::unique_ptr<Integrator> make(const IntegratorParameters& p, OdeProblem& problem, double t0) {
-  return std::make_unique<Method>(problem, p, t0);
+// Each factory hands its integrator the parts of the problem it uses, and nothing else.
+SundialsProblem sundials_parts(OdeProblem& problem) { return {problem, problem, problem}; }
+
+std::unique_ptr<Integrator> make_bdf(const IntegratorParameters& p, OdeProblem& problem, double t0) {
+  return std::make_unique<CvodeBdf>(sundials_parts(problem), problem, &problem, p, t0);
+}
+
+// The DAE methods have no root functions: exact events are refused (also by the case schema).
+void refuse_root_functions(OdeProblem& problem) {
+  if (problem.root_count() > 0) throw InputError("integrator.events = exact needs integrator.method = bdf");
+}
+
+std::unique_ptr<Integrator> make_ida(const IntegratorParameters& p, OdeProblem& problem, double t0) {
+  refuse_root_functions(problem);
+  return std::make_unique<IdaDae>(sundials_parts(problem), problem, p, t0);
+}
+
+std::unique_ptr<Integrator> make_backward_euler(const IntegratorParameters& p, OdeProblem& problem, double t0) {
+  refuse_root_functions(problem);
+  return std::make_unique<BackwardEuler>(sundials_parts(problem), problem, p, t0);
 }
 
 template <ExplicitStepper::Scheme scheme>
 std::unique_ptr<Integrator> make_explicit(const IntegratorParameters& p, OdeProblem& problem, double t0) {
-  return std::make_unique<ExplicitStepper>(problem, p, t0, scheme);
+  return std::make_unique<ExplicitStepper>(problem, problem, p, t0, scheme);
 }
 
 }  // namespace
@@ -29,15 +46,15 @@ const std::vector<IntegratorRow>& integrator_table() {
   using enum StepControl;
   static const std::vector<IntegratorRow> table = {
       // name, factory, step control, exact events, DAE form, order, description
-      {"bdf", make<CvodeBdf>, tolerances, true, false, 5,
+      {"bdf", make_bdf, tolerances, true, false, 5,
        "CVODE BDF on the ODE form with the exact sparse Newton solve; steps through contact events or locates them"},
-      {"bdf-dae", make<IdaDae>, tolerances, false, true, 5,
+      {"bdf-dae", make_ida, tolerances, false, true, 5,
        "IDA BDF on the index-1 DAE form: velocities are algebraic unknowns, one factorization per Newton setup"},
       {"euler", make_explicit<ExplicitStepper::Scheme::euler>, dt_or_disp_max, false, false, 1,
        "explicit Euler, Coulomb projection after each step"},
       {"predictor-corrector", make_explicit<ExplicitStepper::Scheme::predictor_corrector>, dt_or_disp_max, false, false,
        2, "LF_DEM's explicit predictor-corrector (Heun), Coulomb projection after each step"},
-      {"backward-euler", make<BackwardEuler>, dt, false, true, 1,
+      {"backward-euler", make_backward_euler, dt, false, true, 1,
        "implicit Euler on the DAE form, each step a KINSOL Newton solve (a failed step is redone as halves)"},
   };
   return table;

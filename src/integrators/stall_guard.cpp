@@ -20,12 +20,12 @@ std::optional<std::string> StallGuard::count_step(double t, double t_out) {
                      kWindow, mean_step, min_step_);
 }
 
-std::string fastest_component(const OdeProblem& problem, const std::vector<double>& rate) {
+std::string fastest_component(const OdeRhs& ode, const std::vector<double>& rate) {
   if (rate.empty()) return "nothing (no unknowns)";
   std::size_t fastest = 0;
   for (std::size_t k = 1; k < rate.size(); ++k)
     if (std::abs(rate[k]) > std::abs(rate[fastest])) fastest = k;
-  return fmt::format("{} (the fastest rate, |dy/dstrain| = {:.3g})", problem.component_name(fastest), std::abs(rate[fastest]));
+  return fmt::format("{} (the fastest rate, |dy/dstrain| = {:.3g})", ode.component_name(fastest), std::abs(rate[fastest]));
 }
 
 }  // namespace oobleck

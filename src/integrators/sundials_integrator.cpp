@@ -7,12 +7,18 @@
 
 namespace oobleck {
 
-SundialsIntegrator::SundialsIntegrator(OdeProblem& problem, const IntegratorParameters& p, double t0)
-    : problem_(problem), params_(p), t_(t0), y_(problem.state()), stall_guard_(p, t0) {}
+SundialsIntegrator::SundialsIntegrator(const SundialsProblem& problem, const IntegratorParameters& p, double t0)
+    : ode_(problem.ode),
+      steps_(problem.steps),
+      relinearization_(problem.relinearization),
+      params_(p),
+      t_(t0),
+      y_(problem.ode.state()),
+      stall_guard_(p, t0) {}
 
 void SundialsIntegrator::reinitialize() {
-  problem_.restart(t_, y_.data());
-  y_ = problem_.state();
+  steps_.restart(t_, y_.data());
+  y_ = ode_.state();
   destroy();
   create();  // fresh memory: the state length may have changed (ReInit does not check it)
   ++done_.reinits;
@@ -34,8 +40,8 @@ void SundialsIntegrator::make_newton_solver(std::function<void(const double* b, 
   ls_ = std::make_unique<sundials::ForwardingLinearSolver>(
       ctx_, [this, solve = std::move(solve)](const double* b, double* x) {
         return guarded([&] {
-          if (problem_.newton_stale()) {  // the contact set changed since the setup: re-linearize here
-            problem_.newton_refresh();
+          if (relinearization_.newton_stale()) {  // the contact set changed since the setup: re-linearize here
+            relinearization_.newton_refresh();
             ++refreshes_;
           }
           solve(b, x);
@@ -69,15 +75,15 @@ void SundialsStepper::advance(double t_out) {
     std::copy(solution(), solution() + y_.size(), y_.begin());
     if (roots_found(flag, which)) {
       ++done_.root_events;
-      if (problem_.handle_roots(t_, y_.data(), which.data()) > 0) {
+      if (events_->handle_roots(t_, y_.data(), which.data()) > 0) {
         reinitialize();  // the contact state switched (and stretches may have jumped): start afresh
       }
       continue;
     }
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) {
+    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) {
       restart();
     } else {
-      problem_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
+      steps_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
     }
   }
   wall_ += timer.seconds();
@@ -94,7 +100,7 @@ SundialsStepper::StepLimit SundialsStepper::step_limit() const {
 
 std::string SundialsStepper::describe_step_limit() const {
   const StepLimit limit = step_limit();
-  return fmt::format("{} (weighted local error {:.3g}; last step {:.3g})", problem_.component_name(limit.component),
+  return fmt::format("{} (weighted local error {:.3g}; last step {:.3g})", ode_.component_name(limit.component),
                      limit.weighted_error, last_step_);
 }
 

@@ -1,6 +1,7 @@
 // Fixed-step backward Euler: each step solved by KINSOL Newton in force-balance form on
 // (y, u), G = [y − y_n − dt g(y, u); R(y) u − F(y)], with the problem's sparse Newton
-// solve (no R⁻¹ in the residual). Not adaptive.
+// solve (no R⁻¹ in the residual). Uses the problem's SUNDIALS parts and its DAE system.
+// Not adaptive.
 #pragma once
 
 #include <memory>
@@ -11,7 +12,7 @@ namespace oobleck {
 
 class BackwardEuler final : public SundialsIntegrator {
  public:
-  BackwardEuler(OdeProblem& problem, const IntegratorParameters& p, double t0);
+  BackwardEuler(const SundialsProblem& problem, DaeSystem& dae, const IntegratorParameters& p, double t0);
 
   void advance(double t_out) override;
   IntegratorStats stats() const override;
@@ -26,6 +27,7 @@ class BackwardEuler final : public SundialsIntegrator {
   static int residual_callback(N_Vector w, N_Vector g, void* self);
   static int jacobian_callback(N_Vector w, N_Vector g, SUNMatrix, void* self, N_Vector, N_Vector);
 
+  DaeSystem& dae_;
   std::unique_ptr<sundials::Vector> w_, uscale_, fscale_;
   double dt_ = 0;
   double t_out_ = 0;  // the strain advance() is heading for (the stall check's end)

@@ -1,6 +1,7 @@
 // Adaptive, error-controlled BDF (CVODE) with the problem's exact sparse Newton solve,
 // stepping through contact events (or locating them with root functions) and restarting
-// at pair-list rebuilds. Not the problem's physics.
+// at pair-list rebuilds. Uses the problem's SUNDIALS parts, its ODE Newton system and, for
+// exact events, its root functions. Not the problem's physics.
 #pragma once
 
 #include <memory>
@@ -12,7 +13,9 @@ namespace oobleck {
 
 class CvodeBdf final : public SundialsStepper {
  public:
-  CvodeBdf(OdeProblem& problem, const IntegratorParameters& p, double t0);
+  // `events`: root functions to locate when it has any (integrator.events = exact), or nullptr.
+  CvodeBdf(const SundialsProblem& problem, OdeNewtonSystem& newton, RootEvents* events, const IntegratorParameters& p,
+           double t0);
 
   std::string name() const override { return "bdf"; }
 
@@ -31,6 +34,7 @@ class CvodeBdf final : public SundialsStepper {
                              double gamma, void* self, N_Vector, N_Vector, N_Vector);
   static int root_callback(double t, N_Vector y, double* g, void* self);
 
+  OdeNewtonSystem& newton_;
   std::unique_ptr<sundials::Vector> y_vec_, atol_vec_;
 };
 

@@ -1,6 +1,7 @@
 // Fixed-step integrators on the same right-hand side: explicit Euler and LF_DEM's
 // predictor-corrector (Heun), with a fixed dt or LF_DEM's rule dt = disp_max / max speed,
-// and the Coulomb projection after each step. Not adaptive error control.
+// and the Coulomb projection after each step. Uses only the problem's right-hand side and
+// step hooks. Not adaptive error control.
 #pragma once
 
 #include "oobleck/integrators/integrator.hpp"
@@ -11,7 +12,7 @@ namespace oobleck {
 class ExplicitStepper final : public Integrator {
  public:
   enum class Scheme { euler, predictor_corrector };
-  ExplicitStepper(OdeProblem& problem, const IntegratorParameters& p, double t0, Scheme scheme);
+  ExplicitStepper(OdeRhs& ode, StepHooks& steps, const IntegratorParameters& p, double t0, Scheme scheme);
 
   void advance(double t_out) override;
   void restart() override;
@@ -22,7 +23,8 @@ class ExplicitStepper final : public Integrator {
   std::string name() const override { return scheme_ == Scheme::euler ? "euler" : "predictor-corrector"; }
 
  private:
-  OdeProblem& problem_;
+  OdeRhs& ode_;
+  StepHooks& steps_;
   IntegratorParameters params_;
   Scheme scheme_;
   double t_ = 0, last_step_ = 0;

@@ -1,6 +1,7 @@
 // Adaptive BDF on the index-1 DAE (IDA): unknowns (y, u) with the force balance as
 // algebraic rows, F = [y' − g(y, u); R(y) u − F(y)], so no solve per residual and one
-// sparse factorization per Newton setup. Not the ODE form (cvode_bdf.hpp).
+// sparse factorization per Newton setup. Uses the problem's SUNDIALS parts and its DAE
+// system; no root functions. Not the ODE form (cvode_bdf.hpp).
 #pragma once
 
 #include <memory>
@@ -11,7 +12,7 @@ namespace oobleck {
 
 class IdaDae final : public SundialsStepper {
  public:
-  IdaDae(OdeProblem& problem, const IntegratorParameters& p, double t0);
+  IdaDae(const SundialsProblem& problem, DaeSystem& dae, const IntegratorParameters& p, double t0);
 
   std::string name() const override { return "bdf-dae"; }
 
@@ -28,6 +29,7 @@ class IdaDae final : public SundialsStepper {
   static int jacobian_callback(double t, double cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix, void* self,
                                N_Vector, N_Vector, N_Vector);
 
+  DaeSystem& dae_;
   std::unique_ptr<sundials::Vector> yy_, yp_, atol_, id_;
 };
 

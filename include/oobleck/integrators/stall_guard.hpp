@@ -47,6 +47,6 @@ class StallGuard {
 
 // The component with the largest |rate[k]| (strain units), named by the problem: what limits
 // a fixed step (LF_DEM's disp_max rule follows the fastest motion).
-std::string fastest_component(const OdeProblem& problem, const std::vector<double>& rate);
+std::string fastest_component(const OdeRhs& ode, const std::vector<double>& rate);
 
 }  // namespace oobleck

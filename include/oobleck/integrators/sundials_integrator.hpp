@@ -17,6 +17,14 @@
 
 namespace oobleck {
 
+// The parts of a problem every SUNDIALS integrator uses: the state and right-hand side, the
+// restarts and held modes between steps, and the re-linearization its Newton solver asks for.
+struct SundialsProblem {
+  OdeRhs& ode;
+  StepHooks& steps;
+  NewtonRelinearization& relinearization;
+};
+
 class SundialsIntegrator : public Integrator {
  public:
   double time() const override { return t_; }
@@ -27,7 +35,7 @@ class SundialsIntegrator : public Integrator {
   void restart() override;
 
  protected:
-  SundialsIntegrator(OdeProblem& problem, const IntegratorParameters& p, double t0);
+  SundialsIntegrator(const SundialsProblem& problem, const IntegratorParameters& p, double t0);
 
   virtual void create() = 0;   // SUNDIALS memory for the problem's current state and size
   virtual void destroy() = 0;  // keep the counters, free the memory
@@ -62,7 +70,9 @@ class SundialsIntegrator : public Integrator {
   static void error_callback(int code, const char* module, const char* function, char* msg, void* self);
   void* handler_data() { return static_cast<SundialsIntegrator*>(this); }
 
-  OdeProblem& problem_;
+  OdeRhs& ode_;
+  StepHooks& steps_;
+  NewtonRelinearization& relinearization_;
   IntegratorParameters params_;
   sundials::Context ctx_;
   std::unique_ptr<sundials::ForwardingLinearSolver> ls_;
@@ -70,8 +80,8 @@ class SundialsIntegrator : public Integrator {
   double t_ = 0, last_step_ = 0;
   std::vector<double> y_;
   StallGuard stall_guard_;  // integrator.max_steps and min_step over this object's steps
-  IntegratorStats done_;  // counters of SUNDIALS instances already freed, and the integrator's own
-  long refreshes_ = 0;    // Newton re-linearizations inside a solve (contact set changed)
+  IntegratorStats done_;    // counters of SUNDIALS instances already freed, and the integrator's own
+  long refreshes_ = 0;      // Newton re-linearizations inside a solve (contact set changed)
   std::exception_ptr pending_;
   std::string last_message_;
 };
@@ -86,7 +96,9 @@ class SundialsStepper : public SundialsIntegrator {
   IntegratorStats stats() const final;
 
  protected:
-  using SundialsIntegrator::SundialsIntegrator;
+  // `events`: the root functions the package locates (exact events), or nullptr.
+  SundialsStepper(const SundialsProblem& problem, RootEvents* events, const IntegratorParameters& p, double t0)
+      : SundialsIntegrator(problem, p, t0), events_(events) {}
 
   virtual void set_stop_time(double t_stop) = 0;
   // One internal step towards t_out: the flag of CVode/IDASolve, the time reached in t_reached.
@@ -111,6 +123,7 @@ class SundialsStepper : public SundialsIntegrator {
   // Keeps the counters, then frees the memory and the linear solver.
   void destroy() final;
 
+  RootEvents* events_;
   double wall_ = 0;
   // OOBLECK_DEBUG_STEPS: a line per step, and every counter of each instance when it is freed, on stderr.
   bool debug_steps_ = std::getenv("OOBLECK_DEBUG_STEPS") != nullptr;

@@ -1,6 +1,8 @@
-// What an integrator needs from a problem: the right-hand side, the Newton-matrix solve,
-// tolerances, events and restarts. Integrators know nothing about particles; the
-// suspension (problem/suspension.hpp) knows nothing about integrators.
+// What an integrator can need from a problem, split along SUNDIALS' lines: the right-hand
+// side, the Newton solve of the ODE or of the DAE form, root events and step hooks. Each
+// integrator takes only the parts it uses (its header says which); the suspension
+// (problem/suspension.hpp) implements them all as an OdeProblem. Integrators know nothing
+// about particles; the problem knows nothing about integrators.
 #pragma once
 
 #include <cstddef>
@@ -14,59 +16,78 @@ struct RecoverableFailure {
   std::string what;
 };
 
-class OdeProblem {
+// The state y and y' = f(t, y): what every integrator uses (CVRhsFn).
+class OdeRhs {
  public:
-  virtual ~OdeProblem() = default;
-
+  virtual ~OdeRhs() = default;
   virtual std::size_t size() const = 0;
   virtual std::vector<double> state() const = 0;  // the state at the last restart point
   // y' = f(t, y). Throws RecoverableFailure or std::exception.
   virtual void rhs(double t, const double* y, double* ydot) = 0;
   // Absolute tolerance per component for a base atol (relative scaling by the problem).
   virtual void absolute_tolerances(double atol, double* out) const = 0;
+  // What component k of the state is, for diagnostics ("which component limits the step").
+  virtual std::string component_name(std::size_t k) const { return "y[" + std::to_string(k) + "]"; }
+};
 
-  // Newton matrix M = I − γ ∂f/∂y at (t, y): factor, then solve M z = b exactly.
+// The Newton matrix of an implicit ODE step (CVLsLinSysFn, then the linear solver's solve).
+class OdeNewtonSystem {
+ public:
+  virtual ~OdeNewtonSystem() = default;
+  // M = I − γ ∂f/∂y at (t, y): factor, then solve M z = b exactly.
   // `jacobian_ok`: the integrator judges the last Jacobian still good (only γ changed);
   // the problem may then reuse its linearization. Returns true if it re-linearized.
   virtual bool newton_setup(double t, const double* y, double gamma, bool jacobian_ok = false) = 0;
   virtual void newton_solve(const double* b, double* z) = 0;
-  // True when the RHS was last evaluated with a different contact set than the setup saw.
-  virtual bool newton_stale() const = 0;
-  // Re-linearize at the last RHS evaluation with the γ of the last setup (a stale
-  // Newton matrix across a contact change converges to wrong answers: numerics.md).
-  virtual void newton_refresh() = 0;
+};
 
-  // Fully implicit (DAE) form with algebraic unknowns u: F = [y' − g(y, u); A(y) u − b(y)].
-  virtual std::size_t algebraic_size() const { return 0; }
-  virtual void algebraic_state(double t, const double* y, double* u) { (void)t, (void)y, (void)u; }
+// A Newton matrix (of the ODE or the DAE form) whose contact set went out of date under the
+// iteration: the linear solver asks before each solve.
+class NewtonRelinearization {
+ public:
+  virtual ~NewtonRelinearization() = default;
+  // True when the residual was last evaluated with a different contact set than the setup saw.
+  virtual bool newton_stale() const = 0;
+  // Re-linearize at the last evaluation with the γ of the last setup (a stale Newton matrix
+  // across a contact change converges to wrong answers: numerics.md).
+  virtual void newton_refresh() = 0;
+};
+
+// The fully implicit (DAE) form with algebraic unknowns u (IDAResFn, KINSysFn):
+// F = [y' − g(y, u); A(y) u − b(y)], and its Newton system.
+class DaeSystem {
+ public:
+  virtual ~DaeSystem() = default;
+  virtual std::size_t algebraic_size() const = 0;
+  virtual void algebraic_state(double t, const double* y, double* u) = 0;  // u consistent with y
   virtual void dae_residual(double t, const double* y, const double* yp, const double* u, double* res_y,
-                            double* res_u) {
-    (void)t, (void)y, (void)yp, (void)u, (void)res_y, (void)res_u;
-  }
+                            double* res_u) = 0;
   // Newton system of the DAE at (t, y, u) with γ = 1/α: factor, then solve for (δy, δu).
-  virtual void dae_setup(double t, const double* y, const double* u, double gamma) {
-    (void)t, (void)y, (void)u, (void)gamma;
-  }
-  virtual void dae_solve(const double* b_y, const double* b_u, double* dy, double* du) {
-    (void)b_y, (void)b_u, (void)dy, (void)du;
-  }
+  virtual void dae_setup(double t, const double* y, const double* u, double gamma) = 0;
+  virtual void dae_solve(const double* b_y, const double* b_u, double* dy, double* du) = 0;
   // Scale of the algebraic residual rows (force units) for the KINSOL/IDA norms.
   virtual double algebraic_scale() const { return 1.0; }
+};
 
-  // Exact events: root functions g(t, y), and what to do when some cross zero.
-  virtual int root_count() const { return 0; }
-  virtual void roots(double t, const double* y, double* g) { (void)t, (void)y, (void)g; }
+// Exact events: root functions g(t, y) (CVRootFn), and what to do when some cross zero.
+class RootEvents {
+ public:
+  virtual ~RootEvents() = default;
+  virtual int root_count() const = 0;
+  virtual void roots(double t, const double* y, double* g) = 0;
   // `which[k]` is ±1 for roots found (CVodeGetRootInfo); may modify y. Returns the number
   // of switches made (0: spurious, continue without a restart).
-  virtual int handle_roots(double t, double* y, const int* which) {
-    (void)t, (void)y, (void)which;
-    return 0;
-  }
+  virtual int handle_roots(double t, double* y, const int* which) = 0;
+};
 
+// What happens between steps: restarts, held discrete states, projection, the step rule's query.
+class StepHooks {
+ public:
+  virtual ~StepHooks() = default;
   // Structural restart (pair-list rebuild): the integrator stops at a step end, asks,
   // and re-initializes from the new state (whose size may differ).
-  virtual bool needs_restart(double t, const double* y) const = 0;
-  virtual void restart(double t, const double* y) = 0;  // then state() is the new state
+  virtual bool needs_restart(double t, const double* y) const { return (void)t, (void)y, false; }
+  virtual void restart(double t, const double* y) = 0;  // then OdeRhs::state() is the new state
 
   // Hold every discrete state (contact on/off, lubrication range) at its value at (t, y)
   // until the next call or release_modes(): an implicit step then solves a smooth system
@@ -76,11 +97,17 @@ class OdeProblem {
 
   // Post-step projection for fixed-step methods (Coulomb cone, dropped stretches).
   virtual void project(double t, double* y) { (void)t, (void)y; }
-  // What component k of the state is, for diagnostics ("which component limits the step").
-  virtual std::string component_name(std::size_t k) const { return "y[" + std::to_string(k) + "]"; }
 
   // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
   virtual double max_relative_speed() const { return 0.0; }
 };
+
+// A problem with every part: what make_integrator takes and hands out piece by piece.
+class OdeProblem : public OdeRhs,
+                   public OdeNewtonSystem,
+                   public NewtonRelinearization,
+                   public DaeSystem,
+                   public RootEvents,
+                   public StepHooks {};
 
 }  // namespace oobleck

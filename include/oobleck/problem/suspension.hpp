@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "oobleck/geometry/configuration.hpp"
-#include "oobleck/problem/ode_problem.hpp"
 #include "oobleck/problem/flow_control.hpp"
 #include "oobleck/problem/force_balance.hpp"
 #include "oobleck/problem/newton_system.hpp"
+#include "oobleck/problem/ode_problem.hpp"
 #include "oobleck/state/contact_history.hpp"
 #include "oobleck/state/state_layout.hpp"
 
@@ -30,7 +30,7 @@ struct SuspensionSettings {
   SolverBackend newton_solver = SolverBackend::umfpack;
   NewtonMethod newton_method = NewtonMethod::gmres_symmetric;
   bool exact_events = false;
-  double reference_rate = 1;  // Γ̇ (rate control) or σ̃ (stress control), case units
+  double reference_rate = 1;       // Γ̇ (rate control) or σ̃ (stress control), case units
   double rhs_tolerance = 1e-8;     // PCG on a stale factor for the RHS solves (0: always refactor)
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
   double stretch_atol_scale = 1;   // absolute tolerance of stretches over that of displacements
@@ -54,16 +54,18 @@ class Suspension final : public OdeProblem {
   Suspension(const Configuration& initial, const SuspensionSettings& settings, const ContactHistory& history = {},
              double time = 0);
 
-  // OdeProblem
+  // OdeRhs
   std::size_t size() const override { return layout_.size(); }
   std::string component_name(std::size_t k) const override;
   std::vector<double> state() const override { return state_; }
   void rhs(double t, const double* y, double* ydot) override;
   void absolute_tolerances(double atol, double* out) const override;
+  // OdeNewtonSystem, NewtonRelinearization
   bool newton_setup(double t, const double* y, double gamma, bool jacobian_ok = false) override;
   void newton_solve(const double* b, double* z) override;
   bool newton_stale() const override { return newton_.signature() != last_signature_; }
   void newton_refresh() override;
+  // DaeSystem
   std::size_t algebraic_size() const override { return 6 * particle_count(); }
   void algebraic_state(double t, const double* y, double* u) override;
   void dae_residual(double t, const double* y, const double* yp, const double* u, double* res_y,
@@ -71,9 +73,11 @@ class Suspension final : public OdeProblem {
   void dae_setup(double t, const double* y, const double* u, double gamma) override;
   void dae_solve(const double* b_y, const double* b_u, double* dy, double* du) override;
   double algebraic_scale() const override;
+  // RootEvents
   int root_count() const override;
   void roots(double t, const double* y, double* g) override;
   int handle_roots(double t, double* y, const int* which) override;
+  // StepHooks
   bool needs_restart(double t, const double* y) const override;
   void restart(double t, const double* y) override;
   void project(double t, double* y) override;
@@ -89,7 +93,7 @@ class Suspension final : public OdeProblem {
   Configuration configuration(double t, const double* y) const;
   // The contact history of every slot that has one, by persistent pair id (checkpoints).
   ContactHistory contact_history(const double* y) const;
-  double elapsed_time(double t, const double* y) const;  // units 6πη0 a1²/F_R*
+  double elapsed_time(double t, const double* y) const;    // units 6πη0 a1²/F_R*
   double internal_time(double t, const double* y) const {  // units 1/γ̇_ref (the state's)
     return layout_.has_time() ? y[layout_.time()] : t;
   }
@@ -112,7 +116,7 @@ class Suspension final : public OdeProblem {
 
  private:
   void build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history, double time);
-  void evaluate(double t, const double* y);  // assemble, factor, solve: velocity_ and shear_rate_
+  void evaluate(double t, const double* y);   // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
   // Re-differentiates only the slots whose discrete state changed since the last
   // linearization; returns how many.
