@@ -9,6 +9,7 @@
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/app/case_settings.hpp"
 
@@ -22,19 +23,38 @@ fs::path run_directory(const fs::path& out, const fs::path& case_dir, const std:
   return fs::path("out") / name;
 }
 
+namespace {
+
+void refuse_to_overwrite(const fs::path& run_file, bool force) {
+  if (fs::exists(run_file) && !force)
+    throw InputError(fmt::format("{} exists: pass --force to overwrite it, or `oobleck restart {}` to continue it",
+                                 run_file.string(), run_file.string()));
+}
+
+// Temporaries of the run file that a killed writer left (kill -9 between write and rename).
+void remove_stale_temporaries_of(const fs::path& run_file) {
+  for (const fs::path& stale : remove_stale_temporaries(run_file))
+    std::fprintf(stderr, "oobleck: removed %s, left by a process killed while writing %s\n", stale.c_str(),
+                 run_file.filename().c_str());
+}
+
+}  // namespace
+
 int command_run(const RunCommand& c) {
   const CaseParameters p = load_case(c.case_file, c.overrides);
   const fs::path dir = run_directory(c.out_dir, p.output.dir, p.name);
   const fs::path run_file = dir / "run.h5";
-  if (fs::exists(run_file) && !c.force)
-    throw InputError(fmt::format("{} exists: pass --force to overwrite it, or `oobleck restart {}` to continue it",
-                                 run_file.string(), run_file.string()));
+  refuse_to_overwrite(run_file, c.force);
   // Validation and set-up happen before anything is written.
   SimulationOptions o;
   o.run_file = run_file;
   o.progress = c.progress;
   Simulation sim(p, o);
   fs::create_directories(dir);
+  // One writer per run file: a second run or restart into it is refused (exit 2) while this one runs.
+  const ExclusiveLock lock(run_lock_file(run_file), run_file.string());
+  refuse_to_overwrite(run_file, c.force);  // again: another run may have finished it meanwhile
+  remove_stale_temporaries_of(run_file);
   const int code = sim.run();
   if (c.json) std::cout << run_summary(sim.record()).dump(2) << std::endl;
   return code;
@@ -43,6 +63,9 @@ int command_run(const RunCommand& c) {
 int command_restart(const RestartCommand& c) {
   SimulationOptions o;
   o.progress = c.progress;
+  if (!fs::exists(c.run_file)) throw InputError(c.run_file, 0, "run file not found");
+  const ExclusiveLock lock(run_lock_file(c.run_file), c.run_file.string());
+  remove_stale_temporaries_of(c.run_file);
   auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides);
   const int code = sim->run();
   if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;

@@ -2,7 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,22 +22,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// posix_spawn with stdin from /dev/null and stdout + stderr appended to the log file.
+// fork + exec with stdin from /dev/null and stdout + stderr appended to the log file. The
+// worker gets SIGTERM when this process dies, even by kill -9 (PR_SET_PDEATHSIG): an oobleck
+// run then writes its checkpoint and exits, instead of running on unwatched. It inherits no
+// descriptor beyond 0-2 (a lock held here stays with this process).
 pid_t spawn(const Job& job) {
   if (job.arguments.empty()) return -1;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  const std::string log = job.log_file.empty() ? std::string("/dev/null") : job.log_file.string();
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
   std::vector<char*> argv;
   for (const auto& a : job.arguments) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return rc == 0 ? pid : -1;
+  const std::string log = job.log_file.empty() ? std::string("/dev/null") : job.log_file.string();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;  // the parent: the worker's pid, or -1
+  // The worker, until exec: async-signal-safe calls only. Default SIGINT/SIGTERM first, so a
+  // signal before exec ends it rather than setting the inherited handler's flag.
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  ::sigaction(SIGINT, &default_action, nullptr);
+  ::sigaction(SIGTERM, &default_action, nullptr);
+  if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(127);  // parent already gone
+  const int in = ::open("/dev/null", O_RDONLY);
+  const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (in < 0 || out < 0 || ::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(out, 2) < 0) ::_exit(127);
+  ::close_range(3, ~0U, 0);  // every other descriptor, whether or not its opener asked for O_CLOEXEC
+  ::execve(argv[0], argv.data(), environ);
+  ::_exit(127);
 }
 
 int exit_code_of(int status) {

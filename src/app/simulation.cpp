@@ -11,6 +11,7 @@
 
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/configuration_io.hpp"
+#include "oobleck/io/hdf5.hpp"
 #include "oobleck/stress/contact_network.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
@@ -109,6 +110,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
   s->integrator_ = make_integrator(r.parameters.integrator, *s->problem_, c.strain);
   s->base_stats_ = c.stats;
+  s->saved_checkpoint_ = c.strain;  // what the file on disk holds until the first save
   s->next_output_ = c.next_output;
   s->next_snapshot_ = c.next_snapshot;
   s->next_checkpoint_ = c.next_checkpoint;
@@ -183,7 +185,9 @@ IntegratorStats Simulation::current_stats() const {
 
 void Simulation::save() {
   record_.stats = current_stats();
-  if (options_.write_file) write_run_file(options_.run_file, record_);
+  if (!options_.write_file) return;
+  write_run_file(options_.run_file, record_);
+  saved_checkpoint_ = record_.checkpoint ? std::optional<double>(record_.checkpoint->strain) : std::nullopt;
 }
 
 void Simulation::progress(double t, bool final) {
@@ -209,6 +213,22 @@ void Simulation::progress(double t, bool final) {
 }
 
 int Simulation::run() {
+  try {
+    return advance_to_end();
+  } catch (const hdf5::Error& e) {
+    // Disk full, a size limit, an I/O error: nothing more can be saved; the file on disk is the
+    // last one written whole (write_run_file replaces it all or nothing).
+    const std::string file = options_.run_file.string();
+    const std::string kept =
+        saved_checkpoint_ ? fmt::format("{} keeps the checkpoint at strain {:.6g}: `oobleck restart {}` continues from "
+                                        "it once there is room",
+                                        file, *saved_checkpoint_ - record_.start_strain, file)
+                          : fmt::format("nothing was written to {}", file);
+    throw std::runtime_error(fmt::format("cannot save the run: {}; {}", e.description(), kept));
+  }
+}
+
+int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
   const RunParameters& rp = record_.parameters.run;
   const double t0 = record_.start_strain, t_end = record_.end_strain;

@@ -7,10 +7,12 @@
 #include <fstream>
 #include <iostream>
 #include <numeric>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -116,27 +118,23 @@ std::string CsvTable::cell(std::size_t row, const std::string& column) const {
 
 void CsvTable::write(const fs::path& file) const {
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(file, 0, "cannot write the table");
-    auto field = [](const std::string& s) {
-      if (s.find_first_of(",\"\n") == std::string::npos) return s;
-      std::string q = "\"";
-      for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      return q + "\"";
-    };
-    for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << field(columns_[c]);
-    out << "\n";
-    for (const auto& row : rows_) {
-      for (std::size_t c = 0; c < columns_.size(); ++c) {
-        const auto it = row.find(columns_[c]);
-        out << (c ? "," : "") << (it == row.end() ? std::string() : field(it->second));
-      }
-      out << "\n";
+  auto field = [](const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::ostringstream out;
+  for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << field(columns_[c]);
+  out << "\n";
+  for (const auto& row : rows_) {
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      const auto it = row.find(columns_[c]);
+      out << (c ? "," : "") << (it == row.end() ? std::string() : field(it->second));
     }
+    out << "\n";
   }
-  fs::rename(tmp, file);
+  write_file_atomically(file, out.str());  // <file>.tmp<pid>, fsync, rename: the old table or the new one
 }
 
 // --- the sweep ----------------------------------------------------------------------------------

@@ -1,9 +1,5 @@
 // Running a batch of runs: what to do with each point given the files on disk, and the
 // worker processes that do it.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -13,6 +9,7 @@
 
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/sweep.hpp"
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 
@@ -93,32 +90,6 @@ std::string now_text() {
   std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
   return buf;
 }
-
-// An exclusive advisory lock on a file, released when the object dies.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const fs::path& root) {
-    const fs::path file = root / ".oobleck-batch.lock";
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT, 0644);
-    if (fd_ < 0) throw InputError(file, 0, "cannot create the lock file");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      fd_ = -1;
-      throw InputError(root, 0, "another oobleck sweep or study is running in this folder (lock .oobleck-batch.lock held)");
-    }
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::ftruncate(fd_, 0) == 0 && ::write(fd_, pid.data(), pid.size()) < 0) {
-    }
-  }
-  ~DirectoryLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 }  // namespace
 
@@ -218,7 +189,8 @@ BatchResult run_batch(const std::vector<PlannedRun>& plan, const fs::path& root,
   BatchResult result;
   result.exit_codes.assign(plan.size(), -1);
   fs::create_directories(root);
-  DirectoryLock lock(root);
+  // O_CLOEXEC: the workers do not inherit it, so a killed sweep's folder is free again at once.
+  const ExclusiveLock lock(root / ".oobleck-batch.lock", fmt::format("the sweep or study folder {}", root.string()));
   std::vector<Job> jobs;
   std::vector<std::size_t> which;
   for (std::size_t k = 0; k < plan.size(); ++k) {

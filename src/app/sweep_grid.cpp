@@ -12,6 +12,7 @@
 #include <fmt/ranges.h>
 
 #include "oobleck/app/sweep.hpp"
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -308,10 +309,7 @@ void read_grid_rules(const toml::node& node, const fs::path& origin, long line, 
 GridVariant read_grid_variant(const toml::key& vk, const toml::node& vn, const fs::path& origin) {
   GridVariant v;
   v.name = std::string(vk.str());
-  for (char ch : v.name)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.'))
-      fail(origin, line_of(vk.source()),
-           fmt::format("variant name '{}': use letters, digits, '-' and '.' (it goes into folder names)", v.name));
+  if (const auto bad = unsafe_folder_name("[variant." + v.name + "] name", v.name)) fail(origin, line_of(vk.source()), *bad);
   for (auto&& [fk, fv] : as_table(vn, origin, "[variant." + v.name + "]")) {
     const std::string name(fk.str());
     if (name == "where") v.where = conditions(fv, origin, "[variant." + v.name + "] where");
@@ -342,12 +340,14 @@ void read_grid_variants(const toml::node& node, const fs::path& origin, Grid& g)
 void apply_grid_labels(const toml::table& root, const fs::path& origin, Grid& g) {
   const auto* labels = root.get("labels");
   if (!labels) return;
-  for (auto& [lk, lv] : settings(*labels, origin, "[labels]")) {
-    const std::string& key = lk;  // clang 14 cannot capture structured bindings
+  walk(as_table(*labels, origin, "[labels]"), "", {}, [&](const std::string& key, const toml::node& node, long line) {
     auto it = std::find_if(g.axes.begin(), g.axes.end(), [&](const GridAxis& a) { return a.key == key; });
-    if (it == g.axes.end()) fail(origin, line_of(labels->source()), fmt::format("[labels]: {} is not a [grid] key", lk));
-    it->label = std::get<std::string>(parse_value(lv));
-  }
+    if (it == g.axes.end()) fail(origin, line, fmt::format("[labels]: {} is not a [grid] key", key));
+    if (!node.is_string()) fail(origin, line, fmt::format("[labels] {}: expected a string (a folder-name label)", key));
+    it->label = *node.value<std::string>();
+    // The label starts every folder name of the grid (label + value): "../x" would write outside the root.
+    if (const auto bad = unsafe_folder_name("[labels] " + key, it->label)) fail(origin, line, *bad);
+  });
 }
 
 }  // namespace
@@ -377,6 +377,7 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
     if (key == "name") {
       if (!node.is_string()) fail(origin, line, "name must be a string");
       g.name = *node.value<std::string>();
+      if (const auto bad = unsafe_folder_name("name", g.name)) fail(origin, line, *bad);  // out/<name>
     } else if (key == "base") {
       if (!node.is_string()) fail(origin, line, "base must be a string (the base case file)");
       g.base_case = grid_relative_path(node, folder);
@@ -400,6 +401,8 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
            fmt::format("unknown key '{}' (accepted: name, base, out, [set], [grid], [labels], [[rule]], [variant.NAME])", key));
     }
   }
+  if (const auto bad = unsafe_folder_name("name", g.name))  // the default, the grid file's stem, goes into out/<name> too
+    fail(origin, 0, *bad + "; name defaults to the grid file's stem");
   if (g.base_case.empty()) fail(origin, 0, "base = \"CASE.toml\" (the base case) is missing");
   if (!has_grid) fail(origin, 0, "[grid] (lists of values for dotted case keys) is missing");
   apply_grid_labels(root, origin, g);
@@ -465,6 +468,7 @@ std::vector<RunPoint> expand_grid(const Grid& g) {
         if (keep) {
           p.name = fmt::format("{}", fmt::join(parts, "_"));
           if (p.name.empty()) p.name = "run";
+          if (const auto bad = unsafe_folder_name("the grid point's folder", p.name)) throw InputError(g.file, 0, *bad);
           p.overrides.push_back("name=" + toml_quoted(p.name));
           // One override per key: the last value given wins (as it would on the command line).
           std::vector<std::string> unique;

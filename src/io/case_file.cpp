@@ -21,6 +21,7 @@
 
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -775,6 +776,7 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   if (const auto conflict = integrator_key_conflict(p.integrator, p.flow.control == FlowControl::rate))
     fail(given(conflict->key) ? where_of(conflict->key) : section_or_file("integrator"), conflict->message);
   if (given("output.dir")) p.output.dir = resolve(p.output.dir, where_of("output.dir"), case_folder);
+  if (auto bad = unsafe_folder_name("name", p.name)) fail(given("name") ? where_of("name") : in_file(origin, 0), *bad);
   return p;
 }
 

@@ -234,14 +234,14 @@ Configuration read_configuration(const hdf5::Group& group) {
 void write_configuration_hdf5(const fs::path& file, const Configuration& configuration) {
   hdf5::File out = [&] {
     try {
-      return hdf5::File::create(file);
+      return hdf5::File::create_in_memory(file);
     } catch (const hdf5::Error& e) {
       throw input_error_from(e);  // an unwritable output path is a bad command-line value
     }
   }();
   hdf5::Group group = out.group("configuration");
   write_configuration(group, configuration);
-  out.flush();  // report a failed write here rather than lose it in a destructor
+  out.save_atomically();  // all or nothing: a full disk is an Error, not a half-written file
 }
 
 Configuration read_configuration_hdf5(const fs::path& file) {

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/io/output_directory.hpp"
+
 namespace oobleck::hdf5 {
 
 namespace fs = std::filesystem;
@@ -469,6 +471,34 @@ File File::create(const fs::path& path) {
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0) raise(path, "/", "cannot create file");
   return File(Handle(id, H5Fclose), path, "/");
+}
+
+File File::create_in_memory(const fs::path& path) {
+  silence_hdf5_error_printing();
+  std::error_code ec;
+  const fs::path folder = path.parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw Error(path, "/", "cannot create file: folder '" + folder.string() + "' does not exist");
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.valid()) raise(path, "/", "cannot create file-access properties");
+  // Grows in 1 MiB steps; no backing store: only save_atomically() writes to disk.
+  if (H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0) raise(path, "/", "cannot select the in-memory driver");
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
+  if (id < 0) raise(path, "/", "cannot create file in memory");
+  return File(Handle(id, H5Fclose), path, "/");
+}
+
+void File::save_atomically() {
+  check(H5Fflush(id(), H5F_SCOPE_GLOBAL), *this, "cannot flush file");
+  const ssize_t size = H5Fget_file_image(id(), nullptr, 0);
+  if (size < 0) fail("cannot read the file image");
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(id(), image.data(), image.size()) != size) fail("cannot read the file image");
+  try {
+    write_file_atomically(file_path_, image);
+  } catch (const std::system_error& e) {
+    throw Error(file_path_, "/", e.what());
+  }
 }
 
 namespace {

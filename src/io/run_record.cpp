@@ -175,9 +175,10 @@ ContactHistory read_history(const hdf5::Group& g) {
 }  // namespace
 
 void write_run_file(const fs::path& file, const RunRecord& r) {
-  const fs::path tmp = file.string() + fmt::format(".tmp{}", ::getpid());
   {
-    hdf5::File f = hdf5::File::create(tmp);
+    // Built in memory, then written all or nothing (<file>.tmp<pid>, fsync, rename): readers
+    // see the old or the new file, never half, and a full disk leaves the old one intact.
+    hdf5::File f = hdf5::File::create_in_memory(file);
     f.write_attribute("format", "oobleck-run-1");
     f.write_attribute("version", r.version);
     f.write_attribute("status", r.status);
@@ -238,9 +239,8 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
     }
     hdf5::Group st = f.group("stats");
     write_stats(st, r.stats);
-    f.flush();
+    f.save_atomically();
   }
-  fs::rename(tmp, file);  // atomic on POSIX: readers see the old or the new file, never half
 }
 
 RunRecord read_run_file(const fs::path& file) {

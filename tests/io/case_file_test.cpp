@@ -488,11 +488,11 @@ TEST(CaseFile, to_toml_round_trips) {
     EXPECT_EQ(a.system.configuration, b.system.configuration);
     EXPECT_EQ(a.output.dir, b.output.dir);
   };
-  // Rate control from a file, dt given, overrides with odd floats and a name needing escapes.
+  // Rate control from a file, dt given, overrides with odd floats and a folder path needing escapes.
   const CaseParameters a =
       load_case(write_file(dir / "a.toml", interface_example("configuration = \"conf.dat\"\n")),
-                {"contact.kt=0.1", "name=weird \"name\"\\ok", "hydrodynamics.regularization=0.01234567890123456789",
-                 "run.strain=1e300", "integrator.max_steps=7", "output.dir=out"});
+                {"contact.kt=0.1", "name=weird.name_ok", "hydrodynamics.regularization=0.01234567890123456789",
+                 "run.strain=1e300", "integrator.max_steps=7", "output.dir=weird \"dir\"\\ok"});
   const std::string text_a = to_toml(a);
   same(a, parse_case(text_a, dir / "elsewhere" / "stored.toml"));
   const auto body = [](const std::string& t) { return t.substr(t.find("\nname")); };  // after the header

@@ -31,7 +31,9 @@ struct JobCallbacks {
 // Runs every job with at most `workers` (≥ 1) processes at a time, in list order, and
 // returns when all have ended. When interrupt_requested() becomes true, no new job starts,
 // the running ones receive SIGINT once (an oobleck run then writes its checkpoint and exits
-// with 130), and the call returns when they have exited.
+// with 130), and the call returns when they have exited. If the calling thread dies (even by
+// kill -9), the running jobs get SIGTERM (PR_SET_PDEATHSIG); they inherit no descriptor but
+// stdin (/dev/null), stdout and stderr (the log).
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, int workers, const JobCallbacks& callbacks = {});
 
 // The absolute path of the running executable (/proc/self/exe).

@@ -36,6 +36,8 @@ class Simulation {
                                             SimulationOptions o, const std::vector<std::string>& overrides = {});
 
   // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
+  // A run file that cannot be written (disk full) throws std::runtime_error saying which
+  // checkpoint the file on disk still holds (the command line: exit 3).
   int run();
 
   const RunRecord& record() const { return record_; }
@@ -49,6 +51,7 @@ class Simulation {
   void record_row(double t);
   void record_snapshot(double t);
   void record_checkpoint(double t, long next_output, long next_snapshot, long next_checkpoint);
+  int advance_to_end();  // run() without the handling of a failed save
   void save();
   IntegratorStats current_stats() const;
   void progress(double t, bool final);
@@ -60,6 +63,7 @@ class Simulation {
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
+  std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk
 };
 
 // The summary quantities of kOutputQuantities (η_r and its components, N1, N2, Π, contacts,

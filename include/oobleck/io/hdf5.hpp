@@ -161,10 +161,19 @@ class Group : public Object {
 class File : public Group {
  public:
   static File create(const std::filesystem::path& path);  // truncates an existing file
+  // A new file kept in memory (HDF5's core driver, nothing on disk) until save_atomically()
+  // writes it to `path`. What every writer of run and configuration files uses: HDF5 then
+  // never meets a failed disk write, which in 1.10 leaves a half-closed file in its id table
+  // that H5close crashes on at exit (SIGSEGV after "disk full").
+  static File create_in_memory(const std::filesystem::path& path);
   static File open_read_only(const std::filesystem::path& path);
   static File open_read_write(const std::filesystem::path& path);
 
   void flush();  // push everything written so far to disk (readers see a consistent file)
+  // A create_in_memory() file's bytes written to its path all or nothing (write_file_atomically
+  // in io/output_directory.hpp): a full disk is an Error naming the bytes needed and free, and
+  // the file on disk is left as it was. The file stays open.
+  void save_atomically();
 
  private:
   using Group::Group;

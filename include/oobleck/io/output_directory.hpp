@@ -1,0 +1,58 @@
+// Safe use of output folders: which user strings may become folder names, one writer per run
+// file (an flock'ed lock file), temporaries a killed writer left, and all-or-nothing writes.
+// Not a file format (io/run_record.hpp, io/hdf5.hpp) and not where a run goes (app/commands.hpp).
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace oobleck {
+
+// What a user string that becomes one folder name (case `name`, sweep `name`, [labels],
+// variant names, the folder a grid point gets) must look like.
+inline constexpr std::string_view kFolderNameRule =
+    "1 to 255 bytes of A-Z a-z 0-9 _ . + - and non-ASCII UTF-8 characters (γ), the first not . + -";
+
+// Why `value` of `key` cannot be a folder name, as one message naming both and kFolderNameRule
+// ("name = \"../x\" is not a safe folder name (accepted: ...)"); nullopt when it can.
+std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_view value);
+
+// An exclusive flock on a lock file, taken at construction and held until destruction. The
+// file is opened O_CLOEXEC (worker processes do not inherit it), holds the holder's pid, and is
+// never removed (removing it would let two processes lock two different files). A second
+// holder is refused with an InputError naming `what`, the lock file and the holder's pid.
+class ExclusiveLock {
+ public:
+  ExclusiveLock(const std::filesystem::path& lock_file, const std::string& what);
+  ~ExclusiveLock();
+  ExclusiveLock(const ExclusiveLock&) = delete;
+  ExclusiveLock& operator=(const ExclusiveLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The lock file of a run file: <folder>/.<file name>.lock (out/x/.run.h5.lock).
+std::filesystem::path run_lock_file(const std::filesystem::path& run_file);
+// The pid written into a lock file by its last holder (nullopt: none readable).
+std::optional<pid_t> lock_holder(const std::filesystem::path& lock_file);
+
+// Where this process writes a new version of `file` before renaming it: <file>.tmp<pid>.
+std::filesystem::path temporary_for(const std::filesystem::path& file);
+// Removes every <file>.tmp<pid> (left by a writer killed between writing and renaming it).
+// Call with the file's lock held: every writer of the file holds it, so no other process can
+// still be writing one of them, whatever its pid. Returns those removed.
+std::vector<std::filesystem::path> remove_stale_temporaries(const std::filesystem::path& file);
+
+// Writes `bytes` to `file` all or nothing: temporary_for(file), space reserved first
+// (posix_fallocate), written, fsync'ed, renamed over `file`. On failure (disk full, size limit,
+// I/O error) the temporary is removed, `file` is as it was, and std::system_error is thrown
+// whose what() names the file, the reason, and the bytes needed against the bytes free.
+void write_file_atomically(const std::filesystem::path& file, std::string_view bytes);
+
+}  // namespace oobleck
