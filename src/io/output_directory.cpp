@@ -1,6 +1,7 @@
 #include "oobleck/io/output_directory.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/statvfs.h>
@@ -10,8 +11,6 @@
 #include <charconv>
 #include <cstring>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
 
@@ -24,8 +23,8 @@ std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
            c == '+' || c == '-';
   };
-  bool safe = !value.empty() && value.size() <= 255 && value.front() != '.' && value.front() != '+' &&
-              value.front() != '-';
+  bool safe =
+      !value.empty() && value.size() <= 255 && value.front() != '.' && value.front() != '+' && value.front() != '-';
   for (std::size_t k = 0; safe && k < value.size(); ++k) {
     const auto c = static_cast<unsigned char>(value[k]);
     // Non-ASCII: UTF-8 bytes (the case and grid readers check the encoding), except the C1 controls U+0080..U+009F.
@@ -36,9 +35,12 @@ std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_
   std::string shown;  // the value as a TOML basic string, so control characters stay visible
   for (const char ch : value) {
     const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') shown += std::string("\\") + ch;
-    else if (c < 0x20 || c == 0x7F) shown += fmt::format("\\u{:04X}", c);
-    else shown += ch;
+    if (ch == '"' || ch == '\\')
+      shown += std::string("\\") + ch;
+    else if (c < 0x20 || c == 0x7F)
+      shown += fmt::format("\\u{:04X}", c);
+    else
+      shown += ch;
   }
   return fmt::format("{} = \"{}\" is not a safe folder name (accepted: {})", key, shown, kFolderNameRule);
 }
@@ -72,10 +74,10 @@ ExclusiveLock::ExclusiveLock(const fs::path& lock_file, const std::string& what)
     fd_ = -1;
     if (error != EWOULDBLOCK) throw InputError(lock_file, 0, fmt::format("cannot lock ({})", std::strerror(error)));
     const std::optional<pid_t> holder = lock_holder(lock_file);
-    throw InputError(fmt::format("{} is in use by another oobleck process ({}, holding the lock {}): wait for it to "
-                                 "end, or write somewhere else",
-                                 what, holder ? fmt::format("pid {}", *holder) : std::string("pid unknown"),
-                                 lock_file.string()));
+    throw InputError(
+        fmt::format("{} is in use by another oobleck process ({}, holding the lock {}): wait for it to "
+                    "end, or write somewhere else",
+                    what, holder ? fmt::format("pid {}", *holder) : std::string("pid unknown"), lock_file.string()));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   // The pid is for messages only: a failed write leaves the lock held and the pid unknown.
@@ -116,7 +118,8 @@ std::string space_report(const fs::path& file, std::size_t needed) {
   struct statvfs fs_info {};
   const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   if (::statvfs(folder.c_str(), &fs_info) == 0)
-    s += fmt::format(", {} bytes free on its file system", static_cast<unsigned long long>(fs_info.f_bavail) * fs_info.f_frsize);
+    s += fmt::format(", {} bytes free on its file system",
+                     static_cast<unsigned long long>(fs_info.f_bavail) * fs_info.f_frsize);
   struct rlimit limit {};
   if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
     s += fmt::format(", file size limit (ulimit -f) {} bytes", static_cast<unsigned long long>(limit.rlim_cur));
@@ -127,7 +130,8 @@ std::string space_report(const fs::path& file, std::size_t needed) {
 int write_durably(int fd, std::string_view bytes) {
   if (!bytes.empty()) {
     const int reserved = ::posix_fallocate(fd, 0, static_cast<off_t>(bytes.size()));
-    if (reserved != 0 && reserved != EOPNOTSUPP && reserved != EINVAL) return reserved;  // no space: fail before writing
+    if (reserved != 0 && reserved != EOPNOTSUPP && reserved != EINVAL)
+      return reserved;  // no space: fail before writing
   }
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);

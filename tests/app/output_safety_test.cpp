@@ -1,8 +1,7 @@
 // What runs write, and where, when they are given hostile names, share a folder, are killed,
 // or meet a full disk (the real binary, as a user runs it). docs/reliability.md, "Output safety".
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/resource.h>
@@ -121,7 +120,8 @@ TEST(OutputSafety, a_second_run_or_restart_into_a_run_in_progress_is_refused_nam
     oobleck::command_run(run);
     ADD_FAILURE() << "a second run into the folder of a running one went ahead";
   } catch (const oobleck::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("in use by another oobleck process (" + holder), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("in use by another oobleck process (" + holder), std::string::npos)
+        << e.what();
   }
   const oobleck::RunRecord so_far = oobleck::read_run_file(run_file);
   oobleck::RestartCommand restart;
@@ -134,9 +134,9 @@ TEST(OutputSafety, a_second_run_or_restart_into_a_run_in_progress_is_refused_nam
   } catch (const oobleck::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(holder), std::string::npos) << e.what();
   }
-  EXPECT_EQ(run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--out", out.string(), "--force",
-                        "--quiet"}),
-            2);
+  EXPECT_EQ(
+      run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--out", out.string(), "--force", "--quiet"}),
+      2);
 
   kill(first, SIGINT);
   int status = 0;
@@ -157,7 +157,7 @@ TEST(OutputSafety, a_sweep_killed_by_sigkill_takes_its_workers_along_and_a_rerun
   };
   write_grid("1e4");  // runs until stopped
   const fs::path root = dir / "root", run_file = root / "shear_rate1" / "run.h5";
-  const std::vector<std::string> sweep = {"sweep", (dir / "grid.toml").string(), "--out", root.string(), "--jobs", "1",
+  const std::vector<std::string> sweep = {"sweep",  (dir / "grid.toml").string(), "--out", root.string(), "--jobs", "1",
                                           "--quiet"};
   pid_t parent = 0;
   run_binary(sweep, false, &parent);
@@ -219,16 +219,16 @@ TEST(OutputSafety, a_full_disk_is_exit_3_keeping_the_last_whole_run_file_and_res
   const fs::path case_file =
       oobleck::testing::write_smooth_case(dir, "snapshot_interval = 0.01\ncheckpoint_interval = 0.01\n");
   ASSERT_EQ(run_binary({"run", case_file.string(), "--out", (dir / "whole").string(), "--quiet"}), 0);
-  ASSERT_EQ(run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--out", (dir / "short").string(),
-                        "--quiet"}),
-            0);
+  ASSERT_EQ(
+      run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--out", (dir / "short").string(), "--quiet"}),
+      0);
   const auto whole = fs::file_size(dir / "whole" / "run.h5"), short_run = fs::file_size(dir / "short" / "run.h5");
   ASSERT_GT(whole, short_run + 4096);
   const rlim_t limit = (whole + short_run) / 2;  // the first saves fit, the last ones do not
 
   const fs::path cut = dir / "cut" / "run.h5";
-  EXPECT_EQ(run_binary_with_file_size_limit(limit, {"run", case_file.string(), "--out", cut.parent_path().string(),
-                                                    "--quiet"}),
+  EXPECT_EQ(run_binary_with_file_size_limit(
+                limit, {"run", case_file.string(), "--out", cut.parent_path().string(), "--quiet"}),
             3)
       << "-1: killed by a signal (before the fix: SIGSEGV in HDF5's atexit after the error)";
   const oobleck::RunRecord kept = oobleck::read_run_file(cut);

@@ -1,7 +1,8 @@
 // Output folders: which strings may be folder names (and that the case file applies it), the
 // exclusive lock, stale temporaries, and the all-or-nothing write under a file-size limit.
-#include <gtest/gtest.h>
+#include "oobleck/io/output_directory.hpp"
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -11,7 +12,6 @@
 #include <sstream>
 
 #include "oobleck/io/case_file.hpp"
-#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 
@@ -50,8 +50,8 @@ TEST(FolderName, plain_names_pass_and_paths_dots_and_controls_do_not) {
   EXPECT_EQ(*unsafe_folder_name("[labels] flow.shear_rate", "../x"),
             "[labels] flow.shear_rate = \"../x\" is not a safe folder name (accepted: " +
                 std::string(oobleck::kFolderNameRule) + ")");
-  EXPECT_EQ(*unsafe_folder_name("name", "a\nb"), "name = \"a\\u000Ab\" is not a safe folder name (accepted: " +
-                                                     std::string(oobleck::kFolderNameRule) + ")");
+  EXPECT_EQ(*unsafe_folder_name("name", "a\nb"),
+            "name = \"a\\u000Ab\" is not a safe folder name (accepted: " + std::string(oobleck::kFolderNameRule) + ")");
 }
 
 TEST(FolderName, a_case_name_that_is_a_path_is_an_input_error_at_its_line) {
@@ -66,8 +66,8 @@ TEST(FolderName, a_case_name_that_is_a_path_is_an_input_error_at_its_line) {
     oobleck::parse_case(kMinimal, "case.toml", {"name=../../etc"});
     FAIL() << "accepted --set name=../../etc";
   } catch (const oobleck::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--set name=../../etc: name = \"../../etc\" is not a safe folder name (accepted: " +
-                                         rule + ")");
+    EXPECT_EQ(std::string(e.what()),
+              "--set name=../../etc: name = \"../../etc\" is not a safe folder name (accepted: " + rule + ")");
   }
   // The default, the file's stem, is held to the same rule (it names out/<name> too).
   EXPECT_THROW(oobleck::parse_case(kMinimal, "/cases/...toml"), oobleck::InputError);
@@ -82,11 +82,13 @@ TEST(ExclusiveLock, a_second_holder_is_refused_naming_the_first_holders_pid_unti
     const oobleck::ExclusiveLock first(file, "run.h5");
     EXPECT_EQ(oobleck::lock_holder(file), getpid());
     try {
-      const oobleck::ExclusiveLock second(file, "run.h5");  // another open file description: refused like another process
+      // Another open file description: refused as another process would be.
+      const oobleck::ExclusiveLock second(file, "run.h5");
       FAIL() << "took a held lock";
     } catch (const oobleck::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("run.h5 is in use by another oobleck process (pid " + std::to_string(getpid())),
-                std::string::npos)
+      EXPECT_NE(
+          std::string(e.what()).find("run.h5 is in use by another oobleck process (pid " + std::to_string(getpid())),
+          std::string::npos)
           << e.what();
     }
   }
@@ -97,7 +99,8 @@ TEST(ExclusiveLock, a_second_holder_is_refused_naming_the_first_holders_pid_unti
 TEST(StaleTemporaries, only_the_files_temporaries_are_removed) {
   const fs::path dir = oobleck::testing::temp_dir("stale_temporaries");
   const std::string stale = "run.h5.tmp" + std::to_string(dead_pid());
-  for (const std::string& name : {stale, std::string("run.h5.tmpx1"), std::string("other.h5.tmp12"), std::string("run.h5")})
+  for (const std::string& name :
+       {stale, std::string("run.h5.tmpx1"), std::string("other.h5.tmp12"), std::string("run.h5")})
     std::ofstream(dir / name) << "x";
   const std::vector<fs::path> removed = oobleck::remove_stale_temporaries(dir / "run.h5");
   ASSERT_EQ(removed.size(), 1u);

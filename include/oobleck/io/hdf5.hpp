@@ -160,7 +160,9 @@ class Group : public Object {
 // An HDF5 file, also its root group "/". Closing the last object of a file closes it.
 class File : public Group {
  public:
-  static File create(const std::filesystem::path& path);  // truncates an existing file
+  // Truncates an existing file and writes to disk as it goes (tests, tools): a failed disk
+  // write in it meets the HDF5 1.10 crash below; files a user relies on use create_in_memory.
+  static File create(const std::filesystem::path& path);
   // A new file kept in memory (HDF5's core driver, nothing on disk) until save_atomically()
   // writes it to `path`. What every writer of run and configuration files uses: HDF5 then
   // never meets a failed disk write, which in 1.10 leaves a half-closed file in its id table
