@@ -11,12 +11,12 @@
 
 namespace oobleck {
 
-ExplicitStepper::ExplicitStepper(OdeProblem& problem, const IntegratorParameters& p, double t0, Scheme scheme)
-    : problem_(problem), params_(p), scheme_(scheme), t_(t0), y_(problem.state()), stall_guard_(p, t0) {}
+ExplicitStepper::ExplicitStepper(OdeRhs& ode, StepHooks& steps, const IntegratorParameters& p, double t0, Scheme scheme)
+    : ode_(ode), steps_(steps), params_(p), scheme_(scheme), t_(t0), y_(ode.state()), stall_guard_(p, t0) {}
 
 void ExplicitStepper::restart() {
-  problem_.restart(t_, y_.data());
-  y_ = problem_.state();
+  steps_.restart(t_, y_.data());
+  y_ = ode_.state();
   oscillation_.reset();
   ++stats_.rebuilds;
   ++stats_.reinits;
@@ -25,9 +25,9 @@ void ExplicitStepper::restart() {
 double ExplicitStepper::step_size(double t_out) {
   capped_ = false;
   double dt = params_.dt ? *params_.dt
-                         : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(problem_.max_relative_speed(), 1e-300));
+                         : std::min(kMaxAdaptiveStep, params_.disp_max / std::max(steps_.max_relative_speed(), 1e-300));
   if (!params_.dt && params_.stability_cap) {
-    stiffest_ = problem_.stiffest_contact();
+    stiffest_ = steps_.stiffest_contact();
     const double cap = kStabilityFraction * stiffest_.time;
     if (cap < dt) dt = cap, capped_ = true;
   }
@@ -45,8 +45,8 @@ std::string ExplicitStepper::describe_step_limit(double dt) const {
                        stiffest_.time, stiffest_.contact);
   else
     rule = fmt::format("integrator.disp_max = {:.3g} over the largest relative speed {:.3g}", params_.disp_max,
-                       problem_.max_relative_speed());
-  return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(problem_, f0_));
+                       steps_.max_relative_speed());
+  return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(ode_, f0_));
 }
 
 void ExplicitStepper::advance(double t_out) {
@@ -54,7 +54,7 @@ void ExplicitStepper::advance(double t_out) {
   auto eval = [&](double t, const std::vector<double>& y, std::vector<double>& f) {
     f.resize(y.size());
     try {
-      problem_.rhs(t, y.data(), f.data());
+      ode_.rhs(t, y.data(), f.data());
     } catch (const RecoverableFailure& e) {
       throw SolverError(fmt::format("{} at strain {:.6g}: {}", name(), t, e.what));
     }
@@ -65,7 +65,7 @@ void ExplicitStepper::advance(double t_out) {
     // The same discrete pair states as the implicit methods: decided at the step start
     // (stick/slip with the slip-reversal test) and held over the step, so every method
     // integrates one model and the cross-checks compare integrators, not friction rules.
-    problem_.hold_modes(t_, y_.data());
+    steps_.hold_modes(t_, y_.data());
     eval(t_, y_, f0_);
     const double dt = step_size(t_out);
     y_before_ = y_;
@@ -75,25 +75,25 @@ void ExplicitStepper::advance(double t_out) {
     } else {
       y1_.resize(n);
       for (std::size_t k = 0; k < n; ++k) y1_[k] = y_[k] + dt * f0_[k];
-      problem_.project(t_ + dt, y1_.data());
+      steps_.project(t_ + dt, y1_.data());
       eval(t_ + dt, y1_, f1_);
       for (std::size_t k = 0; k < n; ++k) y_[k] += 0.5 * dt * (f0_[k] + f1_[k]);
     }
     t_ = (dt == t_out - t_) ? t_out : t_ + dt;
-    problem_.project(t_, y_.data());
+    steps_.project(t_, y_.data());
     last_step_ = dt;
     ++stats_.steps;
     if (const auto k = params_.stability_cap ? oscillation_.after_step(y_before_, y_) : std::nullopt) {
-      const ContactRelaxation stiffest = problem_.stiffest_contact();
+      const ContactRelaxation stiffest = steps_.stiffest_contact();
       throw SolverError(fmt::format(
           "{} unstable at strain {:.9g}: {} alternates in sign with growing amplitude over {} steps (last increment "
           "{:.3g}, step {:.3g}); explicit steps are stable below 2 x the relaxation time {:.3g} of the stiffest "
           "contact, {}",
-          name(), t_, problem_.component_name(*k), GrowingOscillation::kSteps, y_[*k] - y_before_[*k], dt,
-          stiffest.time, stiffest.contact.empty() ? "none touching" : stiffest.contact));
+          name(), t_, ode_.component_name(*k), GrowingOscillation::kSteps, y_[*k] - y_before_[*k], dt, stiffest.time,
+          stiffest.contact.empty() ? "none touching" : stiffest.contact));
     }
     stall_guard_.after_step(t_, t_out, name(), [&] { return describe_step_limit(dt); });
-    if (t_ < t_out && problem_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) restart();
   }
   stats_.wall_seconds += timer.seconds();
 }

@@ -1,7 +1,8 @@
 // Fixed-step integrators on the same right-hand side: explicit Euler and LF_DEM's
 // predictor-corrector (Heun), with a fixed dt or LF_DEM's rule dt = disp_max / max speed (by
 // default capped by the stiffest contact's stability limit), the Coulomb projection after each
-// step, and a watch for the growing oscillation of an unstable step. Not adaptive error control.
+// step, and a watch for the growing oscillation of an unstable step. Uses only the problem's
+// right-hand side and step hooks. Not adaptive error control.
 #pragma once
 
 #include "oobleck/integrators/integrator.hpp"
@@ -12,7 +13,7 @@ namespace oobleck {
 class ExplicitStepper final : public Integrator {
  public:
   enum class Scheme { euler, predictor_corrector };
-  ExplicitStepper(OdeProblem& problem, const IntegratorParameters& p, double t0, Scheme scheme);
+  ExplicitStepper(OdeRhs& ode, StepHooks& steps, const IntegratorParameters& p, double t0, Scheme scheme);
 
   void advance(double t_out) override;
   void restart() override;
@@ -23,11 +24,12 @@ class ExplicitStepper final : public Integrator {
   std::string name() const override { return scheme_ == Scheme::euler ? "euler" : "predictor-corrector"; }
 
  private:
-  // The step at (t_, y_) after its first evaluation, landing on t_out; sets cap_ and capped_.
+  // The step at (t_, y_) after its first evaluation, landing on t_out; sets stiffest_ and capped_.
   double step_size(double t_out);
   std::string describe_step_limit(double dt) const;
 
-  OdeProblem& problem_;
+  OdeRhs& ode_;
+  StepHooks& steps_;
   IntegratorParameters params_;
   Scheme scheme_;
   double t_ = 0, last_step_ = 0;
