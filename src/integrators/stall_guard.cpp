@@ -18,9 +18,10 @@ std::optional<std::string> StallGuard::check_wall_window(double t) {
   wall_window_strain_ = t;
   const double least = stall_strain_ * std::max(1.0, std::abs(t));
   if (progress >= least) return std::nullopt;
-  return fmt::format("the strain advanced {:.3g} in the last {:.3g} s of wall time, below integrator.stall_strain = {:.3g} "
-                     "x max(1, |strain|) per integrator.stall_seconds = {:.3g} s",
-                     progress, elapsed, stall_strain_, stall_seconds_);
+  return fmt::format(
+      "the strain advanced {:.3g} in the last {:.3g} s of wall time, below integrator.stall_strain = {:.3g} "
+      "x max(1, |strain|) per integrator.stall_seconds = {:.3g} s",
+      progress, elapsed, stall_strain_, stall_seconds_);
 }
 
 std::optional<std::string> StallGuard::count_step(double t, double t_out) {

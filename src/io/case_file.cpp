@@ -311,7 +311,8 @@ const std::vector<KeySpec>& specs() {
         "integrator", "stall_seconds", above(0), "stall window of wall time (every method): see stall_strain",
         [](auto& p) -> auto& { return p.integrator.stall_seconds; }));
     t.push_back(real(
-        "integrator", "stall_strain", above(0), "stall: less strain than this, times max(1, |strain|), per stall_seconds",
+        "integrator", "stall_strain", above(0),
+        "stall: less strain than this, times max(1, |strain|), per stall_seconds",
         [](auto& p) -> auto& { return p.integrator.stall_strain; }));
     t.push_back(key(
         "integrator", "stability_cap", Kind::boolean, {}, {},

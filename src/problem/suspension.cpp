@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include "oobleck/hydrodynamics/stokes_drag.hpp"
-
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -260,7 +259,8 @@ ContactRelaxation Suspension::stiffest_contact() const {
     Vec12T<double> squeeze = Vec12T<double>::Zero();  // overlap rate −n·(U_j − U_i)
     squeeze << n, Vec3::Zero(), -n, Vec3::Zero();
     const double normal_mobility = squeeze.dot(mobility.solve(squeeze));
-    if (normal_mobility > 0) consider(cp.kn * g.mean_radius() * normal_mobility, s, "normal spring against the dashpot");
+    if (normal_mobility > 0)
+      consider(cp.kn * g.mean_radius() * normal_mobility, s, "normal spring against the dashpot");
     if (t.contact.sliding) {
       consider(1.0 / cp.relaxation_time, s, "stretch relaxing onto the Coulomb cone");
     } else if (cp.kt > 0) {
@@ -271,7 +271,8 @@ ContactRelaxation Suspension::stiffest_contact() const {
       slip << e, g.ai * ne, -e, g.aj * ne;
       const double tangential_mobility = slip.dot(mobility.solve(slip));
       if (tangential_mobility > 0)
-        consider(cp.kt * g.mean_radius() * tangential_mobility, s, "tangential spring against the tangential resistance");
+        consider(cp.kt * g.mean_radius() * tangential_mobility, s,
+                 "tangential spring against the tangential resistance");
     }
   }
   return stiffest;

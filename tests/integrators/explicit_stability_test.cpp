@@ -77,7 +77,8 @@ TEST(StabilityCap, caps_the_disp_max_rule_at_half_the_stiffest_relaxation_time_u
   EXPECT_EQ(steps, static_cast<long>(std::ceil(1e-4 / (kStabilityFraction * tau))));
   EXPECT_LE(last, kStabilityFraction * tau * (1 + 1e-12));
   // The step diagnosis names the cap and the pair that sets it.
-  Integration run(pressed_pair(), case_from(sheared_pair_case(1.0), {"integrator.method=euler", "integrator.max_steps=2"}));
+  Integration run(pressed_pair(),
+                  case_from(sheared_pair_case(1.0), {"integrator.method=euler", "integrator.max_steps=2"}));
   try {
     run.integrator->advance(1e-3);
     ADD_FAILURE() << "max_steps = 2 did not stop the run";
@@ -103,9 +104,9 @@ TEST(GrowingOscillation, flags_an_alternating_growing_component_and_spares_decay
   };
   // An unstable explicit step: the increment multiplies by 1 − λdt < −1 each step.
   EXPECT_EQ(steps_until_flagged(-3.0, 1e-6, 1e-4), GrowingOscillation::kSteps + 1);
-  EXPECT_EQ(steps_until_flagged(-0.5, 1e-3, 1e-4), 0);   // stable ringing decays
-  EXPECT_EQ(steps_until_flagged(3.0, 1e-6, 1e-4), 0);    // growth without alternation is motion
-  EXPECT_EQ(steps_until_flagged(-1.5, 1e-30, 0), 0);     // round-off: 1e-30 x 1.5^40 < 1e-12
+  EXPECT_EQ(steps_until_flagged(-0.5, 1e-3, 1e-4), 0);  // stable ringing decays
+  EXPECT_EQ(steps_until_flagged(3.0, 1e-6, 1e-4), 0);   // growth without alternation is motion
+  EXPECT_EQ(steps_until_flagged(-1.5, 1e-30, 0), 0);    // round-off: 1e-30 x 1.5^40 < 1e-12
 }
 
 TEST(GrowingOscillation, an_explicit_step_far_beyond_the_tangential_limit_ends_with_a_diagnosis) {

@@ -13,7 +13,7 @@ TEST(FrictionlessExactEvents, a_contact_without_friction_slides_from_its_start_a
   // The collision pair of the stall and collision tests, pressed into contact by strain ≈ 1.6.
   const Configuration pair = pair_in_box(1.0, 1.4, Vec3(10, 10, 10), Vec3(7.2, 10.1, 10.8));
   Integration run(pair, case_from(sheared_pair_case(0.0), {"integrator.method=bdf", "integrator.events=exact",
-                                                          "integrator.rtol=1e-8", "integrator.atol=1e-11"}));
+                                                           "integrator.rtol=1e-8", "integrator.atol=1e-11"}));
   int touching_checks = 0;
   for (double strain = 1.5; strain <= 2.5; strain += 0.05) {
     run.integrator->advance(strain);

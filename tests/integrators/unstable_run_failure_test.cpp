@@ -55,17 +55,16 @@ TEST(UnstableRun, negative_dissipation_of_an_explicit_step_exits_3_without_the_b
 }
 
 TEST(UnstableRun, the_stability_cap_leaves_the_disp_max_rule_of_the_same_packing_dissipative) {
-  const auto [code, r] = run_case("capped_pc", kDense,
-                                  {"integrator.method=predictor-corrector", "run.strain=0.004",
-                                   "run.output_interval=0.002"});
+  const auto [code, r] = run_case(
+      "capped_pc", kDense, {"integrator.method=predictor-corrector", "run.strain=0.004", "run.output_interval=0.002"});
   EXPECT_EQ(code, 0) << r.diagnosis;
   for (double eta : r.series.column("viscosity")) EXPECT_GE(eta, 1.0);
 }
 
 TEST(UnstableRun, no_strain_progress_over_a_wall_window_exits_3_with_a_checkpoint) {
-  const auto [code, r] = run_case("wall_stall", kDense,
-                                  {"integrator.method=predictor-corrector", "integrator.stall_seconds=1e-9",
-                                   "integrator.stall_strain=10"});
+  const auto [code, r] = run_case(
+      "wall_stall", kDense,
+      {"integrator.method=predictor-corrector", "integrator.stall_seconds=1e-9", "integrator.stall_strain=10"});
   EXPECT_EQ(code, 3);
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "integrator.stall_seconds")) << r.diagnosis;

@@ -67,9 +67,9 @@ class StallGuard {
 // overdamped (inertia-free) equations does that.
 class GrowingOscillation {
  public:
-  static constexpr int kSteps = 8;          // consecutive alternating increments, each larger than the last
-  static constexpr double kGrowth = 10;     // and the last kGrowth times the first of the run
-  static constexpr double kNoise = 1e-12;   // a1: increments below this are round-off, not an instability
+  static constexpr int kSteps = 8;         // consecutive alternating increments, each larger than the last
+  static constexpr double kGrowth = 10;    // and the last kGrowth times the first of the run
+  static constexpr double kNoise = 1e-12;  // a1: increments below this are round-off, not an instability
   // and at least this fraction of the step's largest increment: a blow-up dominates the step,
   // while stick/slip chatter of a small component (measured 3e-8 against 1e-4 steps on the
   // two-sphere collision at dt = 1e-4) is bounded by the cone.
