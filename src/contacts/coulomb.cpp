@@ -8,9 +8,8 @@ Vec3 project_stretch(const PairGeometry& g, const Vec3& stretch, const ContactPa
   if (!g.in_contact()) return Vec3::Zero();
   const Vec3& n = g.normal;
   Vec3 ts = stretch - n * n.dot(stretch);
-  const double cone = p.cone(g.gap);
   const double norm = ts.norm();
-  if (norm > cone) ts *= (norm > 0 ? cone / norm : 0.0);
+  if (p.on_cone(norm, g.gap)) ts *= p.cone(g.gap) / norm;  // onto the cone (a no-op on it)
   return ts;
 }
 
@@ -28,19 +27,18 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
                               const PairVelocityT<double>* velocity, double shear_rate, const ContactParameters& p) {
   const Vec3 xi(stretch);
   const Vec3 ts = xi - g.normal * g.normal.dot(xi);
-  const double cone = p.cone(g.gap);
   // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
   // the last Newton iterate of the step just taken) are close enough for its sign.
   if (previous == ContactMode::held_slip && velocity && ts.norm() > 0)
     return outward_slip(g, xi, ts, *velocity, shear_rate) < 0 ? ContactMode::held_stick  // reversal: sticks again
                                                               : ContactMode::held_slip;
-  return ts.norm() > 0 && ts.norm() >= cone ? ContactMode::held_slip : ContactMode::held_stick;
+  return p.on_cone(ts.norm(), g.gap) ? ContactMode::held_slip : ContactMode::held_stick;
 }
 
 ContactMode coulomb_mode_from_state(const PairGeometry& g, const double* stretch, const ContactParameters& p) {
   const Vec3 xi(stretch);
   const double ts = (xi - g.normal * g.normal.dot(xi)).norm();
-  return ts > 0 && ts >= p.cone(g.gap) ? ContactMode::slip : ContactMode::stick;
+  return p.on_cone(ts, g.gap) ? ContactMode::slip : ContactMode::stick;
 }
 
 double coulomb_friction_root(const PairGeometry& g, const double* stretch, ContactMode mode,

@@ -7,14 +7,6 @@
 
 namespace oobleck {
 
-Mat3 unit_rate_of_strain() {
-  Mat3 e = Mat3::Zero();
-  e(0, 2) = e(2, 0) = 0.5;
-  return e;
-}
-
-Vec3 unit_vorticity_rotation() { return {0.0, 0.5, 0.0}; }
-
 ForceBalance::ForceBalance(const ModelParameters& model, std::vector<double> radii, const Box& box,
                            SolverBackend backend)
     : model_(model),
@@ -73,7 +65,7 @@ void ForceBalance::assemble_pairs(const Law& law, const double* x, double strain
   using History = HistoryT<double, H>;
   history_size_ = H;
   history_.resize(H * pairs_.size());
-  const Mat3 e = unit_rate_of_strain();
+  const Mat3 e = imposed_rate_of_strain<double>(1.0);
   Mat6T<double> ii, ij, jj;
   for (std::size_t s = 0; s < pairs_.size(); ++s) {
     const PairSlot& slot = pairs_[s];
@@ -162,21 +154,9 @@ Vec12T<double> ForceBalance::pair_velocity(std::size_t s, const Eigen::VectorXd&
   return v;
 }
 
-void ForceBalance::pair_kinematics(std::size_t s, const Eigen::VectorXd& u, double shear_rate,
-                                   Vec3& relative_velocity, Vec3& surface_rotation) const {
-  const PairSlot& slot = pairs_[s];
-  const Vec3& r = terms_[s].geometry.r;
-  // U∞(x_j + image) − U∞(x_i) = γ̇ r_z x̂ exactly, so the Lees-Edwards shift comes with r.
-  relative_velocity = u.segment<3>(6 * slot.j) - u.segment<3>(6 * slot.i);
-  relative_velocity.x() += shear_rate * r.z();
-  const Vec3 spin = shear_rate * unit_vorticity_rotation();
-  surface_rotation = radii_[slot.i] * (u.segment<3>(6 * slot.i + 3) + spin) +
-                     radii_[slot.j] * (u.segment<3>(6 * slot.j + 3) + spin);
-}
-
 StressComponents ForceBalance::stress(const Eigen::VectorXd& u, double shear_rate) const {
   StressComponents sc;
-  const Mat3 e = shear_rate * unit_rate_of_strain();
+  const Mat3 e = imposed_rate_of_strain<double>(shear_rate);
   for (double a : radii_) sc.einstein += einstein_stresslet(a, e);
   for (std::size_t s = 0; s < pairs_.size(); ++s) {
     const PairTerms& t = terms_[s];

@@ -8,19 +8,12 @@ namespace oobleck {
 
 namespace {
 
-template <class T>
-Mat3T<T> strain_tensor(double shear_rate) {
-  Mat3T<T> e = Mat3T<T>::Zero();
-  e(0, 2) = e(2, 0) = T(0.5 * shear_rate);
-  return e;
-}
-
 // Pair force vector for T-valued separation and history, and velocity v.
 template <class T>
 Vec12T<T> pair_force(const PairTermsT<T>& t, const Vec12T<T>& v, double shear_rate) {
   Vec12T<T> f = t.conservative_force();
   if (t.resistance.active) {
-    f += t.resistance.strain_forcing(strain_tensor<T>(shear_rate), t.geometry.r);
+    f += t.resistance.strain_forcing(imposed_rate_of_strain<T>(shear_rate), t.geometry.r);
     f += t.resistance.force(v);
   }
   return f;

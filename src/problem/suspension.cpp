@@ -157,7 +157,7 @@ void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_r
     const std::size_t o = layout_.displacement(p);
     const double z = reference_positions_[o + 2] + y[o + 2];
     for (int k = 0; k < 3; ++k) ydot[o + k] = c * u[6 * p + k];
-    ydot[o] += z;  // the imposed flow γ̇ z x̂, per unit strain
+    ydot[o] += imposed_velocity_x(z, 1.0);  // the imposed flow, per unit strain
     speed = std::max(speed, u.segment<3>(6 * p).norm());
   }
   std::visit([&](const auto& law) { speed = std::max(speed, history_rates(law, y, u, shear_rate, ydot)); },

@@ -149,10 +149,12 @@ TEST(ForceBalance, pair_across_lees_edwards_boundary_matches_the_same_pair_insid
     EXPECT_NEAR((ua - ub).norm(), 0.0, 1e-12 * ua.norm()) << strain;
     const Mat3 sa = a.stress(ua, 1.0).total(), sb = b.stress(ub, 1.0).total();
     EXPECT_NEAR((sa - sb).norm(), 0.0, 1e-12 * sa.norm()) << strain;
+    // The relative motion production takes (contacts/contact_law.hpp) from the image pair's geometry.
     Vec3 va, wa, vb, wb;
-    a.pair_kinematics(0, ua, 1.0, va, wa);
-    b.pair_kinematics(0, ub, 1.0, vb, wb);
+    pair_motion<double>(a.terms()[0].geometry, a.pair_velocity(0, ua), 1.0, va, wa);
+    pair_motion<double>(b.terms()[0].geometry, b.pair_velocity(0, ub), 1.0, vb, wb);
     EXPECT_NEAR((va - vb).norm(), 0.0, 1e-12) << strain;
+    EXPECT_NEAR((wa - wb).norm(), 0.0, 1e-12) << strain;
   }
 }
 

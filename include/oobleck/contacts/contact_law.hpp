@@ -25,6 +25,7 @@
 #include <string>
 #include <string_view>
 
+#include "oobleck/geometry/simple_shear.hpp"
 #include "oobleck/pairs/pair_geometry.hpp"
 
 namespace oobleck {
@@ -32,6 +33,10 @@ namespace oobleck {
 // The spring-dashpot base every law shares (the normal spring and dashpot also set the
 // squeeze resistance in contact and the DAE scaling): case keys contact.kn, kt, mu,
 // relaxation_time.
+// The cap test every friction law uses, in one place: a displacement of this norm is on or
+// beyond a cap of radius `cap` (so the spring slides along it). Zero displacement never is.
+inline bool on_cap(double norm, double cap) { return norm > 0 && norm >= cap; }
+
 struct ContactParameters {
   double kn = 1e4;                // normal stiffness: F_n = k_n ā (−h)
   double kt = 5e3;                // tangential stiffness: F_t = k_t ā ξ_t
@@ -43,6 +48,9 @@ struct ContactParameters {
   T cone(const T& gap) const {
     return mu * kn * (-gap) / kt;
   }
+  // The Coulomb test: a tangential stretch of this norm at this gap is on or
+  // beyond the cone, so the contact slides (|F_t| = k_t ā |ξ_t| ≥ μ F_n). Zero stretch sticks.
+  bool on_cone(double tangential_stretch, double gap) const { return on_cap(tangential_stretch, cone(gap)); }
 };
 
 // One case key a law owns (section [contact]): its accepted interval and default.
@@ -123,8 +131,8 @@ template <class T>
 void pair_motion(const PairGeometryT<T>& g, const PairVelocityT<T>& velocity, double shear_rate, Vec3T<T>& relative,
                  Vec3T<T>& rotation) {
   relative = velocity.template segment<3>(6) - velocity.template head<3>();
-  relative.x() += shear_rate * g.r.z();  // U∞(x_j + image) − U∞(x_i) = γ̇ r_z x̂
-  const Vec3T<T> spin = Vec3T<T>(T(0), T(0.5 * shear_rate), T(0));
+  relative.x() += imposed_velocity_x(g.r.z(), shear_rate);  // U∞(x_j + image) − U∞(x_i)
+  const Vec3T<T> spin = imposed_rotation<T>(shear_rate);
   rotation = g.ai * (velocity.template segment<3>(3) + spin) + g.aj * (velocity.template tail<3>() + spin);
 }
 

@@ -30,7 +30,7 @@ ContactForceT<T> contact_force(const PairGeometryT<T>& g, const Vec3T<T>& stretc
   Vec3T<T> ft = p.kt * abar * tangential_stretch;
   const T ft_norm2 = ft.squaredNorm();
   const T cap = p.mu * c.normal_force;
-  const bool over_cap = value_of(ft_norm2) > value_of(cap * cap);
+  const bool over_cap = p.on_cone(std::sqrt(value_of(tangential_stretch.squaredNorm())), value_of(g.gap));
   if ((automatic_friction(mode) && over_cap) || (held_sliding(mode) && value_of(ft_norm2) > 0)) {
     c.sliding = true;
     ft *= cap / sqrt(ft_norm2);
@@ -68,8 +68,7 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
   const Vec3T<T> ts = stretch - n * n.dot(stretch);
   const T ts_norm = sqrt(ts.squaredNorm());
   const T cone = p.cone(g.gap);
-  const bool on_cone = value_of(ts_norm) > 0 && value_of(ts_norm) >= value_of(cone);
-  if (held_sliding(mode) ? value_of(ts_norm) > 0 : on_cone) {
+  if (held_sliding(mode) ? value_of(ts_norm) > 0 : p.on_cone(value_of(ts_norm), value_of(g.gap))) {
     const Vec3T<T> dir = ts / ts_norm;
     const T outward = rate.dot(dir);
     if (held_sliding(mode) || value_of(outward) > 0) rate -= outward * dir;
@@ -111,7 +110,29 @@ double coulomb_friction_root(const PairGeometry& g, const double* stretch, Conta
 ContactMode coulomb_after_root(const PairGeometry& g, double* history, int history_size, ContactMode before,
                                int gap_root, int friction_root, const ContactParameters& p);
 
-class CoulombLaw {
+// The stick/slip machine (the free functions above) of every law whose history starts
+// with the tangential stretch, for a history of H values: one copy, inherited.
+template <int H>
+struct CoulombStickSlip {
+  ContactMode held_mode(const PairGeometry& g, const double* history, ContactMode previous,
+                        const PairVelocityT<double>* velocity, double shear_rate, const ContactParameters& p) const {
+    return coulomb_held_mode(g, history, previous, velocity, shear_rate, p);
+  }
+  ContactMode mode_from_state(const PairGeometry& g, const double* history, const ContactParameters& p) const {
+    return coulomb_mode_from_state(g, history, p);
+  }
+  static bool root_needs_velocities(ContactMode mode) { return mode == ContactMode::slip; }
+  double friction_root(const PairGeometry& g, const double* history, ContactMode mode,
+                       const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) const {
+    return coulomb_friction_root(g, history, mode, velocity, shear_rate, p);
+  }
+  ContactMode after_root(const PairGeometry& g, double* history, ContactMode before, int gap_root, int friction_root,
+                         const ContactParameters& p) const {
+    return coulomb_after_root(g, history, H, before, gap_root, friction_root, p);
+  }
+};
+
+class CoulombLaw : public CoulombStickSlip<3> {
  public:
   static constexpr std::string_view name = "coulomb";
   static constexpr std::string_view description = "spring-dashpot contact with Coulomb friction (default)";
@@ -142,24 +163,6 @@ class CoulombLaw {
   void project(const PairGeometry& g, double* history, const ContactParameters& p) const {
     const Vec3 projected = project_stretch(g, Vec3(history), p);
     for (int k = 0; k < 3; ++k) history[k] = projected[k];
-  }
-
-  // The stick/slip machine (see the free functions above).
-  ContactMode held_mode(const PairGeometry& g, const double* history, ContactMode previous,
-                        const PairVelocityT<double>* velocity, double shear_rate, const ContactParameters& p) const {
-    return coulomb_held_mode(g, history, previous, velocity, shear_rate, p);
-  }
-  ContactMode mode_from_state(const PairGeometry& g, const double* history, const ContactParameters& p) const {
-    return coulomb_mode_from_state(g, history, p);
-  }
-  static bool root_needs_velocities(ContactMode mode) { return mode == ContactMode::slip; }
-  double friction_root(const PairGeometry& g, const double* history, ContactMode mode,
-                       const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) const {
-    return coulomb_friction_root(g, history, mode, velocity, shear_rate, p);
-  }
-  ContactMode after_root(const PairGeometry& g, double* history, ContactMode before, int gap_root, int friction_root,
-                         const ContactParameters& p) const {
-    return coulomb_after_root(g, history, history_size, before, gap_root, friction_root, p);
   }
 };
 

@@ -22,7 +22,8 @@
 
 namespace oobleck {
 
-class CoulombRollingLaw {
+// Stick/slip of the sliding friction is the Coulomb law's, on the stretch (first 3 values).
+class CoulombRollingLaw : public CoulombStickSlip<6> {
  public:
   static constexpr std::string_view name = "coulomb_rolling";
   static constexpr std::string_view description = "Coulomb law plus a rolling spring k_r capped at mu_r F_n";
@@ -63,10 +64,11 @@ class CoulombRollingLaw {
     if (!touching(mode, value_of(g.gap))) return c;
     const Vec3T<T>& n = g.normal;
     const Vec3T<T> zeta = history.template tail<3>();
-    Vec3T<T> fr = kr * g.mean_radius() * (zeta - n * n.dot(zeta));
+    const Vec3T<T> zt = zeta - n * n.dot(zeta);
+    Vec3T<T> fr = kr * g.mean_radius() * zt;
     const T fr_norm2 = fr.squaredNorm();
     const T cap = mu_r * c.normal_force;
-    if (value_of(fr_norm2) > value_of(cap * cap)) {
+    if (on_cap(std::sqrt(value_of(zt.squaredNorm())), value_of(rolling_cone(g.gap, p)))) {
       c.rolling_capped = true;
       fr *= cap / sqrt(fr_norm2);
     }
@@ -98,7 +100,7 @@ class CoulombRollingLaw {
     const Vec3T<T> zt = zeta - n * n.dot(zeta);
     const T zt_norm = sqrt(zt.squaredNorm());
     const T cone = rolling_cone(g.gap, p);
-    if (value_of(zt_norm) > 0 && value_of(zt_norm) >= value_of(cone)) {  // on the cap: no outward growth
+    if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: no outward growth
       const Vec3T<T> dir = zt / zt_norm;
       const T outward = rolling.dot(dir);
       if (value_of(outward) > 0) rolling -= outward * dir;
@@ -121,27 +123,9 @@ class CoulombRollingLaw {
     if (g.in_contact()) {
       zeta = Vec3(history + 3) - g.normal * g.normal.dot(Vec3(history + 3));
       const double cone = rolling_cone(g.gap, p), norm = zeta.norm();
-      if (norm > cone) zeta *= (norm > 0 ? cone / norm : 0.0);
+      if (on_cap(norm, cone)) zeta *= cone / norm;  // onto the cap (a no-op on it)
     }
     for (int k = 0; k < 3; ++k) history[k] = stretch[k], history[3 + k] = zeta[k];
-  }
-
-  // Stick/slip of the sliding friction is the Coulomb law's, on the stretch (first 3 values).
-  ContactMode held_mode(const PairGeometry& g, const double* history, ContactMode previous,
-                        const PairVelocityT<double>* velocity, double shear_rate, const ContactParameters& p) const {
-    return coulomb_held_mode(g, history, previous, velocity, shear_rate, p);
-  }
-  ContactMode mode_from_state(const PairGeometry& g, const double* history, const ContactParameters& p) const {
-    return coulomb_mode_from_state(g, history, p);
-  }
-  static bool root_needs_velocities(ContactMode mode) { return mode == ContactMode::slip; }
-  double friction_root(const PairGeometry& g, const double* history, ContactMode mode,
-                       const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) const {
-    return coulomb_friction_root(g, history, mode, velocity, shear_rate, p);
-  }
-  ContactMode after_root(const PairGeometry& g, double* history, ContactMode before, int gap_root, int friction_root,
-                         const ContactParameters& p) const {
-    return coulomb_after_root(g, history, history_size, before, gap_root, friction_root, p);
   }
 };
 

@@ -11,16 +11,13 @@
 
 #include "oobleck/forces/pair_interaction.hpp"
 #include "oobleck/geometry/pair_list.hpp"
+#include "oobleck/geometry/simple_shear.hpp"
 #include "oobleck/linalg/block_sparse.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/stress/stress.hpp"
 #include "oobleck/util/timer.hpp"
 
 namespace oobleck {
-
-// Imposed flow u∞ = γ̇ z x̂ at unit rate: E∞ and Ω∞.
-Mat3 unit_rate_of_strain();
-Vec3 unit_vorticity_rotation();  // Ω∞ = ŷ/2
 
 struct ContactCounts {
   int contacts = 0, frictional = 0, sliding = 0;
@@ -70,9 +67,6 @@ class ForceBalance {
   const double* history(std::size_t s) const { return history_.data() + history_size_ * s; }  // as assembled
   std::size_t history_size() const { return history_size_; }
 
-  // Relative velocity U_j − U_i (image shift included) and a_i Ω_i + a_j Ω_j of slot s.
-  void pair_kinematics(std::size_t s, const Eigen::VectorXd& u, double shear_rate, Vec3& relative_velocity,
-                       Vec3& surface_rotation) const;
   // Pair velocity (U_i, Ω_i, U_j, Ω_j) relative to U∞.
   Vec12T<double> pair_velocity(std::size_t s, const Eigen::VectorXd& u) const;
 
