@@ -1,7 +1,9 @@
 #include "test_support.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include <sys/wait.h>
@@ -26,6 +28,13 @@ std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 int run_binary(const std::vector<std::string>& args, bool wait_for_it, int* child) {

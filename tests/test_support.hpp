@@ -15,6 +15,7 @@ std::filesystem::path source_dir();
 std::filesystem::path shared_data_dir();      // ../shared/data (may be absent)
 std::filesystem::path lfdem_file(const std::string& name);  // empty if ../shared is absent
 std::filesystem::path temp_dir(const std::string& name);   // fresh per call
+std::string read_text(const std::filesystem::path& file);  // the whole file (empty if unreadable)
 
 // Exit code of the oobleck binary run with `args`, its output discarded (-1: killed by a
 // signal). With wait_for_it false it returns 0 at once and the child's pid goes to *child.

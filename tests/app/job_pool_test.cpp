@@ -17,13 +17,6 @@ namespace {
 
 Job shell(const std::string& script, const fs::path& log = {}) { return {"sh", {"/bin/sh", "-c", script}, log}; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
 TEST(JobPool, reports_each_exit_code_and_appends_output_to_the_log) {
@@ -36,7 +29,7 @@ TEST(JobPool, reports_each_exit_code_and_appends_output_to_the_log) {
   EXPECT_EQ(out[0].exit_code, 0);
   EXPECT_EQ(out[1].exit_code, 3);
   EXPECT_EQ(out[2].exit_code, 128 + 9);
-  const std::string text = slurp(log);
+  const std::string text = oobleck::testing::read_text(log);
   EXPECT_NE(text.find("before"), std::string::npos);
   EXPECT_NE(text.find("hello"), std::string::npos);
   EXPECT_NE(text.find("oops"), std::string::npos);
@@ -61,7 +54,7 @@ TEST(JobPool, runs_at_most_k_processes_at_once) {
   for (const auto& o : out) EXPECT_EQ(o.exit_code, 0);
   EXPECT_GT(seconds, 0.55);  // two waves of 0.3 s
   EXPECT_LT(seconds, 3.0);
-  for (int k = 0; k < 4; ++k) EXPECT_LE(std::stoi(slurp(dir / ("seen" + std::to_string(k)))), 2);
+  for (int k = 0; k < 4; ++k) EXPECT_LE(std::stoi(oobleck::testing::read_text(dir / ("seen" + std::to_string(k)))), 2);
 }
 
 TEST(JobPool, starts_nothing_after_an_interrupt_request) {

@@ -19,18 +19,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs `command` with stdout to a file in `dir`: (exit code, stdout).
 std::pair<int, std::string> run(const std::string& command, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt";
   const int status = std::system((command + " > " + out.string() + " 2> " + (dir / "stderr.txt").string()).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, oobleck::testing::read_text(out)};
 }
 
 }  // namespace
@@ -64,7 +57,7 @@ TEST(MethodsCommand, json_holds_each_row_with_its_kind_and_capabilities) {
 }
 
 TEST(MethodsCommand, study_plots_names_no_integrator) {
-  const std::string script = slurp(oobleck::testing::source_dir() / "analysis" / "study_plots.py");
+  const std::string script = oobleck::testing::read_text(oobleck::testing::source_dir() / "analysis" / "study_plots.py");
   ASSERT_FALSE(script.empty());
   for (const IntegratorRow& row : integrator_table()) {
     const std::string name(row.name);
@@ -100,7 +93,7 @@ TEST(PhysicsStudyPlots, draws_a_method_it_only_knows_from_study_json) {
       run(env + "/usr/bin/python3 " + (oobleck::testing::source_dir() / "analysis" / "study_plots.py").string() +
               " convergence " + dir.string(),
           dir);
-  EXPECT_EQ(code, 0) << slurp(dir / "stderr.txt");
-  ASSERT_TRUE(fs::exists(dir / "study.png")) << slurp(dir / "stderr.txt");
+  EXPECT_EQ(code, 0) << oobleck::testing::read_text(dir / "stderr.txt");
+  ASSERT_TRUE(fs::exists(dir / "study.png")) << oobleck::testing::read_text(dir / "stderr.txt");
   EXPECT_GT(fs::file_size(dir / "study.png"), 1000u);
 }

@@ -19,13 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {
   std::ifstream in(file);
   std::string line;
@@ -186,7 +179,7 @@ TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_fai
   // Mark one finished run as interrupted at its start checkpoint: the next sweep resumes it,
   // skips the other finished one and leaves the failed ones alone.
   const fs::path resumed = dir / "out" / "shear_rate0.5_conf-smooth" / "run.h5";
-  ASSERT_TRUE(fs::exists(resumed)) << slurp(dir / "out" / "sweep.csv");
+  ASSERT_TRUE(fs::exists(resumed)) << oobleck::testing::read_text(dir / "out" / "sweep.csv");
   RunRecord r = read_run_file(resumed);
   r.status = "interrupted";
   write_run_file(resumed, r);
@@ -201,10 +194,10 @@ TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_fai
   EXPECT_EQ(action["shear_rate1_conf-overlapping"], RunAction::skip_failed);
   EXPECT_EQ(command_sweep(c), 3);
   EXPECT_EQ(read_run_file(resumed).status, "finished");
-  EXPECT_NE(slurp(resumed.parent_path() / "log.txt").find("resume"), std::string::npos);
+  EXPECT_NE(oobleck::testing::read_text(resumed.parent_path() / "log.txt").find("resume"), std::string::npos);
 
   // A changed case value (same folder names) is noticed, not silently reused.
-  std::string text = slurp(c.grid_file);
+  std::string text = oobleck::testing::read_text(c.grid_file);
   text.replace(text.find("0.002"), 5, "0.004");
   std::ofstream(c.grid_file) << text;
   const Grid changed = load_grid(c.grid_file);
@@ -257,7 +250,7 @@ TEST(Sweep, table_means_equal_the_python_analysis_of_the_same_runs) {
                           (oobleck::testing::source_dir() / "analysis").string() + " " + (dir / "out").string() + " > " +
                           out.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  const nlohmann::json python = nlohmann::json::parse(slurp(out));
+  const nlohmann::json python = nlohmann::json::parse(oobleck::testing::read_text(out));
   const auto rows = read_csv(dir / "out" / "sweep.csv");
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& r : rows) {

@@ -22,13 +22,6 @@ namespace {
 
 const char* kMinimal = "[system]\nn = 8\nphi = 0.3\n[flow]\nshear_rate = 1\n";
 
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A pid no process has: a child that has exited and been reaped.
 pid_t dead_pid() {
   const pid_t pid = fork();
@@ -135,8 +128,8 @@ TEST(AtomicWrite, a_write_past_the_size_limit_fails_leaving_the_old_file_and_no_
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the write did not fail; 2: the error does not say why";
-  EXPECT_EQ(text_of(file), "old");
+  EXPECT_EQ(oobleck::testing::read_text(file), "old");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // no table.csv.tmp<pid>
   oobleck::write_file_atomically(file, "new");
-  EXPECT_EQ(text_of(file), "new");
+  EXPECT_EQ(oobleck::testing::read_text(file), "new");
 }

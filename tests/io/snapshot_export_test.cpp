@@ -43,13 +43,6 @@ Snapshot four_particle_snapshot() {
   return s;
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The value of key="..." or key=value on an extended-XYZ comment line.
 std::string xyz_value(const std::string& line, const std::string& key) {
   const std::size_t at = line.find(key + "=");
@@ -157,7 +150,7 @@ TEST(SnapshotExport, vtk_particles_lists_points_and_radii) {
   const Snapshot s = four_particle_snapshot();
   const fs::path file = oobleck::testing::temp_dir("snapshot_export_particles") / "particles.vtk";
   oobleck::write_vtk_particles(file, s);
-  const std::string text = read_text(file);
+  const std::string text = oobleck::testing::read_text(file);
   EXPECT_EQ(text.rfind("# vtk DataFile Version 3.0\n", 0), 0u);
   EXPECT_NE(text.find("\nASCII\nDATASET POLYDATA\n"), std::string::npos);
 
@@ -178,7 +171,7 @@ TEST(SnapshotExport, vtk_contact_bonds_use_the_minimum_image) {
   const Snapshot s = four_particle_snapshot();
   const fs::path file = oobleck::testing::temp_dir("snapshot_export_contacts") / "contacts.vtk";
   oobleck::write_vtk_contacts(file, s);
-  const std::string text = read_text(file);
+  const std::string text = oobleck::testing::read_text(file);
 
   const auto p = read_values<double>(after_line(text, "POINTS 4 double"), 12);
   const auto lines = read_values<int>(after_line(text, "LINES 2 6"), 6);
@@ -243,7 +236,7 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
   EXPECT_EQ(oobleck::command_export({run_file, dir / "all", "both", std::nullopt}), 0);
   const std::string printed = ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(count_lines(printed), 5) << printed;
-  const std::string trajectory = read_text(dir / "all" / "trajectory.xyz");
+  const std::string trajectory = oobleck::testing::read_text(dir / "all" / "trajectory.xyz");
   EXPECT_EQ(count_lines(trajectory), 2 * (2 + 4));
   EXPECT_NE(trajectory.find("Time=0.8 "), std::string::npos);
   for (int k : {0, 1})
@@ -252,13 +245,13 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
       EXPECT_TRUE(fs::exists(f)) << f;
       EXPECT_NE(printed.find(f.string()), std::string::npos) << printed;
     }
-  EXPECT_NE(read_text(dir / "all" / "snapshot_1_contacts.vtk").find("POINTS 2 double\n"), std::string::npos);
+  EXPECT_NE(oobleck::testing::read_text(dir / "all" / "snapshot_1_contacts.vtk").find("POINTS 2 double\n"), std::string::npos);
 
   // One snapshot in xyz: only snapshot_1.xyz, read back from the run file.
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(oobleck::command_export({run_file, dir / "one", "xyz", 1}), 0);
   EXPECT_EQ(count_lines(::testing::internal::GetCapturedStdout()), 1);
-  const std::string one = read_text(dir / "one" / "snapshot_1.xyz");
+  const std::string one = oobleck::testing::read_text(dir / "one" / "snapshot_1.xyz");
   EXPECT_EQ(count_lines(one), 2 + 4);
   EXPECT_NE(one.find("\nL 5 5 9.5 1.4 1\n"), std::string::npos) << one;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "one"), fs::directory_iterator()), 1);
