@@ -26,3 +26,8 @@ gtest_discover_tests(oobleck_tests
 # The analysis scripts (analysis/, Python with Debian's numpy, h5py, matplotlib) make their figures.
 add_test(NAME analysis_scripts_make_their_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/analysis_scripts_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis)
 set_tests_properties(analysis_scripts_make_their_figures PROPERTIES LABELS unit TIMEOUT 300)
+
+# The layer order, the 600-line file and 80-line function limits of docs/architecture.md: a new violation fails the suite.
+add_test(NAME architecture_layers_and_sizes
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture_layers_and_sizes PROPERTIES LABELS unit TIMEOUT 60)
