@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/geometry/packing.hpp"
+#include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/stress/contact_network.hpp"
 #include "oobleck/util/errors.hpp"
@@ -53,7 +54,12 @@ double event_strain(double t0, double interval, long k) { return t0 + static_cas
 }  // namespace
 
 Configuration initial_configuration(const CaseParameters& p) {
-  if (!p.system.configuration.empty()) return read_configuration(p.system.configuration);
+  if (!p.system.configuration.empty()) {
+    Configuration c = read_configuration(p.system.configuration);
+    check_configuration_fits(p, c, "system.configuration = " + p.system.configuration.string());
+    return c;
+  }
+  check_generated_box_fits(p);
   PackingOptions o;
   o.n = p.system.n;
   o.phi = p.system.phi;
@@ -97,10 +103,14 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
     if (!(*strain > r.checkpoint->strain - r.start_strain))
       throw InputError(fmt::format("--strain {} must exceed the strain already done ({})", *strain,
                                    r.checkpoint->strain - r.start_strain));
+    if (!std::isfinite(*strain))  // inf ran forever, and its case (run.strain = inf) does not read back
+      throw InputError(fmt::format("--strain {} is not finite (accepted: a finite strain above {}, the strain done)",
+                                   *strain, r.checkpoint->strain - r.start_strain));
     r.parameters.run.strain = *strain;
     r.end_strain = r.start_strain + *strain;
   }
   const Checkpoint& c = *r.checkpoint;
+  check_configuration_fits(r.parameters, c.configuration, "the checkpoint's configuration");
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
   s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.history, c.time);

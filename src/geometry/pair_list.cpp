@@ -62,7 +62,8 @@ void PairList::build_brute_force(const std::vector<Vec3>& x, const std::vector<d
 
 void PairList::build_cells(const std::vector<Vec3>& x, const std::vector<double>& radii, const Box& box,
                            double strain, double cell_min) {
-  const CellList cells(box, x, cell_min);
+  // At most one cell per particle: a dilute box (side 1e5, 100 spheres) asked for 3e13 cells (SIGSEGV).
+  const CellList cells(box, x, cell_min, std::max<long>(27, static_cast<long>(x.size())));
   const int n = static_cast<int>(x.size());
   for (int i = 0; i < n; ++i)
     cells.for_each_candidate(i, strain, [&](int j, const Vec3i&) {

@@ -411,13 +411,26 @@ void check_law_keys(const GivenKeys& given, const CaseParameters& p) {
       for (const ContactLawInfo& other : contact_laws())
         for (const LawKey& k : other.keys)
           if (k.name == name) owners.push_back(other.name);
-      fail(given.where_of("contact." + name), fmt::format("contact.{} belongs to contact.law = {}, not {}", name,
-                                                          join(owners, " or "), p.contact.law));
+      fail(given.where_of("contact." + name),
+           fmt::format("contact.{} belongs to contact.law = {}, not {}", name, join(owners, " or "), p.contact.law));
     }
   }
 }
 
 }  // namespace
+
+// The pair laws taper over [max_gap - cutoff_width, max_gap]: a width beyond max_gap would taper
+// below contact (measured: eta_r 13.8 -> 2.25 with cutoff_width 1 > max_gap 0.5).
+void check_taper_within_range(const GivenKeys& given, const CaseParameters& p) {
+  const HydrodynamicsParameters& h = p.hydrodynamics;
+  if (h.cutoff_width <= h.max_gap) return;
+  const std::string key =
+      given.has("hydrodynamics.cutoff_width") ? "hydrodynamics.cutoff_width" : "hydrodynamics.max_gap";
+  fail(given.has(key) ? given.where_of(key) : given.section_or_file("hydrodynamics"),
+       fmt::format("hydrodynamics.cutoff_width = {} exceeds hydrodynamics.max_gap = {}: the taper of the pair range "
+                   "would reach below contact (accepted: cutoff_width <= max_gap)",
+                   number_text(h.cutoff_width), number_text(h.max_gap)));
+}
 
 CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
                           const std::vector<std::string>& overrides) {
@@ -432,6 +445,7 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   check_configuration_source(given);
   if (given.has("system.configuration")) resolve_configuration(given, case_folder, p);
   check_law_keys(given, p);
+  check_taper_within_range(given, p);
   if (const auto conflict = integrator_key_conflict(p.integrator, p.flow.control == FlowControl::rate))
     fail(given.has(conflict->key) ? given.where_of(conflict->key) : given.section_or_file("integrator"),
          conflict->message);

@@ -12,6 +12,7 @@
 
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/io/case_file_fit.hpp"
 
 namespace oobleck::case_schema {
 
@@ -37,6 +38,11 @@ std::string KeySpec::dotted() const {
 }
 
 namespace {
+
+// The largest shear_rate / stress (F_R* units): the dynamics is in hydrodynamic units at this
+// scale, but the reported stress eta_r x rate overflows near 1e308 (1e308 gave inf, "finished");
+// above 1e12 the repulsion (1/rate) is below 1e-12 of the drag: the case is the repulsion-free one.
+constexpr double kMaxFlowScale = 1e12;
 
 Bounds above(double lo) { return {lo, std::nullopt, true, false}; }
 Bounds at_least(double lo) { return {lo, std::nullopt, false, false}; }
@@ -151,7 +157,8 @@ const std::vector<KeySpec>& specs() {
     t.back().fetch = [](const CaseParameters& p) { return value_of(p.system.configuration); };
     t.push_back(only_if(
         integer(
-            "system", "n", at_least(2), "generate: particle count", [](auto& p) -> auto& { return p.system.n; }),
+            "system", "n", from_to(2, kMaxGeneratedParticles),
+            "generate: particle count (memory: ~0.4 MB each in a run)", [](auto& p) -> auto& { return p.system.n; }),
         generated));
     t.push_back(only_if(real(
                             "system", "phi", above_up_to(0, 0.64), "generate: volume fraction",
@@ -166,12 +173,13 @@ const std::vector<KeySpec>& specs() {
     t.push_back(choice(
         "system", "box", {"cubic", "slab"}, "slab: shear plane square, depth half",
         [](auto& p) -> auto& { return p.system.box; }));
+    t.push_back(
+        only_if(real(
+                    "flow", "shear_rate", above_up_to(0, kMaxFlowScale), "rate control: 6 pi eta0 a1^2 gammadot / F_R*",
+                    [](auto& p) -> auto& { return p.flow.shear_rate; }),
+                rate_control));
     t.push_back(only_if(real(
-                            "flow", "shear_rate", above(0), "rate control: 6 pi eta0 a1^2 gammadot / F_R*",
-                            [](auto& p) -> auto& { return p.flow.shear_rate; }),
-                        rate_control));
-    t.push_back(only_if(real(
-                            "flow", "stress", above(0), "stress control: eta_r times the rate",
+                            "flow", "stress", above_up_to(0, kMaxFlowScale), "stress control: eta_r times the rate",
                             [](auto& p) -> auto& { return p.flow.stress; }),
                         stress_control));
     t.push_back(choice(

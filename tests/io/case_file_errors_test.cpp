@@ -80,7 +80,7 @@ TEST(CaseFile, wrong_type_names_the_expected_type) {
 
 TEST(CaseFile, out_of_range_names_the_accepted_range) {
   const std::string rate = parse_error("[system]\nn = 16\nphi = 0.3\n\n\n[flow]\nshear_rate = -1\n");
-  EXPECT_EQ(rate, "case.toml:7: flow.shear_rate = -1 is out of range (accepted: > 0)");
+  EXPECT_EQ(rate, "case.toml:7: flow.shear_rate = -1 is out of range (accepted: > 0 and <= 1000000000000)");
   const auto range_of = [](const std::string& section, const std::string& line) {
     return parse_error(minimal_with(section, line));
   };
@@ -99,9 +99,9 @@ TEST(CaseFile, out_of_range_names_the_accepted_range) {
   EXPECT_EQ(range_of("run", "output_interval = nan"),
             "case.toml:8: run.output_interval = nan is out of range (accepted: > 0)");
   EXPECT_EQ(parse_error("[system]\nn = 1\nphi = 0.3\n[flow]\nshear_rate = 1\n"),
-            "case.toml:2: system.n = 1 is out of range (accepted: >= 2)");
+            "case.toml:2: system.n = 1 is out of range (accepted: 2 to 100000)");
   EXPECT_EQ(parse_error("[system]\nn = 3000000000\nphi = 0.3\n[flow]\nshear_rate = 1\n"),
-            "case.toml:2: system.n = 3000000000 is out of range (accepted: >= 2, at most 2147483647)");
+            "case.toml:2: system.n = 3000000000 is out of range (accepted: 2 to 100000)");
   EXPECT_EQ(parse_error("[system]\nn = 16\nphi = 0.7\n[flow]\nshear_rate = 1\n"),
             "case.toml:3: system.phi = 0.7 is out of range (accepted: > 0 and <= 0.64)");
   EXPECT_EQ(parse_error("[system]\nn = 16\nphi = 0.3\nseed = -1\n[flow]\nshear_rate = 1\n"),
