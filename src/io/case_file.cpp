@@ -17,6 +17,7 @@
 #include "case_schema.hpp"
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -419,6 +420,22 @@ void check_law_keys(const GivenKeys& given, const CaseParameters& p) {
 
 }  // namespace
 
+// A generated bidisperse case needs one large sphere: n_large = round(n / (1 + size_ratio^3))
+// (geometry/packing.hpp) was 0 for size_ratio 3 at n = 12, and the case ran monodisperse.
+void check_large_species_present(const GivenKeys& given, const CaseParameters& p) {
+  if (given.has("system.configuration") || p.system.size_ratio == 1) return;
+  const double cube = p.system.size_ratio * p.system.size_ratio * p.system.size_ratio;
+  if (std::lround(p.system.n / (1 + cube)) > 0) return;
+  const double smallest = std::ceil((1 + cube) / 2);
+  const std::string more = smallest <= kMaxGeneratedParticles
+                               ? fmt::format("system.n >= {} at this size_ratio", number_text(smallest))
+                               : fmt::format("no system.n up to {} at this size_ratio", kMaxGeneratedParticles);
+  fail(given.where_of(given.has("system.size_ratio") ? "system.size_ratio" : "system.n"),
+       fmt::format("system.size_ratio = {} with system.n = {} generates no large sphere (round(n / (1 + size_ratio^3)) "
+                   "= 0): the case would be monodisperse (accepted: {}, or size_ratio = 1)",
+                   number_text(p.system.size_ratio), p.system.n, more));
+}
+
 // The pair laws taper over [max_gap - cutoff_width, max_gap]: a width beyond max_gap would taper
 // below contact (measured: eta_r 13.8 -> 2.25 with cutoff_width 1 > max_gap 0.5).
 void check_taper_within_range(const GivenKeys& given, const CaseParameters& p) {
@@ -443,6 +460,7 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   CaseParameters p = stored_values(given);
   p.flow.control = flow_control(given);
   check_configuration_source(given);
+  check_large_species_present(given, p);
   if (given.has("system.configuration")) resolve_configuration(given, case_folder, p);
   check_law_keys(given, p);
   check_taper_within_range(given, p);

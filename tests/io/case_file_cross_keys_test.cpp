@@ -78,3 +78,13 @@ TEST(CaseFileCrossKeys, a_particle_count_beyond_memory_is_out_of_range) {
             "case.toml:2: system.n = 123456789 is out of range (accepted: 2 to 100000)");
   EXPECT_EQ(parse_case(kMinimal, "c.toml", {"system.n=100000"}).system.n, 100000);
 }
+
+// Found here: size_ratio 3 at n = 12 gave round(12 / 28) = 0 large spheres, a monodisperse run.
+TEST(CaseFileCrossKeys, a_generated_bidisperse_case_without_a_large_sphere_is_refused) {
+  EXPECT_EQ(parse_error("[system]\nn = 12\nphi = 0.3\nsize_ratio = 3\n[flow]\nshear_rate = 1\n"),
+            "case.toml:4: system.size_ratio = 3 with system.n = 12 generates no large sphere (round(n / (1 + "
+            "size_ratio^3)) = 0): the case would be monodisperse (accepted: system.n >= 14 at this size_ratio, or "
+            "size_ratio = 1)");
+  EXPECT_EQ(parse_case("[system]\nn = 14\nphi = 0.3\nsize_ratio = 3\n[flow]\nshear_rate = 1\n", "c.toml").system.n, 14);
+  EXPECT_EQ(parse_case("[system]\nn = 2\nphi = 0.3\nsize_ratio = 1\n[flow]\nshear_rate = 1\n", "c.toml").system.n, 2);
+}
