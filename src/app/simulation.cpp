@@ -10,7 +10,9 @@
 #include <fmt/format.h>
 
 #include "oobleck/geometry/packing.hpp"
+#include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/io/configuration_io.hpp"
+#include "oobleck/io/hdf5.hpp"
 #include "oobleck/stress/contact_network.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
@@ -53,7 +55,12 @@ double event_strain(double t0, double interval, long k) { return t0 + static_cas
 }  // namespace
 
 Configuration initial_configuration(const CaseParameters& p) {
-  if (!p.system.configuration.empty()) return read_configuration(p.system.configuration);
+  if (!p.system.configuration.empty()) {
+    Configuration c = read_configuration(p.system.configuration);
+    check_configuration_fits(p, c, "system.configuration = " + p.system.configuration.string());
+    return c;
+  }
+  check_generated_box_fits(p);
   PackingOptions o;
   o.n = p.system.n;
   o.phi = p.system.phi;
@@ -97,10 +104,14 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
     if (!(*strain > r.checkpoint->strain - r.start_strain))
       throw InputError(fmt::format("--strain {} must exceed the strain already done ({})", *strain,
                                    r.checkpoint->strain - r.start_strain));
+    if (!std::isfinite(*strain))  // inf ran forever, and its case (run.strain = inf) does not read back
+      throw InputError(fmt::format("--strain {} is not finite (accepted: a finite strain above {}, the strain done)",
+                                   *strain, r.checkpoint->strain - r.start_strain));
     r.parameters.run.strain = *strain;
     r.end_strain = r.start_strain + *strain;
   }
   const Checkpoint& c = *r.checkpoint;
+  check_configuration_fits(r.parameters, c.configuration, "the checkpoint's configuration");
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
   s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.history, c.time);
@@ -109,6 +120,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
   s->integrator_ = make_integrator(r.parameters.integrator, *s->problem_, c.strain);
   s->base_stats_ = c.stats;
+  s->saved_checkpoint_ = c.strain;  // what the file on disk holds until the first save
   s->next_output_ = c.next_output;
   s->next_snapshot_ = c.next_snapshot;
   s->next_checkpoint_ = c.next_checkpoint;
@@ -183,7 +195,9 @@ IntegratorStats Simulation::current_stats() const {
 
 void Simulation::save() {
   record_.stats = current_stats();
-  if (options_.write_file) write_run_file(options_.run_file, record_);
+  if (!options_.write_file) return;
+  write_run_file(options_.run_file, record_);
+  saved_checkpoint_ = record_.checkpoint ? std::optional<double>(record_.checkpoint->strain) : std::nullopt;
 }
 
 void Simulation::progress(double t, bool final) {
@@ -209,6 +223,22 @@ void Simulation::progress(double t, bool final) {
 }
 
 int Simulation::run() {
+  try {
+    return advance_to_end();
+  } catch (const hdf5::Error& e) {
+    // Disk full, a size limit, an I/O error: nothing more can be saved; the file on disk is the
+    // last one written whole (write_run_file replaces it all or nothing).
+    const std::string file = options_.run_file.string();
+    const std::string kept =
+        saved_checkpoint_ ? fmt::format("{} keeps the checkpoint at strain {:.6g}: `oobleck restart {}` continues from "
+                                        "it once there is room",
+                                        file, *saved_checkpoint_ - record_.start_strain, file)
+                          : fmt::format("nothing was written to {}", file);
+    throw std::runtime_error(fmt::format("cannot save the run: {}; {}", e.description(), kept));
+  }
+}
+
+int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
   const RunParameters& rp = record_.parameters.run;
   const double t0 = record_.start_strain, t_end = record_.end_strain;
