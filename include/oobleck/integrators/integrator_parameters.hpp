@@ -1,5 +1,5 @@
 // The integrator's settings, as the case file's [integrator] table gives them (validated by
-// io/case_file.cpp). Not the integrators themselves (registry.hpp lists those).
+// the case schema, src/io/case_schema.cpp). Not the integrators themselves (registry.hpp lists those).
 #pragma once
 
 #include <optional>
