@@ -25,7 +25,8 @@ How to read the figures:
                a flat line is a stiffness-independent branch, slope ~1 a branch set by the
                contact springs. (b) overlaps in % of the mean radius (mean over contacts,
                mean and peak of the largest). (c) contacts per particle and frictional
-               fraction.
+               fraction. (d) η_r against 1/k_n with the linear fit and its intercept, the
+               hard-sphere limit, and whether the levels are asymptotic (study.json).
   crosscheck   (a) RMS distance between the two trajectories against strain (log scale) with
                the fitted exponential; (b) both η_r series; (c) each steady mean's
                difference in combined standard errors, the agreement threshold dashed.
@@ -160,7 +161,7 @@ def convergence(folder, rows, result):
 
 
 def stiffness(folder, rows, result):
-    fig, (a, b, c) = plt.subplots(1, 3, figsize=(14, 4.3))
+    fig, (a, b, c, d) = plt.subplots(1, 4, figsize=(18, 4.3))
     rows = [r for r in rows if r.get("status") == "finished"]
     kn = [r["kn"] for r in rows]
 
@@ -198,9 +199,28 @@ def stiffness(folder, rows, result):
                 color="C3", capsize=3, label="frictional fraction")
     c2.set_ylabel("frictional fraction", color="C3")
     c2.set_ylim(-0.05, 1.05)
+    hard_sphere_panel(d, rows, err("viscosity"), result.get("hard_sphere", {}))
     fig.suptitle(f"Stiffness: {os.path.basename(result.get('case', ''))}: {result.get('verdict', '')}", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def hard_sphere_panel(ax, rows, eta_err, hard_sphere):
+    """(d) η_r against 1/k_n, the fitted line Q_0 + c/k_n and its intercept: the hard-sphere limit."""
+    inv = [1 / r["kn"] for r in rows]
+    ax.errorbar(inv, [r["viscosity"] for r in rows], yerr=eta_err, fmt="o", capsize=3, label="η_r")
+    fit = hard_sphere.get("limits", {}).get("viscosity", {})
+    value, slope = fit.get("value"), fit.get("slope_in_inverse_kn")
+    if value is not None and slope is not None and inv:
+        xs = [0, max(inv)]
+        ax.plot(xs, [value + slope * x for x in xs], "-", color="C1", label="linear fit")
+        ax.errorbar([0], [value], yerr=[fit.get("error") or 0], fmt="*", ms=10, color="C1", capsize=3,
+                    label=f"1/k_n → 0: {value:.4g} ± {(fit.get('error') or math.nan):.2g}")
+    ax.set_xlim(left=-0.02 * max(inv, default=1))
+    ax.set_xlabel("1/k_n")
+    ax.set_ylabel("steady η_r")
+    ax.set_title(f"regime: {hard_sphere.get('asymptotic', 'undetermined')}", fontsize=9)
+    ax.legend(fontsize=8)
 
 
 def crosscheck(folder, rows, result):

@@ -71,6 +71,52 @@ StiffnessVerdict verdict_of(const StiffnessAnalysis& a) {
   return independent ? StiffnessVerdict::independent : StiffnessVerdict::dependent;
 }
 
+// Each steady quantity against x = 1/k_n over the finished levels, weighted by its error bars.
+void fit_hard_sphere_limits(const StiffnessPlan& plan, StiffnessAnalysis& a) {
+  const std::pair<const char*, SteadyMean StiffnessLevel::*> quantities[] = {
+      {"viscosity", &StiffnessLevel::viscosity},
+      {"viscosity_contact", &StiffnessLevel::viscosity_contact},
+      {"N1", &StiffnessLevel::n1},
+      {"N2", &StiffnessLevel::n2},
+      {"contacts_per_particle", &StiffnessLevel::contacts},
+      {"frictional_contacts_per_particle", &StiffnessLevel::frictional}};
+  for (const auto& [name, member] : quantities) {
+    std::vector<double> x, y, sigma;
+    for (std::size_t k = 0; k < a.levels.size(); ++k) {
+      const SteadyMean& m = a.levels[k].*member;
+      if (a.levels[k].status != "finished" || !std::isfinite(m.mean)) continue;
+      x.push_back(1 / plan.levels[k].kn), y.push_back(m.mean), sigma.push_back(m.error);
+    }
+    if (x.size() >= 2) a.limits.push_back({name, weighted_line(x, y, sigma)});
+  }
+}
+
+// Linear in the overlap: overlaps ∝ 1/k_n, and η_r on a straight line in 1/k_n within its errors.
+AsymptoticCheck asymptotic_check(const StiffnessAnalysis& a) {
+  AsymptoticCheck c;
+  const HardSphereLimit* eta = a.limit("viscosity");
+  if (!std::isfinite(a.overlap_slope)) {
+    c.reason = "no contact overlaps measured (no contacts in the snapshots)";
+  } else if (std::abs(a.overlap_slope + 1) > AsymptoticCheck::overlap_slope_tolerance) {
+    c.verdict = AsymptoticVerdict::not_asymptotic;
+    c.reason = fmt::format("overlaps scale as k_n^{:.2f}, not k_n^-1 (within {:g})", a.overlap_slope,
+                           AsymptoticCheck::overlap_slope_tolerance);
+  } else if (!eta || !std::isfinite(eta->fit.reduced_chi2)) {
+    c.reason = fmt::format("overlaps scale as k_n^{:.2f}, but a straight line in 1/k_n needs 3 or more finished "
+                           "levels with error bars to be tested",
+                           a.overlap_slope);
+  } else if (eta->fit.reduced_chi2 > AsymptoticCheck::max_reduced_chi2) {
+    c.verdict = AsymptoticVerdict::not_asymptotic;
+    c.reason = fmt::format("η_r is not linear in 1/k_n: reduced χ² {:.3g} > {:g}", eta->fit.reduced_chi2,
+                           AsymptoticCheck::max_reduced_chi2);
+  } else {
+    c.verdict = AsymptoticVerdict::asymptotic;
+    c.reason = fmt::format("overlaps scale as k_n^{:.2f} and η_r is linear in 1/k_n (reduced χ² {:.3g})",
+                           a.overlap_slope, eta->fit.reduced_chi2);
+  }
+  return c;
+}
+
 }  // namespace
 
 void check_stiffness_study(const StiffnessStudy& s) {
@@ -106,6 +152,7 @@ StiffnessLevel measure_stiffness_level(const RunRecord& r, double skip_fraction,
   l.viscosity = get("viscosity");
   l.viscosity_contact = get("viscosity_contact");
   l.n1 = get("N1");
+  l.n2 = get("N2");
   l.pressure = get("pressure");
   l.contacts = get("contacts_per_particle");
   l.frictional = get("frictional_contacts_per_particle");
@@ -147,41 +194,53 @@ StiffnessAnalysis analyse_stiffness(const StiffnessPlan& plan, const std::vector
       ox.push_back(plan.levels[k].kn), oy.push_back(a.levels[k].contact_overlap_mean);
   a.overlap_slope = log_log_slope(ox, oy);
   a.verdict = verdict_of(a);
+  fit_hard_sphere_limits(plan, a);
+  a.asymptotic = asymptotic_check(a);
   return a;
+}
+
+LineFit weighted_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
+  bool weighted = true;
+  for (double s : sigma) weighted = weighted && s > 0 && std::isfinite(s);
+  auto weight = [&](std::size_t k) { return weighted ? 1 / (sigma[k] * sigma[k]) : 1.0; };
+  auto usable = [&](std::size_t k) { return std::isfinite(x[k]) && std::isfinite(y[k]); };
+  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  LineFit fit;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (!usable(k)) continue;
+    const double w = weight(k);
+    sw += w, sx += w * x[k], sy += w * y[k], sxx += w * x[k] * x[k], sxy += w * x[k] * y[k], ++fit.points;
+  }
+  const double d = sw * sxx - sx * sx;
+  if (fit.points < 2 || !(d > 0)) return fit;
+  fit.slope = (sw * sxy - sx * sy) / d;
+  fit.intercept = (sy - fit.slope * sx) / sw;
+  double chi2 = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (usable(k)) chi2 += weight(k) * std::pow(y[k] - fit.intercept - fit.slope * x[k], 2);
+  // Covariance (Σw)^-1 structure of the normal equations: var b = Σw/d, var a = Σwx²/d.
+  double scale = 1;
+  if (fit.points > 2) {
+    fit.reduced_chi2 = chi2 / static_cast<double>(fit.points - 2);
+    if (!weighted || fit.reduced_chi2 > 1) scale = std::sqrt(fit.reduced_chi2);
+  } else if (!weighted) {
+    scale = nan;  // unweighted through two points: no error
+  }
+  fit.slope_error = std::sqrt(sw / d) * scale;
+  fit.intercept_error = std::sqrt(sxx / d) * scale;
+  return fit;
 }
 
 std::pair<double, double> weighted_slope(const std::vector<double>& x, const std::vector<double>& y,
                                          const std::vector<double>& sigma) {
-  bool weighted = true;
-  for (double s : sigma) weighted = weighted && s > 0 && std::isfinite(s);
-  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
-    const double w = weighted ? 1 / (sigma[k] * sigma[k]) : 1.0;
-    sw += w, sx += w * x[k], sy += w * y[k], sxx += w * x[k] * x[k], sxy += w * x[k] * y[k], ++n;
-  }
-  if (n < 2) return {nan, nan};
-  const double d = sw * sxx - sx * sx;
-  if (!(d > 0)) return {nan, nan};
-  const double b = (sw * sxy - sx * sy) / d, a = (sy - b * sx) / sw;
-  double chi2 = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
-    const double w = weighted ? 1 / (sigma[k] * sigma[k]) : 1.0;
-    chi2 += w * (y[k] - a - b * x[k]) * (y[k] - a - b * x[k]);
-  }
-  double err = std::sqrt(sw / d);
-  if (n > 2) {
-    const double reduced = chi2 / static_cast<double>(n - 2);
-    if (!weighted)
-      err *= std::sqrt(reduced);
-    else if (reduced > 1)
-      err *= std::sqrt(reduced);
-  } else if (!weighted) {
-    err = nan;
-  }
-  return {b, err};
+  const LineFit fit = weighted_line(x, y, sigma);
+  return {fit.slope, fit.slope_error};
+}
+
+const HardSphereLimit* StiffnessAnalysis::limit(std::string_view quantity) const {
+  for (const HardSphereLimit& l : limits)
+    if (l.quantity == quantity) return &l;
+  return nullptr;
 }
 
 }  // namespace oobleck

@@ -27,6 +27,7 @@ CsvTable stiffness_table(const StiffnessPlan& plan, const StiffnessAnalysis& a) 
     csv.set("viscosity", l.viscosity);
     csv.set("viscosity_contact", l.viscosity_contact);
     csv.set("N1", l.n1);
+    csv.set("N2", l.n2);
     csv.set("pressure", l.pressure);
     csv.set("contacts_per_particle", l.contacts);
     csv.set("frictional_contacts_per_particle", l.frictional);
@@ -51,6 +52,7 @@ nlohmann::json level_json(const StiffnessLevelPlan& p, const StiffnessLevel& l) 
           {"status", l.status},
           {"viscosity", json_mean(l.viscosity)},
           {"N1", json_mean(l.n1)},
+          {"N2", json_mean(l.n2)},
           {"contacts_per_particle", json_mean(l.contacts)},
           {"frictional_fraction",
            {{"mean", json_number(l.frictional_fraction)}, {"error", json_number(l.frictional_fraction_err)}}},
@@ -88,6 +90,43 @@ std::string verdict_text(const StiffnessPlan& plan, const StiffnessAnalysis& a) 
   return {};
 }
 
+std::string_view asymptotic_name(AsymptoticVerdict v) {
+  switch (v) {
+    case AsymptoticVerdict::asymptotic:
+      return "asymptotic";
+    case AsymptoticVerdict::not_asymptotic:
+      return "not_asymptotic";
+    case AsymptoticVerdict::undetermined:
+      break;
+  }
+  return "undetermined";
+}
+
+// The hard-sphere limits (intercepts at 1/k_n = 0) with their fits, and the regime check.
+nlohmann::json hard_sphere_json(const StiffnessAnalysis& a) {
+  nlohmann::json limits = nlohmann::json::object();
+  for (const HardSphereLimit& l : a.limits)
+    limits[l.quantity] = {{"value", json_number(l.fit.intercept)},
+                          {"error", json_number(l.fit.intercept_error)},
+                          {"slope_in_inverse_kn", json_number(l.fit.slope)},
+                          {"slope_error", json_number(l.fit.slope_error)},
+                          {"reduced_chi2", json_number(l.fit.reduced_chi2)},
+                          {"levels", l.fit.points}};
+  return {{"limits", limits},
+          {"asymptotic", asymptotic_name(a.asymptotic.verdict)},
+          {"asymptotic_reason", a.asymptotic.reason}};
+}
+
+// "η_r → 12.3 ± 0.4, N1 → ..." over the limits that have an error.
+std::string hard_sphere_text(const StiffnessAnalysis& a) {
+  std::vector<std::string> parts;
+  for (const HardSphereLimit& l : a.limits)
+    parts.push_back(fmt::format("{} → {} ± {}", l.quantity, number(l.fit.intercept, 4), number(l.fit.intercept_error, 2)));
+  if (parts.empty()) return "no hard-sphere limit (fewer than two finished levels)";
+  return fmt::format("hard-sphere limit (1/k_n → 0, linear fit): {}; regime: {} ({})", fmt::join(parts, ", "),
+                     asymptotic_name(a.asymptotic.verdict), a.asymptotic.reason);
+}
+
 nlohmann::json stiffness_json(const StiffnessPlan& plan, const StiffnessAnalysis& a, const StudyContext& c) {
   nlohmann::json result;
   result["study"] = "stiffness";
@@ -104,6 +143,7 @@ nlohmann::json stiffness_json(const StiffnessPlan& plan, const StiffnessAnalysis
   result["largest_deviation_sigmas"] = json_number(a.finished >= 2 ? a.largest_deviation : nan);
   result["stiffness_independent"] = a.independent();
   result["verdict"] = verdict_text(plan, a);
+  result["hard_sphere"] = hard_sphere_json(a);
   return result;
 }
 
@@ -119,9 +159,9 @@ std::string stiffness_summary(const StiffnessPlan& plan, const StiffnessAnalysis
   return fmt::format(
       "Stiffness study of {} (k_n = {}, k_t = {}, scaled together) over strain {}, steady means over the last {:g} % "
       "of "
-      "each run: {}. Overlaps scale as k_n^{}. Verdict: {}.",
+      "each run: {}. Overlaps scale as k_n^{}. Verdict: {}. The {}.",
       case_name, number(plan.kn, 4), number(plan.kt, 4), number(plan.window), 100 * (1 - skip_fraction),
-      fmt::join(rows, "; "), number(a.overlap_slope, 2), verdict_text(plan, a));
+      fmt::join(rows, "; "), number(a.overlap_slope, 2), verdict_text(plan, a), hard_sphere_text(a));
 }
 
 StudyDocument stiffness_study(const StiffnessStudy& s) {

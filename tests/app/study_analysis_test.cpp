@@ -205,3 +205,84 @@ TEST(StiffnessAnalysis, weighted_slope_of_an_exact_line_has_the_error_its_weight
   EXPECT_NEAR(two, 1, 1e-12);
   EXPECT_TRUE(std::isnan(two_error)) << "unweighted through two points: no error";
 }
+
+namespace {
+
+// A stiffness plan at these k_n whose runs have η_r = η_0 + c/k_n (with a small wiggle for error
+// bars) and two spheres overlapping by `overlap(k_n)` (in units of the mean radius) in each snapshot.
+struct StiffnessLevels {
+  StiffnessPlan plan;
+  std::vector<StudyRun> runs;
+};
+template <class Viscosity, class Overlap>
+StiffnessLevels stiffness_levels(const std::vector<double>& kn, Viscosity eta, Overlap overlap) {
+  StiffnessLevels s;
+  s.plan.window = 1, s.plan.kn = kn.front(), s.plan.kt = kn.front() / 2;
+  for (double k : kn) {
+    s.plan.levels.push_back({k / kn.front(), k, k / 2, {}});
+    std::vector<double> strain, viscosity, n2;
+    for (int row = 0; row < 64; ++row) {
+      strain.push_back(row / 64.0);
+      viscosity.push_back(eta(k) + 1e-3 * std::sin(1.7 * row));
+      n2.push_back(-0.5 * eta(k) + 1e-3 * std::cos(2.3 * row));
+    }
+    RunRecord r = record(strain, {{"viscosity", viscosity}, {"N2", n2}});
+    for (double at : {0.6, 0.8, 1.0}) {
+      Snapshot snap = snapshot(at, {Vec3(4, 5, 5), Vec3(6 - overlap(k), 5, 5)});
+      snap.contacts.push_back(ContactRecord{0, 1, 0.0, Vec3::Zero(), Vec3::Zero(), false});
+      r.snapshots.push_back(snap);
+    }
+    s.runs.push_back(study_run("level", r));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(StiffnessAnalysis, a_viscosity_linear_in_the_compliance_extrapolates_to_its_hard_sphere_value) {
+  const auto eta = [](double kn) { return 40 + 2e5 / kn; };  // η_0 = 40
+  const auto overlap = [](double kn) { return 30 / kn; };     // ∝ 1/k_n: the asymptotic regime
+  const StiffnessLevels s = stiffness_levels({1e4, 3e4, 1e5, 3e5}, eta, overlap);
+  const StiffnessAnalysis a = analyse_stiffness(s.plan, s.runs, 0.5, 8);
+  ASSERT_NE(a.limit("viscosity"), nullptr);
+  const LineFit& fit = a.limit("viscosity")->fit;
+  EXPECT_EQ(fit.points, 4u);
+  EXPECT_NEAR(fit.intercept, 40, 3 * fit.intercept_error + 1e-9);
+  EXPECT_NEAR(fit.slope, 2e5, 0.01 * 2e5);
+  EXPECT_GT(fit.intercept_error, 0);
+  EXPECT_LT(fit.intercept_error, 0.01);  // the wiggle's standard error, not the 20-unit spread of the levels
+  ASSERT_NE(a.limit("N2"), nullptr);
+  EXPECT_NEAR(a.limit("N2")->fit.intercept, -20, 3 * a.limit("N2")->fit.intercept_error + 1e-9);
+  EXPECT_NEAR(a.overlap_slope, -1, 1e-9);
+  EXPECT_EQ(a.asymptotic.verdict, AsymptoticVerdict::asymptotic) << a.asymptotic.reason;
+}
+
+TEST(StiffnessAnalysis, overlaps_that_do_not_scale_as_the_compliance_are_not_asymptotic) {
+  const auto eta = [](double kn) { return 40 + 2e5 / kn; };
+  const auto soft = [](double kn) { return 3 / std::sqrt(kn); };  // k_n^-1/2: repulsion-dominated, not springs
+  const StiffnessAnalysis a = analyse_stiffness(stiffness_levels({1e4, 1e5, 1e6}, eta, soft).plan,
+                                                stiffness_levels({1e4, 1e5, 1e6}, eta, soft).runs, 0.5, 8);
+  EXPECT_EQ(a.asymptotic.verdict, AsymptoticVerdict::not_asymptotic);
+  EXPECT_NE(a.asymptotic.reason.find("k_n^-0.50"), std::string::npos) << a.asymptotic.reason;
+}
+
+TEST(StiffnessAnalysis, a_viscosity_curved_in_the_compliance_is_not_asymptotic_and_two_levels_cannot_tell) {
+  const auto curved = [](double kn) { return 40 + 1e10 / (kn * kn); };  // not a line in 1/k_n
+  const auto overlap = [](double kn) { return 30 / kn; };
+  const StiffnessLevels s = stiffness_levels({1e4, 3e4, 1e5}, curved, overlap);
+  const StiffnessAnalysis a = analyse_stiffness(s.plan, s.runs, 0.5, 8);
+  EXPECT_EQ(a.asymptotic.verdict, AsymptoticVerdict::not_asymptotic) << a.asymptotic.reason;
+  EXPECT_GT(a.limit("viscosity")->fit.reduced_chi2, AsymptoticCheck::max_reduced_chi2);
+  const StiffnessLevels two = stiffness_levels({1e4, 1e5}, curved, overlap);
+  const StiffnessAnalysis b = analyse_stiffness(two.plan, two.runs, 0.5, 8);
+  EXPECT_EQ(b.asymptotic.verdict, AsymptoticVerdict::undetermined) << b.asymptotic.reason;
+  EXPECT_TRUE(std::isnan(b.limit("viscosity")->fit.reduced_chi2));
+}
+
+TEST(StiffnessAnalysis, weighted_line_intercept_error_follows_from_the_weights) {
+  // y = 1 + 0.5 x at x = 0, 1, 2 with σ = 0.1: var a = σ² Σx² / (n Σx² − (Σx)²) = 0.01·5/6.
+  const LineFit fit = weighted_line({0, 1, 2}, {1, 1.5, 2}, {0.1, 0.1, 0.1});
+  EXPECT_NEAR(fit.intercept, 1, 1e-12);
+  EXPECT_NEAR(fit.intercept_error, std::sqrt(0.01 * 5 / 6), 1e-12);
+  EXPECT_NEAR(fit.reduced_chi2, 0, 1e-12);
+}

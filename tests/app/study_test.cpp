@@ -117,6 +117,11 @@ TEST(StiffnessStudy, contact_overlaps_fall_as_one_over_kn_and_the_hard_sphere_vi
   }
   EXPECT_NEAR(at(j, "overlap_slope"), -1.0, 0.3);
   EXPECT_FALSE(j.at("verdict").get<std::string>().empty());
+  // The hard-sphere limit: η_r at 1/k_n → 0 from the three levels, within 1 % of the softest.
+  const nlohmann::json& limit = j.at("hard_sphere").at("limits").at("viscosity");
+  EXPECT_EQ(limit.at("levels"), 3);
+  EXPECT_NEAR(at(limit, "value"), eta_soft, 0.01 * eta_soft);
+  EXPECT_FALSE(j["hard_sphere"].at("asymptotic_reason").get<std::string>().empty());
   expect_outputs(dir / "out", j);
 }
 
