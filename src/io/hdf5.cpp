@@ -1,6 +1,9 @@
 #include "oobleck/io/hdf5.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
+#include <fstream>
 #include <limits>
 #include <system_error>
 #include <utility>
@@ -51,11 +54,91 @@ Handle intermediate_groups(const Object& where) {
   return lcpl;
 }
 
-Handle variable_length_string_type(const Object& where, H5T_cset_t cset = H5T_CSET_UTF8) {
+// size = H5T_VARIABLE, or the bytes of a fixed-length string including its terminating NUL.
+Handle string_type(const Object& where, std::size_t size, H5T_cset_t cset = H5T_CSET_UTF8) {
   Handle type = owned(H5Tcopy(H5T_C_S1), H5Tclose, where, "cannot create string type");
-  check(H5Tset_size(type.id(), H5T_VARIABLE), where, "cannot create string type");
+  check(H5Tset_size(type.id(), size), where, "cannot create string type");
   check(H5Tset_cset(type.id(), cset), where, "cannot create string type");
+  if (size != H5T_VARIABLE) check(H5Tset_strpad(type.id(), H5T_STR_NULLTERM), where, "cannot create string type");
   return type;
+}
+
+// Data is cut into chunks of at most this many bytes (the default chunk cache holds one whole).
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+// Little-endian unsigned integer of `bytes` bytes.
+std::uint64_t decode_le(const unsigned char* p, std::size_t bytes) {
+  std::uint64_t v = 0;
+  for (std::size_t k = bytes; k-- > 0;) v = (v << 8) | p[k];
+  return v;
+}
+
+// Walks one global heap collection at `at` (signature "GCOL" already seen) as libhdf5 1.10
+// does: true if every object advances within the collection. A zero-size free-space object
+// (a zeroed block) makes libhdf5 loop forever; an oversized one makes it read past the end.
+bool global_heap_collection_well_formed(std::ifstream& in, std::uint64_t at, std::uint64_t file_size,
+                                        std::size_t length_size) {
+  const std::size_t header = 16, object_header = 16;  // both 8-aligned for 8-byte lengths
+  std::array<unsigned char, 16> head{};
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(at));
+  if (!in.read(reinterpret_cast<char*>(head.data()), 16)) return false;
+  if (head[4] != 1) return true;  // not a collection libhdf5 would accept: it refuses it itself
+  const std::uint64_t size = decode_le(head.data() + 8, length_size);
+  if (size < header || size > file_size - at || size > (std::uint64_t{1} << 32)) return false;
+  std::vector<unsigned char> collection(size);
+  in.seekg(static_cast<std::streamoff>(at));
+  if (!in.read(reinterpret_cast<char*>(collection.data()), static_cast<std::streamsize>(size))) return false;
+  std::uint64_t p = header;
+  while (p < size) {
+    if (p + object_header > size) break;  // a tail too short for an object: free space
+    const std::uint64_t index = decode_le(collection.data() + p, 2);
+    const std::uint64_t object_size = decode_le(collection.data() + p + 8, length_size);
+    if (object_size > size) return false;
+    const std::uint64_t need = index > 0 ? object_header + ((object_size + 7) & ~std::uint64_t{7}) : object_size;
+    if (need < object_header || need > size - p) return false;
+    p += need;
+  }
+  return true;
+}
+
+// Every global heap collection in the file (where variable-length strings live) well formed?
+// "GCOL" inside other data is checked too: a false alarm refuses the strings, never hangs.
+bool global_heaps_well_formed(const fs::path& file, std::size_t length_size) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(file, ec);
+  if (!in || ec || length_size < 2 || length_size > 8) return false;
+  const std::string signature = "GCOL";
+  std::vector<std::uint64_t> found;
+  std::string block(kChunkBytes + 3, '\0');
+  std::uint64_t offset = 0;  // of block[0] in the file
+  std::size_t kept = 0;      // bytes carried over from the previous block
+  for (;;) {
+    in.read(block.data() + kept, static_cast<std::streamsize>(kChunkBytes));
+    const std::size_t filled = kept + static_cast<std::size_t>(in.gcount());
+    for (std::size_t at = block.find(signature); at != std::string::npos && at + 4 <= filled;
+         at = block.find(signature, at + 1))
+      found.push_back(offset + at);
+    if (in.gcount() == 0 || !in) break;
+    kept = std::min<std::size_t>(3, filled);
+    std::copy(block.begin() + static_cast<std::ptrdiff_t>(filled - kept), block.begin() + static_cast<std::ptrdiff_t>(filled),
+              block.begin());
+    std::fill(block.begin() + static_cast<std::ptrdiff_t>(kept), block.end(), '\0');
+    offset += filled - kept;
+  }
+  for (const std::uint64_t at : found)
+    if (at + 16 > file_size || !global_heap_collection_well_formed(in, at, file_size, length_size)) return false;
+  return true;
+}
+
+// Bytes per length field in the file ("size of lengths" of its superblock), 8 by default.
+std::size_t file_length_size(const Object& where) {
+  Handle file = owned(H5Iget_file_id(where.id()), H5Fclose, where, "cannot look up the file");
+  Handle fcpl = owned(H5Fget_create_plist(file.id()), H5Pclose, where, "cannot read file properties");
+  std::size_t address_size = 0, length_size = 0;
+  check(H5Pget_sizes(fcpl.id(), &address_size, &length_size), where, "cannot read file properties");
+  return length_size;
 }
 
 const char* class_name(H5T_class_t c) {
@@ -112,10 +195,10 @@ void Handle::close() noexcept {
 
 // ---------------------------------------------------------------------------------------------
 
-Object::Object(Handle handle, fs::path file_path, std::string path)
-    : handle_(std::move(handle)), file_path_(std::move(file_path)), path_(std::move(path)) {}
+Object::Object(Handle handle, std::shared_ptr<FileState> file, std::string path)
+    : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
 
-void Object::fail(const std::string& what) const { raise(file_path_, path_, what); }
+void Object::fail(const std::string& what) const { raise(file_->path, path_, what); }
 
 std::string Object::child_path(const std::string& name) const {
   if (!name.empty() && name.front() == '/') return name;
@@ -174,9 +257,8 @@ void Object::write_attribute(const std::string& name, std::int64_t value) {
 }
 
 void Object::write_attribute(const std::string& name, const std::string& value) {
-  const Handle type = variable_length_string_type(*this);
-  const char* text = value.c_str();
-  write_scalar_attribute(*this, name, type.id(), type.id(), &text);
+  const Handle type = string_type(*this, value.size() + 1);
+  write_scalar_attribute(*this, name, type.id(), type.id(), value.c_str());
 }
 
 std::vector<std::string> Object::attribute_names() const {
@@ -220,7 +302,15 @@ std::string Object::read_attribute_string(const std::string& name) const {
   const htri_t variable = H5Tis_variable_str(t.type.id());
   if (variable < 0) fail(what);
   if (variable > 0) {
-    const Handle mem_type = variable_length_string_type(*this, cset);
+    if (file_->variable_length_strings_refused)
+      fail(fmt::format("attribute '{}' is a variable-length string, which this file's format never writes "
+                       "(the file is corrupted)", name));
+    if (file_->global_heaps_checked == 0)
+      file_->global_heaps_checked = global_heaps_well_formed(file_->path, file_length_size(*this)) ? 1 : -1;
+    if (file_->global_heaps_checked < 0)
+      fail(fmt::format("attribute '{}' is a variable-length string and the file's global heap, where such strings "
+                       "live, is corrupted", name));
+    const Handle mem_type = string_type(*this, H5T_VARIABLE, cset);
     char* text = nullptr;
     check(H5Aread(attribute.id(), mem_type.id(), &text), *this, what);
     std::string value = text ? text : "";
@@ -229,6 +319,9 @@ std::string Object::read_attribute_string(const std::string& name) const {
   }
   // Fixed length (e.g. written by h5py from bytes): read into size + 1 so nothing is cut.
   const std::size_t size = H5Tget_size(t.type.id());
+  if (size == 0 || size > H5Aget_storage_size(attribute.id()))
+    fail(fmt::format("attribute '{}' claims a {}-byte string in {} bytes of storage", name, size,
+                     H5Aget_storage_size(attribute.id())));
   Handle mem_type = owned(H5Tcopy(H5T_C_S1), H5Tclose, *this, what);
   check(H5Tset_size(mem_type.id(), size + 1), *this, what);
   check(H5Tset_cset(mem_type.id(), cset), *this, what);
@@ -252,6 +345,13 @@ std::string Object::read_attribute_as_string(const std::string& name) const {
     case H5T_FLOAT: return fmt::format("{}", read_attribute_double(name));
     default: fail(fmt::format("attribute '{}' is a {}, expected a number or a string", name, class_name(type_class)));
   }
+}
+
+bool Object::has_fixed_length_string_attribute(const std::string& name) const {
+  if (!has_attribute(name)) return false;
+  const Handle attribute = open_attribute(name);
+  const AttributeType t = single_value_type(*this, attribute, name);
+  return t.type_class == H5T_STRING && H5Tis_variable_str(t.type.id()) == 0;
 }
 
 double Object::read_attribute_as_double(const std::string& name) const {
@@ -296,7 +396,11 @@ hsize_t Dataset::check_layout(int rank, hsize_t columns, bool integer_only) cons
 }
 
 void Dataset::read_all(void* buffer, hid_t mem_type) const {
-  check(H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer), *this, "cannot read dataset");
+  if (H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >= 0) return;
+  const std::string reason = hdf5_reason();
+  if (reason.find("Fletcher32") != std::string::npos || reason.find("checksum") != std::string::npos)
+    fail("the stored data does not match its checksum (the file is corrupted)");
+  throw Error(file_->path, path_, reason.empty() ? "cannot read dataset" : "cannot read dataset (" + reason + ")");
 }
 
 std::vector<double> Dataset::read_doubles() const {
@@ -368,7 +472,7 @@ bool Group::exists(const std::string& path) const {
 Group Group::open_group(const std::string& path) const {
   if (!exists(path)) fail("no group '" + path + "'");
   Handle group = owned(H5Gopen2(id(), path.c_str(), H5P_DEFAULT), H5Gclose, *this, "cannot open group '" + path + "'");
-  return Group(std::move(group), file_path_, child_path(path));
+  return Group(std::move(group), file_, child_path(path));
 }
 
 Group Group::group(const std::string& path) {
@@ -376,7 +480,7 @@ Group Group::group(const std::string& path) {
   const Handle lcpl = intermediate_groups(*this);
   Handle group = owned(H5Gcreate2(id(), path.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose, *this,
                        "cannot create group '" + path + "'");
-  return Group(std::move(group), file_path_, child_path(path));
+  return Group(std::move(group), file_, child_path(path));
 }
 
 std::vector<std::string> Group::child_names() const {
@@ -400,13 +504,22 @@ Dataset Group::write_array(const std::string& name, const void* data, hid_t file
   remove_if_exists(name);
   const std::string what = "cannot write dataset '" + name + "'";
   Handle space = owned(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, *this, what);
-  const Handle lcpl = intermediate_groups(*this);
-  Handle dataset = owned(H5Dcreate2(id(), name.c_str(), file_type, space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT),
-                         H5Dclose, *this, "cannot create dataset '" + name + "'");
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
+  // Chunked with Fletcher32 so a flipped bit is an error on read; an empty dataset has no chunk.
+  Handle dcpl = owned(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, what);
+  if (count > 0) {
+    const std::size_t row_bytes = H5Tget_size(file_type) * static_cast<std::size_t>(count / dims[0]);
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = std::clamp<hsize_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, dims[0]);
+    check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), *this, what);
+    check(H5Pset_fletcher32(dcpl.id()), *this, what);
+  }
+  const Handle lcpl = intermediate_groups(*this);
+  Handle dataset = owned(H5Dcreate2(id(), name.c_str(), file_type, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
+                         H5Dclose, *this, "cannot create dataset '" + name + "'");
   if (count > 0) check(H5Dwrite(dataset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), *this, what);
-  return Dataset(std::move(dataset), file_path_, child_path(name));
+  return Dataset(std::move(dataset), file_, child_path(name));
 }
 
 Dataset Group::write(const std::string& name, const std::vector<double>& values) {
@@ -430,7 +543,7 @@ Dataset Group::dataset(const std::string& name) const {
   if (!exists(name)) fail("no dataset '" + name + "'");
   Handle dataset =
       owned(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, *this, "cannot open dataset '" + name + "'");
-  return Dataset(std::move(dataset), file_path_, child_path(name));
+  return Dataset(std::move(dataset), file_, child_path(name));
 }
 
 ExtendibleDataset Group::create_extendible(const std::string& name, hsize_t chunk) {
@@ -442,10 +555,11 @@ ExtendibleDataset Group::create_extendible(const std::string& name, hsize_t chun
   Handle space = owned(H5Screate_simple(1, &initial, &unlimited), H5Sclose, *this, what);
   Handle dcpl = owned(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, what);
   check(H5Pset_chunk(dcpl.id(), 1, &chunk), *this, what);
+  check(H5Pset_fletcher32(dcpl.id()), *this, what);
   const Handle lcpl = intermediate_groups(*this);
   Handle dataset = owned(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
                          H5Dclose, *this, what);
-  return ExtendibleDataset(std::move(dataset), file_path_, child_path(name));
+  return ExtendibleDataset(std::move(dataset), file_, child_path(name));
 }
 
 ExtendibleDataset Group::open_extendible(const std::string& name) {
@@ -455,7 +569,7 @@ ExtendibleDataset Group::open_extendible(const std::string& name) {
   hsize_t maximum = 0;
   check(H5Sget_simple_extent_dims(space.id(), nullptr, &maximum), plain, "cannot read dataspace");
   if (maximum != H5S_UNLIMITED) plain.fail("is not extendible (fixed maximum size)");
-  return ExtendibleDataset(std::move(plain.handle_), file_path_, child_path(name));
+  return ExtendibleDataset(std::move(plain.handle_), file_, child_path(name));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -466,9 +580,15 @@ File File::create(const fs::path& path) {
   const fs::path folder = path.parent_path();
   if (!folder.empty() && !fs::is_directory(folder, ec))
     throw Error(path, "/", "cannot create file: folder '" + folder.string() + "' does not exist");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // The 1.10 format: checksummed superblock, object headers and chunk indexes (older readers
+  // than HDF5 1.10 cannot open the file).
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl < 0) raise(path, "/", "cannot create file access properties");
+  const Handle fapl_owner(fapl, H5Pclose);
+  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) raise(path, "/", "cannot set the file format");
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   if (id < 0) raise(path, "/", "cannot create file");
-  return File(Handle(id, H5Fclose), path, "/");
+  return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 namespace {
@@ -482,9 +602,13 @@ hid_t open_file(const fs::path& path, unsigned flags) {
 }
 }  // namespace
 
-File File::open_read_only(const fs::path& path) { return File(Handle(open_file(path, H5F_ACC_RDONLY), H5Fclose), path, "/"); }
+File File::open_read_only(const fs::path& path) {
+  return File(Handle(open_file(path, H5F_ACC_RDONLY), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
 
-File File::open_read_write(const fs::path& path) { return File(Handle(open_file(path, H5F_ACC_RDWR), H5Fclose), path, "/"); }
+File File::open_read_write(const fs::path& path) {
+  return File(Handle(open_file(path, H5F_ACC_RDWR), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
 
 void File::flush() { check(H5Fflush(id(), H5F_SCOPE_GLOBAL), *this, "cannot flush file"); }
 

@@ -3,7 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <variant>
@@ -65,6 +68,60 @@ double TimeSeries::mean_since(QuantityName name, double from) const {
 
 namespace {
 
+// A run file that disagrees with itself: an Error naming the object (dataset or group).
+[[noreturn]] void corrupt(const hdf5::Object& where, const std::string& name, const std::string& what) {
+  const std::string object = name.empty() ? where.path() : (where.path() == "/" ? "" : where.path()) + "/" + name;
+  throw hdf5::Error(where.file_path(), object, what);
+}
+
+double finite_attribute(const hdf5::Object& g, const std::string& name) {
+  const double v = g.read_attribute_double(name);
+  if (!std::isfinite(v)) corrupt(g, "", fmt::format("attribute '{}' is {}, not a finite number", name, v));
+  return v;
+}
+
+// A count or index attribute: an integer in [0, limit].
+std::int64_t bounded_attribute(const hdf5::Object& g, const std::string& name, std::int64_t limit) {
+  const std::int64_t v = g.read_attribute_int64(name);
+  if (v < 0 || v > limit) corrupt(g, "", fmt::format("attribute '{}' is {}, outside 0..{}", name, v, limit));
+  return v;
+}
+
+template <class T>
+void require_length(const hdf5::Group& g, const std::string& name, const std::vector<T>& values, std::size_t expected,
+                    const std::string& why) {
+  if (values.size() != expected)
+    corrupt(g, name, fmt::format("holds {} entries, but {} gives {}", values.size(), why, expected));
+}
+
+void require_finite(const hdf5::Group& g, const std::string& name, const std::vector<double>& values) {
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (!std::isfinite(values[k])) corrupt(g, name, fmt::format("entry {} is {}, not a finite number", k, values[k]));
+}
+
+void require_finite(const hdf5::Group& g, const std::string& name, const std::vector<Vec3>& rows) {
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (!rows[k].allFinite()) corrupt(g, name, fmt::format("row {} is not finite", k));
+}
+
+// Pair ids i·n + j of distinct particles i, j < n, each once.
+std::vector<PairId> pair_ids(const hdf5::Group& g, const std::string& name, std::size_t n) {
+  const std::vector<std::int64_t> stored = g.read_int64s(name);
+  std::vector<PairId> ids;
+  ids.reserve(stored.size());
+  for (std::size_t k = 0; k < stored.size(); ++k) {
+    const std::int64_t id = stored[k];
+    if (id < 0 || static_cast<std::uint64_t>(id) >= static_cast<std::uint64_t>(n) * n ||
+        static_cast<std::uint64_t>(id) / n == static_cast<std::uint64_t>(id) % n)
+      corrupt(g, name, fmt::format("entry {} is {}, not the id i·n + j of two particles of the {}", k, id, n));
+    ids.push_back(static_cast<PairId>(id));
+  }
+  std::vector<PairId> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) corrupt(g, name, "names a pair twice");
+  return ids;
+}
+
 const char* report_name(QuantityReport r) {
   switch (r) {
     case QuantityReport::series: return "series";
@@ -96,6 +153,8 @@ void write_series(hdf5::Group& ts, const TimeSeries& series) {
 std::vector<std::string> stored_order(const hdf5::Group& ts) {
   const std::vector<std::string> present = ts.child_names();
   std::vector<std::string> order;
+  if (!present.empty() && std::find(present.begin(), present.end(), "strain") == present.end())
+    corrupt(ts, "strain", "is missing (every other column is indexed by it)");
   if (ts.has_attribute("columns")) {
     std::stringstream listed(ts.read_attribute_string("columns"));
     for (std::string name; std::getline(listed, name, ',');)
@@ -116,6 +175,8 @@ TimeSeries read_series(const hdf5::Group& ts) {
     cols[name] = d.read_doubles();
   }
   const std::size_t rows = cols.count("strain") ? cols["strain"].size() : 0;
+  if (rows > 0) require_finite(ts, "strain", cols["strain"]);
+  for (const auto& [name, c] : cols) require_length(ts, name, c, rows, "the strain column");
   for (std::size_t k = 0; k < rows; ++k) {
     std::map<std::string, double> row;
     for (auto& [n, c] : cols) row[n] = k < c.size() ? c[k] : std::nan("");
@@ -154,22 +215,117 @@ void write_history(hdf5::Group& g, const ContactHistory& h) {
   g.write("history", h.values).write_attribute("units", "a1");
 }
 
-ContactHistory read_history(const hdf5::Group& g) {
+// n: particles of the checkpoint's configuration (the pair ids are i·n + j).
+ContactHistory read_history(const hdf5::Group& g, std::size_t n) {
   ContactHistory h;
   if (!g.has_attribute("history_size")) {
-    const auto ids = g.read_int64s("stretch_pair_ids");
+    const auto ids = pair_ids(g, "stretch_pair_ids", n);
     const auto xs = g.read_vec3s("stretches");
-    for (std::size_t k = 0; k < ids.size(); ++k) h.add(static_cast<PairId>(ids[k]), xs[k].data());
+    require_length(g, "stretches", xs, ids.size(), "stretch_pair_ids");
+    require_finite(g, "stretches", xs);
+    for (std::size_t k = 0; k < ids.size(); ++k) h.add(ids[k], xs[k].data());
     return h;
   }
-  h.size = static_cast<std::size_t>(g.read_attribute_int64("history_size"));
-  const auto ids = g.read_int64s("history_pair_ids");
+  h.size = static_cast<std::size_t>(bounded_attribute(g, "history_size", 64));  // laws keep a few values
+  h.ids = pair_ids(g, "history_pair_ids", n);
   h.values = g.read_doubles("history");
-  if (h.values.size() != h.size * ids.size())
-    throw hdf5::Error({}, "checkpoint/history",
-                      fmt::format("{} values, not {} per pair id", h.values.size(), h.size));
-  for (const auto id : ids) h.ids.push_back(static_cast<PairId>(id));
+  require_length(g, "history", h.values, h.size * h.ids.size(), "history_size × the pair ids");
+  require_finite(g, "history", h.values);
   return h;
+}
+
+// The index k of the next event t0 + kΔ after the checkpoint: one of the events around its
+// strain (a file whose k is far off would make a restart loop or skip events).
+long event_index(const hdf5::Group& g, const std::string& name, const hdf5::Group& params, const std::string& interval,
+                 double start_strain, double strain) {
+  const std::int64_t k = bounded_attribute(g, name, std::numeric_limits<std::int32_t>::max());
+  if (!params.has_attribute(interval)) return static_cast<long>(k);
+  const double delta = params.read_attribute_as_double(interval);
+  if (!(delta > 0) || !std::isfinite(delta)) corrupt(params, "", fmt::format("'{}' is {}, not positive", interval, delta));
+  const double expected = std::floor((strain - start_strain) / delta + 1e-6) + 1;
+  if (std::abs(static_cast<double>(k) - expected) > 1)
+    corrupt(g, "", fmt::format("attribute '{}' is {}, but the checkpoint at strain {} with {} = {} makes it {}", name, k,
+                               strain, interval, delta, expected));
+  return static_cast<long>(k);
+}
+
+// /snapshots/<k>: strain, time, the configuration of the run's n particles and its contacts.
+Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
+  Snapshot s;
+  s.strain = finite_attribute(g, "strain");
+  s.time = finite_attribute(g, "time");
+  s.configuration = read_configuration(g);
+  if (s.configuration.size() != n)
+    corrupt(g, "positions", fmt::format("holds {} particles, the run has {}", s.configuration.size(), n));
+  const hdf5::Group cg = g.open_group("contacts");
+  const auto pi = cg.read_int32s("i"), pj = cg.read_int32s("j"), sl = cg.read_int32s("sliding");
+  const auto fn = cg.read_doubles("normal_force");
+  const auto ft = cg.read_vec3s("tangential_force"), xi = cg.read_vec3s("stretch");
+  const std::size_t count = pi.size();
+  require_length(cg, "j", pj, count, "i");
+  require_length(cg, "sliding", sl, count, "i");
+  require_length(cg, "normal_force", fn, count, "i");
+  require_length(cg, "tangential_force", ft, count, "i");
+  require_length(cg, "stretch", xi, count, "i");
+  require_finite(cg, "normal_force", fn);
+  require_finite(cg, "tangential_force", ft);
+  require_finite(cg, "stretch", xi);
+  for (std::size_t c = 0; c < count; ++c) {
+    if (pi[c] < 0 || pj[c] < 0 || static_cast<std::size_t>(pi[c]) >= n || static_cast<std::size_t>(pj[c]) >= n ||
+        pi[c] == pj[c])
+      corrupt(cg, "i", fmt::format("contact {} joins particles {} and {}, not two of 0..{}", c, pi[c], pj[c], n - 1));
+    if (sl[c] != 0 && sl[c] != 1) corrupt(cg, "sliding", fmt::format("entry {} is {}, not 0 or 1", c, sl[c]));
+    s.contacts.push_back({pi[c], pj[c], fn[c], ft[c], xi[c], sl[c] != 0});
+  }
+  return s;
+}
+
+// /snapshots: groups named 0, 1, …, count − 1.
+std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n) {
+  const auto names = snaps.child_names();
+  std::vector<Snapshot> snapshots(names.size());
+  std::vector<bool> seen(names.size(), false);
+  for (const auto& name : names) {
+    std::size_t k = 0;
+    const auto [end, ec] = std::from_chars(name.data(), name.data() + name.size(), k);
+    if (ec != std::errc{} || end != name.data() + name.size() || k >= names.size() || seen[k] ||
+        std::to_string(k) != name)
+      corrupt(snaps, name, fmt::format("is not one of the snapshots 0..{}", names.size() - 1));
+    seen[k] = true;
+    snapshots[k] = read_snapshot(snaps.open_group(name), n);
+  }
+  return snapshots;
+}
+
+// /checkpoint, checked against the run it belongs to (its rows, snapshots, n and intervals).
+Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r, const hdf5::Group& params) {
+  Checkpoint c;
+  c.strain = finite_attribute(g, "strain");
+  c.time = finite_attribute(g, "time");
+  const double tol = 1e-9 * (1 + std::abs(r.end_strain));
+  if (c.strain < r.start_strain - tol || c.strain > r.end_strain + tol)
+    corrupt(g, "", fmt::format("attribute 'strain' is {}, outside the run's {}..{}", c.strain, r.start_strain,
+                               r.end_strain));
+  c.rows = static_cast<std::size_t>(bounded_attribute(g, "rows", static_cast<std::int64_t>(r.series.rows())));
+  c.snapshots = static_cast<std::size_t>(bounded_attribute(g, "snapshots", static_cast<std::int64_t>(r.snapshots.size())));
+  c.next_output = event_index(g, "next_output", params, "run.output_interval", r.start_strain, c.strain);
+  c.next_snapshot = event_index(g, "next_snapshot", params, "run.snapshot_interval", r.start_strain, c.strain);
+  c.next_checkpoint = event_index(g, "next_checkpoint", params, "run.checkpoint_interval", r.start_strain, c.strain);
+  c.configuration = read_configuration(g);
+  const std::size_t n = c.configuration.size();
+  if (n != r.initial.size()) corrupt(g, "positions", fmt::format("holds {} particles, the run has {}", n, r.initial.size()));
+  c.history = read_history(g, n);
+  const auto mids = pair_ids(g, "mode_pair_ids", n);
+  const auto modes = g.read_int32s("modes");
+  require_length(g, "modes", modes, mids.size(), "mode_pair_ids");
+  for (std::size_t k = 0; k < mids.size(); ++k) {
+    if (modes[k] < 0 || modes[k] > static_cast<int>(ContactMode::held_slip))
+      corrupt(g, "modes", fmt::format("entry {} is {}, not a contact mode (0..{})", k, modes[k],
+                                      static_cast<int>(ContactMode::held_slip)));
+    c.modes.emplace_back(mids[k], static_cast<ContactMode>(modes[k]));
+  }
+  c.stats = read_stats(g.open_group("stats"));
+  return c;
 }
 
 }  // namespace
@@ -250,54 +406,25 @@ RunRecord read_run_file(const fs::path& file) {
     hdf5::File f = hdf5::File::open_read_only(file);
     if (!f.has_attribute("format") || f.read_attribute_string("format") != "oobleck-run-1")
       throw InputError(file, 0, "not an oobleck run file (format attribute 'oobleck-run-1' missing)");
+    // Files since fixed-length strings have no variable-length one: one found is corruption.
+    if (f.has_fixed_length_string_attribute("format")) f.refuse_variable_length_strings();
     r.version = f.read_attribute_string("version");
     r.status = f.read_attribute_string("status");
-    r.start_strain = f.read_attribute_double("start_strain");
-    r.end_strain = f.read_attribute_double("end_strain");
+    r.start_strain = finite_attribute(f, "start_strain");
+    r.end_strain = finite_attribute(f, "end_strain");
+    if (r.end_strain < r.start_strain)
+      corrupt(f, "", fmt::format("end_strain {} is before start_strain {}", r.end_strain, r.start_strain));
     if (f.has_attribute("diagnosis")) r.diagnosis = f.read_attribute_string("diagnosis");
     const hdf5::Group params = f.open_group("parameters");
     r.case_toml = params.read_attribute_string("case_toml");
     r.initial = read_configuration(f.open_group("initial"));
     r.series = read_series(f.open_group("timeseries"));
-    const hdf5::Group snaps = f.open_group("snapshots");
-    const auto names = snaps.child_names();
-    r.snapshots.resize(names.size());
-    for (const auto& name : names) {
-      const std::size_t k = std::stoul(name);
-      if (k >= r.snapshots.size()) continue;
-      const hdf5::Group g = snaps.open_group(name);
-      Snapshot& s = r.snapshots[k];
-      s.strain = g.read_attribute_double("strain");
-      s.time = g.read_attribute_double("time");
-      s.configuration = read_configuration(g);
-      const hdf5::Group cg = g.open_group("contacts");
-      const auto pi = cg.read_int32s("i"), pj = cg.read_int32s("j"), sl = cg.read_int32s("sliding");
-      const auto fn = cg.read_doubles("normal_force");
-      const auto ft = cg.read_vec3s("tangential_force"), xi = cg.read_vec3s("stretch");
-      for (std::size_t c = 0; c < pi.size(); ++c) s.contacts.push_back({pi[c], pj[c], fn[c], ft[c], xi[c], sl[c] != 0});
-    }
-    if (f.exists("checkpoint")) {
-      const hdf5::Group g = f.open_group("checkpoint");
-      Checkpoint c;
-      c.strain = g.read_attribute_double("strain");
-      c.time = g.read_attribute_double("time");
-      c.rows = static_cast<std::size_t>(g.read_attribute_int64("rows"));
-      c.snapshots = static_cast<std::size_t>(g.read_attribute_int64("snapshots"));
-      c.next_output = g.read_attribute_int64("next_output");
-      c.next_snapshot = g.read_attribute_int64("next_snapshot");
-      c.next_checkpoint = g.read_attribute_int64("next_checkpoint");
-      c.configuration = read_configuration(g);
-      c.history = read_history(g);
-      const auto mids = g.read_int64s("mode_pair_ids");
-      const auto modes = g.read_int32s("modes");
-      for (std::size_t k = 0; k < mids.size(); ++k)
-        c.modes.emplace_back(static_cast<PairId>(mids[k]), static_cast<ContactMode>(modes[k]));
-      c.stats = read_stats(g.open_group("stats"));
-      r.checkpoint = c;
-    }
+    r.snapshots = read_snapshots(f.open_group("snapshots"), r.initial.size());
+    if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r, params);
     r.stats = read_stats(f.open_group("stats"));
   } catch (const hdf5::Error& e) {
-    throw InputError(file, 0, fmt::format("unreadable run file: {}", e.description()));
+    const std::string where = e.object().empty() || e.object() == "/" ? "" : fmt::format("'{}': ", e.object());
+    throw InputError(file, 0, fmt::format("unreadable run file: {}{}", where, e.description()));
   }
   return r;
 }

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,12 +53,22 @@ class Handle {
   Closer close_ = nullptr;
 };
 
+// What every object opened from one file shares: its path and how far its variable-length
+// strings are trusted (libhdf5 can loop forever reading one from a corrupted global heap).
+struct FileState {
+  std::filesystem::path path;
+  bool variable_length_strings_refused = false;
+  int global_heaps_checked = 0;  // 0 not yet, 1 every collection well formed, -1 one is not
+};
+
 // A group or dataset inside a file: its id, where it lives (for messages) and its attributes.
-// Attributes are scalars: double, int64, or variable-length UTF-8 string. Writing an existing
-// attribute replaces it.
+// Attributes are scalars: double, int64, or UTF-8 string. Strings are written fixed-length
+// (nothing to follow on read); variable-length ones (older files, h5py) are still read, after
+// checking the file's global heap collections are well formed. Writing an existing attribute
+// replaces it.
 class Object {
  public:
-  const std::filesystem::path& file_path() const { return file_path_; }
+  const std::filesystem::path& file_path() const { return file_->path; }
   const std::string& path() const { return path_; }  // absolute path inside the file, e.g. "/timeseries"
   hid_t id() const { return handle_.id(); }           // borrowed, for calls this wrapper lacks
 
@@ -80,19 +91,23 @@ class Object {
   // (the whole string, else Error).
   std::string read_attribute_as_string(const std::string& name) const;
   double read_attribute_as_double(const std::string& name) const;
+  // True for a fixed-length string attribute (what this wrapper writes), false for any other.
+  bool has_fixed_length_string_attribute(const std::string& name) const;
 
  protected:
-  Object(Handle handle, std::filesystem::path file_path, std::string path);
+  Object(Handle handle, std::shared_ptr<FileState> file, std::string path);
   [[noreturn]] void fail(const std::string& what) const;  // throws Error naming this object
   std::string child_path(const std::string& name) const;
   Handle open_attribute(const std::string& name) const;
 
   Handle handle_;
-  std::filesystem::path file_path_;
+  std::shared_ptr<FileState> file_;
   std::string path_;
 };
 
-// An existing dataset: its shape, its contents, its attributes (units, descriptions).
+// An existing dataset: its shape, its contents, its attributes (units, descriptions). Data
+// written by Group::write carries HDF5's Fletcher32 checksum; a read that does not match it
+// throws Error naming the dataset (older files without checksums read as before).
 class Dataset : public Object {
  public:
   std::vector<hsize_t> shape() const;
@@ -158,6 +173,8 @@ class Group : public Object {
 };
 
 // An HDF5 file, also its root group "/". Closing the last object of a file closes it.
+// Created files use the HDF5 1.10 format: superblock, object headers (with their attributes)
+// and chunk indexes carry checksums, so corrupted metadata is an Error rather than a misread.
 class File : public Group {
  public:
   static File create(const std::filesystem::path& path);  // truncates an existing file
@@ -165,6 +182,9 @@ class File : public Group {
   static File open_read_write(const std::filesystem::path& path);
 
   void flush();  // push everything written so far to disk (readers see a consistent file)
+  // A format that never writes variable-length strings calls this after recognizing its file:
+  // any found later (in this object or what is opened from it) is corruption, an Error.
+  void refuse_variable_length_strings() { file_->variable_length_strings_refused = true; }
 
  private:
   using Group::Group;
