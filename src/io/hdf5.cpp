@@ -55,6 +55,15 @@ Handle intermediate_groups(const Object& where) {
 }
 
 // size = H5T_VARIABLE, or the bytes of a fixed-length string including its terminating NUL.
+// Links and attributes of a group kept in its object header (checksummed) rather than in a
+// fractal heap (not checksummed: libhdf5 1.10 frees garbage after reading a corrupted one).
+constexpr unsigned kMaxCompact = 65535;  // the most the format allows
+
+void keep_compact(hid_t group_creation, const Object& where, const std::string& what) {
+  check(H5Pset_link_phase_change(group_creation, kMaxCompact, kMaxCompact), where, what);
+  check(H5Pset_attr_phase_change(group_creation, kMaxCompact, kMaxCompact), where, what);
+}
+
 Handle string_type(const Object& where, std::size_t size, H5T_cset_t cset = H5T_CSET_UTF8) {
   Handle type = owned(H5Tcopy(H5T_C_S1), H5Tclose, where, "cannot create string type");
   check(H5Tset_size(type.id(), size), where, "cannot create string type");
@@ -478,7 +487,9 @@ Group Group::open_group(const std::string& path) const {
 Group Group::group(const std::string& path) {
   if (exists(path)) return open_group(path);
   const Handle lcpl = intermediate_groups(*this);
-  Handle group = owned(H5Gcreate2(id(), path.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose, *this,
+  const Handle gcpl = owned(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, *this, "cannot create group properties");
+  keep_compact(gcpl.id(), *this, "cannot set group properties");
+  Handle group = owned(H5Gcreate2(id(), path.c_str(), lcpl.id(), gcpl.id(), H5P_DEFAULT), H5Gclose, *this,
                        "cannot create group '" + path + "'");
   return Group(std::move(group), file_, child_path(path));
 }
@@ -586,7 +597,13 @@ File File::create(const fs::path& path) {
   if (fapl < 0) raise(path, "/", "cannot create file access properties");
   const Handle fapl_owner(fapl, H5Pclose);
   if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) raise(path, "/", "cannot set the file format");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  if (fcpl < 0) raise(path, "/", "cannot create file creation properties");
+  const Handle fcpl_owner(fcpl, H5Pclose);
+  if (H5Pset_link_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0 ||
+      H5Pset_attr_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0)
+    raise(path, "/", "cannot set the root group's properties");
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
   if (id < 0) raise(path, "/", "cannot create file");
   return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
