@@ -1,9 +1,9 @@
 #include "oobleck/io/hdf5.hpp"
 
+#include "hdf5_global_heap.hpp"
+
 #include <algorithm>
-#include <array>
 #include <charconv>
-#include <fstream>
 #include <limits>
 #include <system_error>
 #include <utility>
@@ -74,72 +74,6 @@ Handle string_type(const Object& where, std::size_t size, H5T_cset_t cset = H5T_
 
 // Data is cut into chunks of at most this many bytes (the default chunk cache holds one whole).
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
-
-// Little-endian unsigned integer of `bytes` bytes.
-std::uint64_t decode_le(const unsigned char* p, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t k = bytes; k-- > 0;) v = (v << 8) | p[k];
-  return v;
-}
-
-// Walks one global heap collection at `at` (signature "GCOL" already seen) as libhdf5 1.10
-// does: true if every object advances within the collection. A zero-size free-space object
-// (a zeroed block) makes libhdf5 loop forever; an oversized one makes it read past the end.
-bool global_heap_collection_well_formed(std::ifstream& in, std::uint64_t at, std::uint64_t file_size,
-                                        std::size_t length_size) {
-  const std::size_t header = 16, object_header = 16;  // both 8-aligned for 8-byte lengths
-  std::array<unsigned char, 16> head{};
-  in.clear();
-  in.seekg(static_cast<std::streamoff>(at));
-  if (!in.read(reinterpret_cast<char*>(head.data()), 16)) return false;
-  if (head[4] != 1) return true;  // not a collection libhdf5 would accept: it refuses it itself
-  const std::uint64_t size = decode_le(head.data() + 8, length_size);
-  if (size < header || size > file_size - at || size > (std::uint64_t{1} << 32)) return false;
-  std::vector<unsigned char> collection(size);
-  in.seekg(static_cast<std::streamoff>(at));
-  if (!in.read(reinterpret_cast<char*>(collection.data()), static_cast<std::streamsize>(size))) return false;
-  std::uint64_t p = header;
-  while (p < size) {
-    if (p + object_header > size) break;  // a tail too short for an object: free space
-    const std::uint64_t index = decode_le(collection.data() + p, 2);
-    const std::uint64_t object_size = decode_le(collection.data() + p + 8, length_size);
-    if (object_size > size) return false;
-    const std::uint64_t need = index > 0 ? object_header + ((object_size + 7) & ~std::uint64_t{7}) : object_size;
-    if (need < object_header || need > size - p) return false;
-    p += need;
-  }
-  return true;
-}
-
-// Every global heap collection in the file (where variable-length strings live) well formed?
-// "GCOL" inside other data is checked too: a false alarm refuses the strings, never hangs.
-bool global_heaps_well_formed(const fs::path& file, std::size_t length_size) {
-  std::ifstream in(file, std::ios::binary);
-  std::error_code ec;
-  const std::uint64_t file_size = fs::file_size(file, ec);
-  if (!in || ec || length_size < 2 || length_size > 8) return false;
-  const std::string signature = "GCOL";
-  std::vector<std::uint64_t> found;
-  std::string block(kChunkBytes + 3, '\0');
-  std::uint64_t offset = 0;  // of block[0] in the file
-  std::size_t kept = 0;      // bytes carried over from the previous block
-  for (;;) {
-    in.read(block.data() + kept, static_cast<std::streamsize>(kChunkBytes));
-    const std::size_t filled = kept + static_cast<std::size_t>(in.gcount());
-    for (std::size_t at = block.find(signature); at != std::string::npos && at + 4 <= filled;
-         at = block.find(signature, at + 1))
-      found.push_back(offset + at);
-    if (in.gcount() == 0 || !in) break;
-    kept = std::min<std::size_t>(3, filled);
-    std::copy(block.begin() + static_cast<std::ptrdiff_t>(filled - kept), block.begin() + static_cast<std::ptrdiff_t>(filled),
-              block.begin());
-    std::fill(block.begin() + static_cast<std::ptrdiff_t>(kept), block.end(), '\0');
-    offset += filled - kept;
-  }
-  for (const std::uint64_t at : found)
-    if (at + 16 > file_size || !global_heap_collection_well_formed(in, at, file_size, length_size)) return false;
-  return true;
-}
 
 // Bytes per length field in the file ("size of lengths" of its superblock), 8 by default.
 std::size_t file_length_size(const Object& where) {

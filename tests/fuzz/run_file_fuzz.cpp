@@ -1,11 +1,14 @@
-// libFuzzer harness: the run.h5 reader and what `oobleck info` computes from it. Bad input
-// may only raise InputError (exit 2 naming the dataset); anything else is a bug. Seeds:
-// run files written by the tests and by `oobleck run` on the cases.
+// libFuzzer harness: the run.h5 reader and what `oobleck info` and `oobleck export` compute
+// from it. Bad input may only raise InputError (exit 2 naming the dataset); anything else —
+// another exception, a crash, a hang inside libhdf5, a leak of ours — is a bug. Seeds: run
+// files written by `oobleck run` (scripts/fuzz).
 #include <cstdint>
+#include <sstream>
 
 #include "fuzz_support.hpp"
-#include "oobleck/io/run_record.hpp"
 #include "oobleck/app/simulation.hpp"
+#include "oobleck/io/run_record.hpp"
+#include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -13,6 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const oobleck::RunRecord r = oobleck::read_run_file(file);
     (void)oobleck::run_summary(r).dump();
+    std::ostringstream frames;
+    for (const oobleck::Snapshot& s : r.snapshots) oobleck::write_extended_xyz(frames, s, "fuzz");
   } catch (const oobleck::InputError&) {
   }
   return 0;
