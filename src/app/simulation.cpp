@@ -100,6 +100,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
     r.parameters.run.strain = *strain;
     r.end_strain = r.start_strain + *strain;
   }
+  check_checkpoint_events(run_file, r, r.parameters.run);
   const Checkpoint& c = *r.checkpoint;
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));

@@ -234,21 +234,6 @@ ContactHistory read_history(const hdf5::Group& g, std::size_t n) {
   return h;
 }
 
-// The index k of the next event t0 + kΔ after the checkpoint: one of the events around its
-// strain (a file whose k is far off would make a restart loop or skip events).
-long event_index(const hdf5::Group& g, const std::string& name, const hdf5::Group& params, const std::string& interval,
-                 double start_strain, double strain) {
-  const std::int64_t k = bounded_attribute(g, name, std::numeric_limits<std::int32_t>::max());
-  if (!params.has_attribute(interval)) return static_cast<long>(k);
-  const double delta = params.read_attribute_as_double(interval);
-  if (!(delta > 0) || !std::isfinite(delta)) corrupt(params, "", fmt::format("'{}' is {}, not positive", interval, delta));
-  const double expected = std::floor((strain - start_strain) / delta + 1e-6) + 1;
-  if (std::abs(static_cast<double>(k) - expected) > 1)
-    corrupt(g, "", fmt::format("attribute '{}' is {}, but the checkpoint at strain {} with {} = {} makes it {}", name, k,
-                               strain, interval, delta, expected));
-  return static_cast<long>(k);
-}
-
 // /snapshots/<k>: strain, time, the configuration of the run's n particles and its contacts.
 Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   Snapshot s;
@@ -298,7 +283,7 @@ std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n) {
 }
 
 // /checkpoint, checked against the run it belongs to (its rows, snapshots, n and intervals).
-Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r, const hdf5::Group& params) {
+Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r) {
   Checkpoint c;
   c.strain = finite_attribute(g, "strain");
   c.time = finite_attribute(g, "time");
@@ -308,9 +293,11 @@ Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r, const hdf5:
                                r.end_strain));
   c.rows = static_cast<std::size_t>(bounded_attribute(g, "rows", static_cast<std::int64_t>(r.series.rows())));
   c.snapshots = static_cast<std::size_t>(bounded_attribute(g, "snapshots", static_cast<std::int64_t>(r.snapshots.size())));
-  c.next_output = event_index(g, "next_output", params, "run.output_interval", r.start_strain, c.strain);
-  c.next_snapshot = event_index(g, "next_snapshot", params, "run.snapshot_interval", r.start_strain, c.strain);
-  c.next_checkpoint = event_index(g, "next_checkpoint", params, "run.checkpoint_interval", r.start_strain, c.strain);
+  // Event indices k of t0 + kΔ: checked against the intervals by check_checkpoint_events.
+  const std::int64_t most = std::numeric_limits<std::int32_t>::max();
+  c.next_output = static_cast<long>(bounded_attribute(g, "next_output", most));
+  c.next_snapshot = static_cast<long>(bounded_attribute(g, "next_snapshot", most));
+  c.next_checkpoint = static_cast<long>(bounded_attribute(g, "next_checkpoint", most));
   c.configuration = read_configuration(g);
   const std::size_t n = c.configuration.size();
   if (n != r.initial.size()) corrupt(g, "positions", fmt::format("holds {} particles, the run has {}", n, r.initial.size()));
@@ -420,13 +407,28 @@ RunRecord read_run_file(const fs::path& file) {
     r.initial = read_configuration(f.open_group("initial"));
     r.series = read_series(f.open_group("timeseries"));
     r.snapshots = read_snapshots(f.open_group("snapshots"), r.initial.size());
-    if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r, params);
+    if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r);
     r.stats = read_stats(f.open_group("stats"));
   } catch (const hdf5::Error& e) {
     const std::string where = e.object().empty() || e.object() == "/" ? "" : fmt::format("'{}': ", e.object());
     throw InputError(file, 0, fmt::format("unreadable run file: {}{}", where, e.description()));
   }
   return r;
+}
+
+void check_checkpoint_events(const fs::path& file, const RunRecord& r, const RunParameters& run) {
+  if (!r.checkpoint) return;
+  const Checkpoint& c = *r.checkpoint;
+  auto check = [&](const char* name, long k, double interval) {
+    // The first event after the checkpoint's strain (±1 for round-off at an event).
+    const double expected = std::floor((c.strain - r.start_strain) / interval + 1e-6) + 1;
+    if (std::abs(static_cast<double>(k) - expected) > 1)
+      throw InputError(file, 0, fmt::format("'/checkpoint': attribute '{}' is {}, but the checkpoint at strain {} with "
+                                            "an interval of {} makes it {}", name, k, c.strain, interval, expected));
+  };
+  check("next_output", c.next_output, run.output_interval);
+  check("next_snapshot", c.next_snapshot, run.snapshot_interval);
+  check("next_checkpoint", c.next_checkpoint, run.checkpoint_interval);
 }
 
 }  // namespace oobleck

@@ -106,10 +106,19 @@ TEST_F(RunFileValidation, contact_naming_a_missing_particle_names_the_dataset) {
 }
 
 TEST_F(RunFileValidation, next_checkpoint_negative_or_far_off_is_refused) {
-  for (const std::int64_t k : {std::int64_t{-1}, std::int64_t{-4000000000000}, std::int64_t{1000}}) {
+  for (const std::int64_t k : {std::int64_t{-1}, std::int64_t{-4000000000000}, std::int64_t{4000000000000}}) {
     edit().open_group("checkpoint").write_attribute("next_checkpoint", k);
     expect_unreadable(file_, {"/checkpoint", "next_checkpoint"});
   }
+  EXPECT_EQ(oobleck::testing::run_binary({"restart", file_.string(), "--strain", "0.03"}), 2);
+  // In range but not the event after the checkpoint's strain: restart refuses it (the intervals
+  // are the case's, known once it is parsed), and would otherwise skip every checkpoint.
+  edit().open_group("checkpoint").write_attribute("next_checkpoint", std::int64_t{1000});
+  const oobleck::RunRecord r = oobleck::read_run_file(file_);
+  oobleck::RunParameters run;
+  run.checkpoint_interval = 0.01, run.output_interval = 0.005, run.snapshot_interval = 0.01;  // tiny.toml's
+  EXPECT_THROW(oobleck::check_checkpoint_events(file_, r, run), oobleck::InputError);
+  EXPECT_NO_THROW(oobleck::check_checkpoint_events(file_, original_, run));
   EXPECT_EQ(oobleck::testing::run_binary({"restart", file_.string(), "--strain", "0.03"}), 2);
 }
 

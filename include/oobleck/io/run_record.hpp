@@ -91,6 +91,12 @@ struct RunRecord {
 };
 
 void write_run_file(const std::filesystem::path& file, const RunRecord& record);
+// Throws InputError naming the dataset when the file disagrees with itself (a length, range,
+// cross-reference or non-finite value); older files (variable-length strings, no checksums) read.
 RunRecord read_run_file(const std::filesystem::path& file);
+
+// Throws InputError unless the checkpoint's next event indices k (of t0 + kΔ) are the events
+// just after its strain for these intervals: from far-off ones a restart loops or skips events.
+void check_checkpoint_events(const std::filesystem::path& file, const RunRecord& record, const RunParameters& run);
 
 }  // namespace oobleck
