@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/io/output_directory.hpp"
+
 namespace oobleck::hdf5 {
 
 namespace fs = std::filesystem;
@@ -519,27 +521,61 @@ ExtendibleDataset Group::open_extendible(const std::string& name) {
 
 // ---------------------------------------------------------------------------------------------
 
-File File::create(const fs::path& path) {
-  silence_hdf5_error_printing();
+namespace {
+
+// What every created file shares: the 1.10 format (checksummed superblock, object headers and
+// chunk indexes; readers older than HDF5 1.10 cannot open it) and a compact root group.
+void set_created_file_format(const fs::path& path, hid_t fapl, hid_t fcpl) {
+  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) raise(path, "/", "cannot set the file format");
+  if (H5Pset_link_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0 ||
+      H5Pset_attr_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0)
+    raise(path, "/", "cannot set the root group's properties");
+}
+
+void require_folder(const fs::path& path) {
   std::error_code ec;
   const fs::path folder = path.parent_path();
   if (!folder.empty() && !fs::is_directory(folder, ec))
     throw Error(path, "/", "cannot create file: folder '" + folder.string() + "' does not exist");
-  // The 1.10 format: checksummed superblock, object headers and chunk indexes (older readers
-  // than HDF5 1.10 cannot open the file).
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  if (fapl < 0) raise(path, "/", "cannot create file access properties");
-  const Handle fapl_owner(fapl, H5Pclose);
-  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) raise(path, "/", "cannot set the file format");
-  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
-  if (fcpl < 0) raise(path, "/", "cannot create file creation properties");
-  const Handle fcpl_owner(fcpl, H5Pclose);
-  if (H5Pset_link_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0 ||
-      H5Pset_attr_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0)
-    raise(path, "/", "cannot set the root group's properties");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+}
+
+}  // namespace
+
+File File::create(const fs::path& path) {
+  silence_hdf5_error_printing();
+  require_folder(path);
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
+  set_created_file_format(path, fapl.id(), fcpl.id());
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
   if (id < 0) raise(path, "/", "cannot create file");
   return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
+
+File File::create_in_memory(const fs::path& path) {
+  silence_hdf5_error_printing();
+  require_folder(path);
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
+  // Grows in 1 MiB steps; no backing store: only save_atomically() writes to disk.
+  if (H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0) raise(path, "/", "cannot select the in-memory driver");
+  set_created_file_format(path, fapl.id(), fcpl.id());
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+  if (id < 0) raise(path, "/", "cannot create file in memory");
+  return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
+
+void File::save_atomically() {
+  check(H5Fflush(id(), H5F_SCOPE_GLOBAL), *this, "cannot flush file");
+  const ssize_t size = H5Fget_file_image(id(), nullptr, 0);
+  if (size < 0) fail("cannot read the file image");
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(id(), image.data(), image.size()) != size) fail("cannot read the file image");
+  try {
+    write_file_atomically(file_->path, image);
+  } catch (const std::system_error& e) {
+    throw Error(file_->path, "/", e.what());
+  }
 }
 
 namespace {

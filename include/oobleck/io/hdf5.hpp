@@ -177,7 +177,14 @@ class Group : public Object {
 // and chunk indexes carry checksums, so corrupted metadata is an Error rather than a misread.
 class File : public Group {
  public:
-  static File create(const std::filesystem::path& path);  // truncates an existing file
+  // Truncates an existing file and writes to disk as it goes (tests, tools): a failed disk
+  // write in it meets the HDF5 1.10 crash below; files a user relies on use create_in_memory.
+  static File create(const std::filesystem::path& path);
+  // A new file kept in memory (HDF5's core driver, nothing on disk) until save_atomically()
+  // writes it to `path`. What every writer of run and configuration files uses: HDF5 then
+  // never meets a failed disk write, which in 1.10 leaves a half-closed file in its id table
+  // that H5close crashes on at exit (SIGSEGV after "disk full").
+  static File create_in_memory(const std::filesystem::path& path);
   static File open_read_only(const std::filesystem::path& path);
   static File open_read_write(const std::filesystem::path& path);
 
@@ -185,6 +192,10 @@ class File : public Group {
   // A format that never writes variable-length strings calls this after recognizing its file:
   // any found later (in this object or what is opened from it) is corruption, an Error.
   void refuse_variable_length_strings() { file_->variable_length_strings_refused = true; }
+  // A create_in_memory() file's bytes written to its path all or nothing (write_file_atomically
+  // in io/output_directory.hpp): a full disk is an Error naming the bytes needed and free, and
+  // the file on disk is left as it was. The file stays open.
+  void save_atomically();
 
  private:
   using Group::Group;
