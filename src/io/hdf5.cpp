@@ -1,6 +1,6 @@
 #include "oobleck/io/hdf5.hpp"
 
-#include "hdf5_global_heap.hpp"
+#include "hdf5_integrity.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -571,6 +571,7 @@ void File::save_atomically() {
   if (size < 0) fail("cannot read the file image");
   std::string image(static_cast<std::size_t>(size), '\0');
   if (H5Fget_file_image(id(), image.data(), image.size()) != size) fail("cannot read the file image");
+  repair_superblock_checksum(image);  // libhdf5 1.10.8 leaves it stale in the image
   try {
     write_file_atomically(file_->path, image);
   } catch (const std::system_error& e) {

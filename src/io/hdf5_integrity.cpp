@@ -1,6 +1,6 @@
-// Checks libhdf5's global heap collections (where variable-length strings live) before it
-// reads one: the checks live here, the reading in hdf5.cpp.
-#include "hdf5_global_heap.hpp"
+// Byte-level checks and repairs for libhdf5 1.10.8: global heap collections (where
+// variable-length strings live) and the superblock checksum of file images.
+#include "hdf5_integrity.hpp"
 
 #include <algorithm>
 #include <array>
@@ -84,6 +84,56 @@ bool global_heaps_well_formed(const fs::path& file, std::size_t length_size) {
   for (const std::uint64_t at : found)
     if (at + 16 > file_size || !global_heap_collection_well_formed(in, at, file_size, length_size)) return false;
   return true;
+}
+
+namespace {
+
+std::uint32_t rotate(std::uint32_t x, int k) { return (x << k) | (x >> (32 - k)); }
+
+// Bob Jenkins' lookup3 hashlittle, as HDF5's H5_checksum_lookup3 (initval 0).
+std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
+  std::uint32_t a, b, c;
+  a = b = c = 0xdeadbeef + static_cast<std::uint32_t>(length);
+  auto word = [](const unsigned char* p, std::size_t bytes) {
+    std::uint32_t v = 0;
+    for (std::size_t i = 0; i < bytes; ++i) v += static_cast<std::uint32_t>(p[i]) << (8 * i);
+    return v;
+  };
+  while (length > 12) {
+    a += word(k, 4), b += word(k + 4, 4), c += word(k + 8, 4);
+    a -= c, a ^= rotate(c, 4), c += b;
+    b -= a, b ^= rotate(a, 6), a += c;
+    c -= b, c ^= rotate(b, 8), b += a;
+    a -= c, a ^= rotate(c, 16), c += b;
+    b -= a, b ^= rotate(a, 19), a += c;
+    c -= b, c ^= rotate(b, 4), b += a;
+    length -= 12, k += 12;
+  }
+  if (length == 0) return c;
+  a += word(k, std::min<std::size_t>(length, 4));
+  if (length > 4) b += word(k + 4, std::min<std::size_t>(length - 4, 4));
+  if (length > 8) c += word(k + 8, length - 8);
+  c ^= b, c -= rotate(b, 14);
+  a ^= c, a -= rotate(c, 11);
+  b ^= a, b -= rotate(a, 25);
+  c ^= b, c -= rotate(b, 16);
+  a ^= c, a -= rotate(c, 4);
+  b ^= a, b -= rotate(a, 14);
+  c ^= b, c -= rotate(b, 24);
+  return c;
+}
+
+}  // namespace
+
+void repair_superblock_checksum(std::string& image) {
+  static const std::string signature = "\x89HDF\r\n\x1a\n";
+  if (image.size() < 12 || image.compare(0, 8, signature) != 0) return;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(image.data());
+  if (bytes[8] != 2 && bytes[8] != 3) return;
+  const std::size_t covered = 12 + 4 * std::size_t{bytes[9]};  // up to the checksum: 4 addresses
+  if (image.size() < covered + 4) return;
+  const std::uint32_t sum = lookup3(bytes, covered);
+  for (int i = 0; i < 4; ++i) image[covered + i] = static_cast<char>((sum >> (8 * i)) & 0xff);
 }
 
 }  // namespace oobleck::hdf5
