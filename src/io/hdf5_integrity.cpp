@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <string>
 #include <fstream>
+#include <string>
 #include <system_error>
 #include <vector>
 
@@ -76,8 +76,8 @@ bool global_heaps_well_formed(const fs::path& file, std::size_t length_size) {
       found.push_back(offset + at);
     if (in.gcount() == 0 || !in) break;
     kept = std::min<std::size_t>(3, filled);
-    std::copy(block.begin() + static_cast<std::ptrdiff_t>(filled - kept), block.begin() + static_cast<std::ptrdiff_t>(filled),
-              block.begin());
+    std::copy(block.begin() + static_cast<std::ptrdiff_t>(filled - kept),
+              block.begin() + static_cast<std::ptrdiff_t>(filled), block.begin());
     std::fill(block.begin() + static_cast<std::ptrdiff_t>(kept), block.end(), '\0');
     offset += filled - kept;
   }

@@ -3,6 +3,7 @@
 // or a crash in libhdf5 fails one test instead of stopping the suite). Not test cases.
 #pragma once
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -17,8 +18,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/util/errors.hpp"
@@ -58,7 +57,8 @@ inline std::string file_bytes(const std::filesystem::path& file) {
 }
 
 inline void write_bytes(const std::filesystem::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(file, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 // Everything a reader could get wrong silently, as text: compare two reads.
@@ -86,12 +86,18 @@ enum class ReadOutcome { same, input_error, other_exception, different, crashed,
 
 inline const char* outcome_name(ReadOutcome o) {
   switch (o) {
-    case ReadOutcome::same: return "read, same content";
-    case ReadOutcome::input_error: return "InputError";
-    case ReadOutcome::other_exception: return "another exception";
-    case ReadOutcome::different: return "read, DIFFERENT content (silent wrong result)";
-    case ReadOutcome::crashed: return "crashed";
-    case ReadOutcome::hung: return "hung";
+    case ReadOutcome::same:
+      return "read, same content";
+    case ReadOutcome::input_error:
+      return "InputError";
+    case ReadOutcome::other_exception:
+      return "another exception";
+    case ReadOutcome::different:
+      return "read, DIFFERENT content (silent wrong result)";
+    case ReadOutcome::crashed:
+      return "crashed";
+    case ReadOutcome::hung:
+      return "hung";
   }
   return "?";
 }
@@ -122,10 +128,14 @@ inline ReadOutcome read_in_child(const std::filesystem::path& file, const std::s
   }
   if (!WIFEXITED(status)) return ReadOutcome::crashed;
   switch (WEXITSTATUS(status)) {
-    case 0: return ReadOutcome::same;
-    case 2: return ReadOutcome::input_error;
-    case 4: return ReadOutcome::different;
-    default: return ReadOutcome::other_exception;
+    case 0:
+      return ReadOutcome::same;
+    case 2:
+      return ReadOutcome::input_error;
+    case 4:
+      return ReadOutcome::different;
+    default:
+      return ReadOutcome::other_exception;
   }
 }
 
@@ -135,7 +145,8 @@ inline void expect_unreadable(const std::filesystem::path& file, std::initialize
     (void)read_run_file(file);
     ADD_FAILURE() << file << " was read without an error";
   } catch (const InputError& e) {
-    for (const auto& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what() << "\n  lacks: " << w;
+    for (const auto& w : words)
+      EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what() << "\n  lacks: " << w;
   }
 }
 

@@ -3,7 +3,6 @@
 // metadata; older files with variable-length strings still read. Every zeroed 4 KiB block
 // of a real run file is an input error or leaves the content intact, within seconds.
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
 
 #include <string>
@@ -74,7 +73,8 @@ class RunFileIntegrity : public ::testing::Test {
 
 TEST_F(RunFileIntegrity, strings_are_written_fixed_length) {
   const auto f = oobleck::hdf5::File::open_read_only(file_);
-  for (const char* name : {"format", "version", "status"}) EXPECT_TRUE(f.has_fixed_length_string_attribute(name)) << name;
+  for (const char* name : {"format", "version", "status"})
+    EXPECT_TRUE(f.has_fixed_length_string_attribute(name)) << name;
   EXPECT_TRUE(f.open_group("parameters").has_fixed_length_string_attribute("case_toml"));
   EXPECT_TRUE(f.open_group("timeseries").dataset("strain").has_fixed_length_string_attribute("units"));
   EXPECT_TRUE(f.open_group("checkpoint").has_fixed_length_string_attribute("format"));
@@ -94,7 +94,8 @@ TEST_F(RunFileIntegrity, corrupted_global_heap_of_an_older_file_is_an_error_not_
   ASSERT_NE(at, std::string::npos);
   // A zeroed free-space object: libhdf5 1.10 walks it with a step of 0 bytes, forever.
   const std::size_t end = std::min(bytes.size(), at + 4096);
-  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(at + 16), bytes.begin() + static_cast<std::ptrdiff_t>(end), '\0');
+  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(at + 16), bytes.begin() + static_cast<std::ptrdiff_t>(end),
+            '\0');
   oobleck::testing::write_bytes(file_, bytes);
   EXPECT_EQ(oobleck::testing::read_in_child(file_, expected_, 10), ReadOutcome::input_error);
   oobleck::testing::expect_unreadable(file_, {"global heap", "corrupted"});
@@ -125,7 +126,8 @@ TEST_F(RunFileIntegrity, a_flipped_bit_in_a_dataset_fails_its_checksum) {
       const hid_t space = H5Dget_space(d);
       hsize_t offset[2] = {0, 0}, size = 0;
       unsigned filter_mask = 0;
-      ASSERT_GE(H5Dget_chunk_info(d, space, 0, offset, &filter_mask, &address, &size), 0) << dataset << " is not chunked";
+      ASSERT_GE(H5Dget_chunk_info(d, space, 0, offset, &filter_mask, &address, &size), 0)
+          << dataset << " is not chunked";
       H5Sclose(space), H5Dclose(d), H5Fclose(f);
     }
     const fs::path flipped = dir_ / "flipped.h5";

@@ -2,7 +2,6 @@
 // a loop or garbage: each test writes a real run file, edits one length, range or
 // cross-reference with the HDF5 wrapper, and reads it (and runs info, export, restart on it).
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
 
 #include <cmath>
