@@ -77,15 +77,6 @@ Handle string_type(const Object& where, std::size_t size, H5T_cset_t cset = H5T_
 // Data is cut into chunks of at most this many bytes (the default chunk cache holds one whole).
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 
-// Bytes per length field in the file ("size of lengths" of its superblock), 8 by default.
-std::size_t file_length_size(const Object& where) {
-  Handle file = owned(H5Iget_file_id(where.id()), H5Fclose, where, "cannot look up the file");
-  Handle fcpl = owned(H5Fget_create_plist(file.id()), H5Pclose, where, "cannot read file properties");
-  std::size_t address_size = 0, length_size = 0;
-  check(H5Pget_sizes(fcpl.id(), &address_size, &length_size), where, "cannot read file properties");
-  return length_size;
-}
-
 const char* class_name(H5T_class_t c) {
   switch (c) {
     case H5T_INTEGER: return "integer";
@@ -251,7 +242,7 @@ std::string Object::read_attribute_string(const std::string& name) const {
       fail(fmt::format("attribute '{}' is a variable-length string, which this file's format never writes "
                        "(the file is corrupted)", name));
     if (file_->global_heaps_checked == 0)
-      file_->global_heaps_checked = global_heaps_well_formed(file_->path, file_length_size(*this)) ? 1 : -1;
+      file_->global_heaps_checked = global_heaps_well_formed(file_->path, file_length_size(id())) ? 1 : -1;
     if (file_->global_heaps_checked < 0)
       fail(fmt::format("attribute '{}' is a variable-length string and the file's global heap, where such strings "
                        "live, is corrupted", name));
@@ -541,28 +532,29 @@ void require_folder(const fs::path& path) {
 
 }  // namespace
 
-File File::create(const fs::path& path) {
+namespace {
+// A new file in the created-file format, on disk or (core driver, 1 MiB steps, no backing
+// store: only save_atomically() writes it) in memory.
+hid_t create_file(const fs::path& path, bool in_memory) {
   silence_hdf5_error_printing();
   require_folder(path);
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
+  if (in_memory && H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0)
+    raise(path, "/", "cannot select the in-memory driver");
   set_created_file_format(path, fapl.id(), fcpl.id());
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
-  if (id < 0) raise(path, "/", "cannot create file");
-  return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+  if (id < 0) raise(path, "/", in_memory ? "cannot create file in memory" : "cannot create file");
+  return id;
+}
+}  // namespace
+
+File File::create(const fs::path& path) {
+  return File(Handle(create_file(path, false), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 File File::create_in_memory(const fs::path& path) {
-  silence_hdf5_error_printing();
-  require_folder(path);
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
-  if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
-  // Grows in 1 MiB steps; no backing store: only save_atomically() writes to disk.
-  if (H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0) raise(path, "/", "cannot select the in-memory driver");
-  set_created_file_format(path, fapl.id(), fcpl.id());
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
-  if (id < 0) raise(path, "/", "cannot create file in memory");
-  return File(Handle(id, H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+  return File(Handle(create_file(path, true), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 void File::save_atomically() {

@@ -125,6 +125,17 @@ std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
 
 }  // namespace
 
+std::size_t file_length_size(hid_t object) {
+  const hid_t file = H5Iget_file_id(object);
+  if (file < 0) return 0;
+  const hid_t fcpl = H5Fget_create_plist(file);
+  std::size_t address_size = 0, length_size = 0;
+  if (fcpl < 0 || H5Pget_sizes(fcpl, &address_size, &length_size) < 0) length_size = 0;
+  if (fcpl >= 0) H5Pclose(fcpl);
+  H5Fclose(file);
+  return length_size;
+}
+
 void repair_superblock_checksum(std::string& image) {
   static const std::string signature = "\x89HDF\r\n\x1a\n";
   if (image.size() < 12 || image.compare(0, 8, signature) != 0) return;

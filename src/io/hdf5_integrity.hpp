@@ -3,6 +3,8 @@
 // of a file image. Internal to src/io/hdf5.cpp; not a reader.
 #pragma once
 
+#include <hdf5.h>
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -14,6 +16,10 @@ namespace oobleck::hdf5 {
 // it read past the collection). length_size: the file's bytes per length field (8 usually).
 // "GCOL" found inside other data is checked too: a false alarm refuses, it never hangs.
 bool global_heaps_well_formed(const std::filesystem::path& file, std::size_t length_size);
+
+// Bytes per length field ("size of lengths" in the superblock) of the file holding `object`;
+// 0 if HDF5 cannot say.
+std::size_t file_length_size(hid_t object);
 
 // H5Fget_file_image of an in-memory file with a version 2 or 3 superblock (the 1.10 format)
 // returns the superblock with a stale checksum, so the file saved from it cannot be opened:
