@@ -1,5 +1,8 @@
 #include "oobleck/io/hdf5.hpp"
 
+#include "hdf5_integrity.hpp"
+
+#include <algorithm>
 #include <charconv>
 #include <limits>
 #include <system_error>
@@ -53,12 +56,26 @@ Handle intermediate_groups(const Object& where) {
   return lcpl;
 }
 
-Handle variable_length_string_type(const Object& where, H5T_cset_t cset = H5T_CSET_UTF8) {
+// size = H5T_VARIABLE, or the bytes of a fixed-length string including its terminating NUL.
+// Links and attributes of a group kept in its object header (checksummed) rather than in a
+// fractal heap (not checksummed: libhdf5 1.10 frees garbage after reading a corrupted one).
+constexpr unsigned kMaxCompact = 65535;  // the most the format allows
+
+void keep_compact(hid_t group_creation, const Object& where, const std::string& what) {
+  check(H5Pset_link_phase_change(group_creation, kMaxCompact, kMaxCompact), where, what);
+  check(H5Pset_attr_phase_change(group_creation, kMaxCompact, kMaxCompact), where, what);
+}
+
+Handle string_type(const Object& where, std::size_t size, H5T_cset_t cset = H5T_CSET_UTF8) {
   Handle type = owned(H5Tcopy(H5T_C_S1), H5Tclose, where, "cannot create string type");
-  check(H5Tset_size(type.id(), H5T_VARIABLE), where, "cannot create string type");
+  check(H5Tset_size(type.id(), size), where, "cannot create string type");
   check(H5Tset_cset(type.id(), cset), where, "cannot create string type");
+  if (size != H5T_VARIABLE) check(H5Tset_strpad(type.id(), H5T_STR_NULLTERM), where, "cannot create string type");
   return type;
 }
+
+// Data is cut into chunks of at most this many bytes (the default chunk cache holds one whole).
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 
 const char* class_name(H5T_class_t c) {
   switch (c) {
@@ -114,10 +131,10 @@ void Handle::close() noexcept {
 
 // ---------------------------------------------------------------------------------------------
 
-Object::Object(Handle handle, fs::path file_path, std::string path)
-    : handle_(std::move(handle)), file_path_(std::move(file_path)), path_(std::move(path)) {}
+Object::Object(Handle handle, std::shared_ptr<FileState> file, std::string path)
+    : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
 
-void Object::fail(const std::string& what) const { raise(file_path_, path_, what); }
+void Object::fail(const std::string& what) const { raise(file_->path, path_, what); }
 
 std::string Object::child_path(const std::string& name) const {
   if (!name.empty() && name.front() == '/') return name;
@@ -176,9 +193,8 @@ void Object::write_attribute(const std::string& name, std::int64_t value) {
 }
 
 void Object::write_attribute(const std::string& name, const std::string& value) {
-  const Handle type = variable_length_string_type(*this);
-  const char* text = value.c_str();
-  write_scalar_attribute(*this, name, type.id(), type.id(), &text);
+  const Handle type = string_type(*this, value.size() + 1);
+  write_scalar_attribute(*this, name, type.id(), type.id(), value.c_str());
 }
 
 std::vector<std::string> Object::attribute_names() const {
@@ -222,7 +238,15 @@ std::string Object::read_attribute_string(const std::string& name) const {
   const htri_t variable = H5Tis_variable_str(t.type.id());
   if (variable < 0) fail(what);
   if (variable > 0) {
-    const Handle mem_type = variable_length_string_type(*this, cset);
+    if (file_->variable_length_strings_refused)
+      fail(fmt::format("attribute '{}' is a variable-length string, which this file's format never writes "
+                       "(the file is corrupted)", name));
+    if (file_->global_heaps_checked == 0)
+      file_->global_heaps_checked = global_heaps_well_formed(file_->path, file_length_size(id())) ? 1 : -1;
+    if (file_->global_heaps_checked < 0)
+      fail(fmt::format("attribute '{}' is a variable-length string and the file's global heap, where such strings "
+                       "live, is corrupted", name));
+    const Handle mem_type = string_type(*this, H5T_VARIABLE, cset);
     char* text = nullptr;
     check(H5Aread(attribute.id(), mem_type.id(), &text), *this, what);
     std::string value = text ? text : "";
@@ -231,6 +255,9 @@ std::string Object::read_attribute_string(const std::string& name) const {
   }
   // Fixed length (e.g. written by h5py from bytes): read into size + 1 so nothing is cut.
   const std::size_t size = H5Tget_size(t.type.id());
+  if (size == 0 || size > H5Aget_storage_size(attribute.id()))
+    fail(fmt::format("attribute '{}' claims a {}-byte string in {} bytes of storage", name, size,
+                     H5Aget_storage_size(attribute.id())));
   Handle mem_type = owned(H5Tcopy(H5T_C_S1), H5Tclose, *this, what);
   check(H5Tset_size(mem_type.id(), size + 1), *this, what);
   check(H5Tset_cset(mem_type.id(), cset), *this, what);
@@ -254,6 +281,13 @@ std::string Object::read_attribute_as_string(const std::string& name) const {
     case H5T_FLOAT: return fmt::format("{}", read_attribute_double(name));
     default: fail(fmt::format("attribute '{}' is a {}, expected a number or a string", name, class_name(type_class)));
   }
+}
+
+bool Object::has_fixed_length_string_attribute(const std::string& name) const {
+  if (!has_attribute(name)) return false;
+  const Handle attribute = open_attribute(name);
+  const AttributeType t = single_value_type(*this, attribute, name);
+  return t.type_class == H5T_STRING && H5Tis_variable_str(t.type.id()) == 0;
 }
 
 double Object::read_attribute_as_double(const std::string& name) const {
@@ -298,7 +332,11 @@ hsize_t Dataset::check_layout(int rank, hsize_t columns, bool integer_only) cons
 }
 
 void Dataset::read_all(void* buffer, hid_t mem_type) const {
-  check(H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer), *this, "cannot read dataset");
+  if (H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >= 0) return;
+  const std::string reason = hdf5_reason();
+  if (reason.find("Fletcher32") != std::string::npos || reason.find("checksum") != std::string::npos)
+    fail("the stored data does not match its checksum (the file is corrupted)");
+  throw Error(file_->path, path_, reason.empty() ? "cannot read dataset" : "cannot read dataset (" + reason + ")");
 }
 
 std::vector<double> Dataset::read_doubles() const {
@@ -370,15 +408,17 @@ bool Group::exists(const std::string& path) const {
 Group Group::open_group(const std::string& path) const {
   if (!exists(path)) fail("no group '" + path + "'");
   Handle group = owned(H5Gopen2(id(), path.c_str(), H5P_DEFAULT), H5Gclose, *this, "cannot open group '" + path + "'");
-  return Group(std::move(group), file_path_, child_path(path));
+  return Group(std::move(group), file_, child_path(path));
 }
 
 Group Group::group(const std::string& path) {
   if (exists(path)) return open_group(path);
   const Handle lcpl = intermediate_groups(*this);
-  Handle group = owned(H5Gcreate2(id(), path.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose, *this,
+  const Handle gcpl = owned(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, *this, "cannot create group properties");
+  keep_compact(gcpl.id(), *this, "cannot set group properties");
+  Handle group = owned(H5Gcreate2(id(), path.c_str(), lcpl.id(), gcpl.id(), H5P_DEFAULT), H5Gclose, *this,
                        "cannot create group '" + path + "'");
-  return Group(std::move(group), file_path_, child_path(path));
+  return Group(std::move(group), file_, child_path(path));
 }
 
 std::vector<std::string> Group::child_names() const {
@@ -402,13 +442,22 @@ Dataset Group::write_array(const std::string& name, const void* data, hid_t file
   remove_if_exists(name);
   const std::string what = "cannot write dataset '" + name + "'";
   Handle space = owned(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose, *this, what);
-  const Handle lcpl = intermediate_groups(*this);
-  Handle dataset = owned(H5Dcreate2(id(), name.c_str(), file_type, space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT),
-                         H5Dclose, *this, "cannot create dataset '" + name + "'");
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
+  // Chunked with Fletcher32 so a flipped bit is an error on read; an empty dataset has no chunk.
+  Handle dcpl = owned(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, what);
+  if (count > 0) {
+    const std::size_t row_bytes = H5Tget_size(file_type) * static_cast<std::size_t>(count / dims[0]);
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = std::clamp<hsize_t>(kChunkBytes / std::max<std::size_t>(row_bytes, 1), 1, dims[0]);
+    check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), *this, what);
+    check(H5Pset_fletcher32(dcpl.id()), *this, what);
+  }
+  const Handle lcpl = intermediate_groups(*this);
+  Handle dataset = owned(H5Dcreate2(id(), name.c_str(), file_type, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
+                         H5Dclose, *this, "cannot create dataset '" + name + "'");
   if (count > 0) check(H5Dwrite(dataset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), *this, what);
-  return Dataset(std::move(dataset), file_path_, child_path(name));
+  return Dataset(std::move(dataset), file_, child_path(name));
 }
 
 Dataset Group::write(const std::string& name, const std::vector<double>& values) {
@@ -432,7 +481,7 @@ Dataset Group::dataset(const std::string& name) const {
   if (!exists(name)) fail("no dataset '" + name + "'");
   Handle dataset =
       owned(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, *this, "cannot open dataset '" + name + "'");
-  return Dataset(std::move(dataset), file_path_, child_path(name));
+  return Dataset(std::move(dataset), file_, child_path(name));
 }
 
 ExtendibleDataset Group::create_extendible(const std::string& name, hsize_t chunk) {
@@ -444,10 +493,11 @@ ExtendibleDataset Group::create_extendible(const std::string& name, hsize_t chun
   Handle space = owned(H5Screate_simple(1, &initial, &unlimited), H5Sclose, *this, what);
   Handle dcpl = owned(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, what);
   check(H5Pset_chunk(dcpl.id(), 1, &chunk), *this, what);
+  check(H5Pset_fletcher32(dcpl.id()), *this, what);
   const Handle lcpl = intermediate_groups(*this);
   Handle dataset = owned(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
                          H5Dclose, *this, what);
-  return ExtendibleDataset(std::move(dataset), file_path_, child_path(name));
+  return ExtendibleDataset(std::move(dataset), file_, child_path(name));
 }
 
 ExtendibleDataset Group::open_extendible(const std::string& name) {
@@ -457,35 +507,54 @@ ExtendibleDataset Group::open_extendible(const std::string& name) {
   hsize_t maximum = 0;
   check(H5Sget_simple_extent_dims(space.id(), nullptr, &maximum), plain, "cannot read dataspace");
   if (maximum != H5S_UNLIMITED) plain.fail("is not extendible (fixed maximum size)");
-  return ExtendibleDataset(std::move(plain.handle_), file_path_, child_path(name));
+  return ExtendibleDataset(std::move(plain.handle_), file_, child_path(name));
 }
 
 // ---------------------------------------------------------------------------------------------
 
-File File::create(const fs::path& path) {
-  silence_hdf5_error_printing();
+namespace {
+
+// What every created file shares: the 1.10 format (checksummed superblock, object headers and
+// chunk indexes; readers older than HDF5 1.10 cannot open it) and a compact root group.
+void set_created_file_format(const fs::path& path, hid_t fapl, hid_t fcpl) {
+  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) raise(path, "/", "cannot set the file format");
+  if (H5Pset_link_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0 ||
+      H5Pset_attr_phase_change(fcpl, kMaxCompact, kMaxCompact) < 0)
+    raise(path, "/", "cannot set the root group's properties");
+}
+
+void require_folder(const fs::path& path) {
   std::error_code ec;
   const fs::path folder = path.parent_path();
   if (!folder.empty() && !fs::is_directory(folder, ec))
     throw Error(path, "/", "cannot create file: folder '" + folder.string() + "' does not exist");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) raise(path, "/", "cannot create file");
-  return File(Handle(id, H5Fclose), path, "/");
+}
+
+}  // namespace
+
+namespace {
+// A new file in the created-file format, on disk or (core driver, 1 MiB steps, no backing
+// store: only save_atomically() writes it) in memory.
+hid_t create_file(const fs::path& path, bool in_memory) {
+  silence_hdf5_error_printing();
+  require_folder(path);
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
+  if (in_memory && H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0)
+    raise(path, "/", "cannot select the in-memory driver");
+  set_created_file_format(path, fapl.id(), fcpl.id());
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+  if (id < 0) raise(path, "/", in_memory ? "cannot create file in memory" : "cannot create file");
+  return id;
+}
+}  // namespace
+
+File File::create(const fs::path& path) {
+  return File(Handle(create_file(path, false), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 File File::create_in_memory(const fs::path& path) {
-  silence_hdf5_error_printing();
-  std::error_code ec;
-  const fs::path folder = path.parent_path();
-  if (!folder.empty() && !fs::is_directory(folder, ec))
-    throw Error(path, "/", "cannot create file: folder '" + folder.string() + "' does not exist");
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  if (!fapl.valid()) raise(path, "/", "cannot create file-access properties");
-  // Grows in 1 MiB steps; no backing store: only save_atomically() writes to disk.
-  if (H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0) raise(path, "/", "cannot select the in-memory driver");
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
-  if (id < 0) raise(path, "/", "cannot create file in memory");
-  return File(Handle(id, H5Fclose), path, "/");
+  return File(Handle(create_file(path, true), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 void File::save_atomically() {
@@ -494,10 +563,11 @@ void File::save_atomically() {
   if (size < 0) fail("cannot read the file image");
   std::string image(static_cast<std::size_t>(size), '\0');
   if (H5Fget_file_image(id(), image.data(), image.size()) != size) fail("cannot read the file image");
+  repair_superblock_checksum(image);  // libhdf5 1.10.8 leaves it stale in the image
   try {
-    write_file_atomically(file_path_, image);
+    write_file_atomically(file_->path, image);
   } catch (const std::system_error& e) {
-    throw Error(file_path_, "/", e.what());
+    throw Error(file_->path, "/", e.what());
   }
 }
 
@@ -512,9 +582,13 @@ hid_t open_file(const fs::path& path, unsigned flags) {
 }
 }  // namespace
 
-File File::open_read_only(const fs::path& path) { return File(Handle(open_file(path, H5F_ACC_RDONLY), H5Fclose), path, "/"); }
+File File::open_read_only(const fs::path& path) {
+  return File(Handle(open_file(path, H5F_ACC_RDONLY), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
 
-File File::open_read_write(const fs::path& path) { return File(Handle(open_file(path, H5F_ACC_RDWR), H5Fclose), path, "/"); }
+File File::open_read_write(const fs::path& path) {
+  return File(Handle(open_file(path, H5F_ACC_RDWR), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+}
 
 void File::flush() { check(H5Fflush(id(), H5F_SCOPE_GLOBAL), *this, "cannot flush file"); }
 
