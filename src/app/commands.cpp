@@ -78,7 +78,13 @@ int command_evaluate(const EvaluateCommand& c) {
   const SuspensionSettings settings = settings_from_case(p);
   Suspension s(conf, settings);
   const std::vector<double> y = s.state();
-  const Observation o = s.observe(conf.strain, y.data());
+  const Observation o = [&] {
+    try {
+      return s.observe(conf.strain, y.data());
+    } catch (const RecoverableFailure& e) {  // no smaller step to try here
+      throw SolverError(fmt::format("at the initial state (strain {:.6g}): {}", conf.strain, e.what()));
+    }
+  }();
   const nlohmann::json j = observation_summary(o, settings.reference_rate, settings.control, observed_clusters(s));
   if (c.json) {
     std::cout << j.dump(2) << std::endl;

@@ -13,6 +13,7 @@
 #include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
+#include "oobleck/problem/ode_problem.hpp"
 #include "oobleck/stress/contact_network.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
@@ -52,6 +53,16 @@ double now_seconds() {
 // Strain of the k-th event of period Δ after t0 (integer k: no drift).
 double event_strain(double t0, double interval, long k) { return t0 + static_cast<double>(k) * interval; }
 
+// The integrator at the run's first state: a recoverable failure there (the DAE's consistent
+// velocities, non-finite at shear_rate 5e-324) has no smaller step to cure it.
+std::unique_ptr<Integrator> integrator_at_start(const IntegratorParameters& p, OdeProblem& problem, double t0) {
+  try {
+    return make_integrator(p, problem, t0);
+  } catch (const RecoverableFailure& e) {
+    throw SolverError(fmt::format("at the initial state (strain {:.6g}): {}", t0, e.what()));
+  }
+}
+
 }  // namespace
 
 Configuration initial_configuration(const CaseParameters& p) {
@@ -83,7 +94,7 @@ Simulation::Simulation(const CaseParameters& p, const SimulationOptions& o) : op
   record_.start_strain = record_.initial.strain;
   record_.end_strain = record_.start_strain + p.run.strain;
   problem_ = std::make_unique<Suspension>(record_.initial, settings_from_case(p));
-  integrator_ = make_integrator(p.integrator, *problem_, record_.start_strain);
+  integrator_ = integrator_at_start(p.integrator, *problem_, record_.start_strain);
   setup_series();
 }
 
@@ -118,7 +129,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   // Held event modes come from an exact-events checkpoint; a step-through checkpoint has
   // none, and the modes then stay as the geometry says (touching pairs stay in contact).
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
-  s->integrator_ = make_integrator(r.parameters.integrator, *s->problem_, c.strain);
+  s->integrator_ = integrator_at_start(r.parameters.integrator, *s->problem_, c.strain);
   s->base_stats_ = c.stats;
   s->saved_checkpoint_ = c.strain;  // what the file on disk holds until the first save
   s->next_output_ = c.next_output;
@@ -243,6 +254,15 @@ int Simulation::advance_to_end() {
   const RunParameters& rp = record_.parameters.run;
   const double t0 = record_.start_strain, t_end = record_.end_strain;
   const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);
+  const auto record_failure = [&](const char* what) {
+    const IntegratorStats st = integrator_->stats();
+    record_.status = "failed";
+    record_.diagnosis = fmt::format("{} (strain {:.6g}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", what,
+                                    integrator_->time(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
+    save();
+    if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
+    return 3;
+  };
   try {
     if (record_.series.rows() == 0 && next_output_ == 0) {
       record_row(t0);
@@ -288,13 +308,9 @@ int Simulation::advance_to_end() {
     if (options_.progress) std::fprintf(stderr, "\n%s\n", record_.diagnosis.c_str());
     return 130;
   } catch (const SolverError& e) {
-    const IntegratorStats st = integrator_->stats();
-    record_.status = "failed";
-    record_.diagnosis = fmt::format("{} (strain {:.6g}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", e.what(),
-                                    integrator_->time(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
-    save();
-    if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
-    return 3;
+    return record_failure(e.what());
+  } catch (const RecoverableFailure& e) {  // escaped a step (an observer's evaluation): no smaller step to try
+    return record_failure(e.what());
   }
 }
 

@@ -28,7 +28,7 @@ void ExplicitStepper::advance(double t_out) {
     try {
       ode_.rhs(t, y.data(), f.data());
     } catch (const RecoverableFailure& e) {
-      throw SolverError(fmt::format("{} at strain {:.6g}: {}", name(), t, e.what));
+      throw SolverError(fmt::format("{} at strain {:.6g}: {}", name(), t, e.what()));
     }
     ++stats_.rhs_evals;
   };

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstring>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <numbers>
@@ -16,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/geometry/starting_configuration.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -74,6 +76,9 @@ void require_readable_file(const fs::path& file) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw InputError(file, 0, "configuration file does not exist");
   if (fs::is_directory(file, ec)) throw InputError(file, 0, "is a directory, expected a configuration file");
+  // A FIFO or a device (/dev/zero) would block or never end: refused before it is opened.
+  if (!fs::is_regular_file(file, ec))
+    throw InputError(file, 0, "is not a regular file (a FIFO, device or socket), expected a configuration file");
 }
 
 // A configuration that fails validate() is bad input in this file.
@@ -83,6 +88,34 @@ void validate_read(const Configuration& configuration, const fs::path& file, con
   } catch (const std::invalid_argument& e) {
     throw InputError(file, 0, where + e.what());
   }
+}
+
+// The limits of geometry/starting_configuration.hpp, at the particle's line (`lines[i]`; none for
+// HDF5: then "particle i"). A shallower overlap than the limit is normal in LF_DEM's sheared
+// states: a warning on stderr says how deep.
+void check_starting(const Configuration& c, const fs::path& file, const std::vector<long>& lines, long strain_line,
+                    const std::string& where = "") {
+  const auto line_of = [&](std::size_t i) { return i < lines.size() ? lines[i] : 0L; };
+  const auto particle = [&](std::size_t i) {
+    return lines.empty() ? fmt::format("{}particle {}: ", where, i) : std::string();
+  };
+  if (const auto problem = starting_problem(c)) {
+    const bool strain = problem->reason.starts_with("Lees-Edwards");
+    throw InputError(file, strain ? strain_line : line_of(problem->particle),
+                     (strain ? where : particle(problem->particle)) + problem->reason);
+  }
+  const DeepestOverlap o = deepest_overlap(c);
+  if (o.overlapping == 0) return;
+  const std::string pair =
+      lines.empty() ? fmt::format("particles {} and {}", o.i, o.j) : fmt::format("lines {} and {}", line_of(o.i), line_of(o.j));
+  if (o.relative > kMaxStartOverlap)
+    throw InputError(file, line_of(o.j),
+                     fmt::format("{}{} overlap by {:.4g} = {:.3g} of their mean radius (accepted: up to {:g}; {} pairs "
+                                 "overlap)",
+                                 where, pair, o.depth, o.relative, kMaxStartOverlap, o.overlapping));
+  std::fprintf(stderr, "oobleck: warning: %s: %zu pairs overlap, the deepest (%s) by %.4g = %.3g of their mean radius "
+               "(accepted up to %g)\n",
+               file.string().c_str(), o.overlapping, pair.c_str(), o.depth, o.relative, kMaxStartOverlap);
 }
 
 InputError input_error_from(const hdf5::Error& e) {
@@ -138,6 +171,8 @@ Configuration read_lfdem(const fs::path& file) {
   const std::size_t reservable = size_error ? 0 : static_cast<std::size_t>(bytes / 8);
   configuration.positions.reserve(std::min(expected_count, reservable));
   configuration.radii.reserve(std::min(expected_count, reservable));
+  std::vector<long> lines;  // the line of each particle, for the messages of check_starting
+  lines.reserve(std::min(expected_count, reservable));
   while (reader.next(line)) {
     if (is_blank(line)) continue;
     const long at = reader.number();
@@ -155,12 +190,14 @@ Configuration read_lfdem(const fs::path& file) {
       throw InputError(file, at, fmt::format("radius a = {} is out of range (accepted: > 0)", fields[3]));
     configuration.positions.emplace_back(value[0], value[1], value[2]);
     configuration.radii.push_back(value[3]);
+    lines.push_back(at);
   }
   if (in.bad()) throw InputError(file, reader.number(), "read error");
   if (configuration.size() != expected_count)
     throw InputError(file, 2, fmt::format("header says np1 + np2 = {} particles, but the file has {} particle lines",
                                           expected_count, configuration.size()));
   validate_read(configuration, file);
+  check_starting(configuration, file, lines, 2);
   return configuration;
 }
 
@@ -249,8 +286,10 @@ Configuration read_configuration_hdf5(const fs::path& file) {
   try {
     const hdf5::File in = hdf5::File::open_read_only(file);
     // A run file (oobleck run) starts a new run from its last checkpoint.
-    if (!in.exists("configuration") && in.exists("checkpoint")) return read_configuration(in.open_group("checkpoint"));
-    return read_configuration(in.open_group("configuration"));
+    const bool from_run = !in.exists("configuration") && in.exists("checkpoint");
+    Configuration configuration = read_configuration(in.open_group(from_run ? "checkpoint" : "configuration"));
+    check_starting(configuration, file, {}, 0, from_run ? "/checkpoint: " : "/configuration: ");
+    return configuration;
   } catch (const hdf5::Error& e) {
     throw input_error_from(e);
   }

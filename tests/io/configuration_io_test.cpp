@@ -61,8 +61,20 @@ void expect_input_error(Read read, const std::vector<std::string>& fragments) {
 }
 
 Configuration sheared_random_configuration(unsigned seed) {
-  Configuration c = support::random_configuration(60, 0.3, seed);
+  const Configuration placed = support::random_configuration(60, 0.3, seed);
+  Configuration c;
+  c.box = placed.box;
   c.strain = 0.37;  // not exactly representable: exercises full-precision writing
+  // Placed without overlaps at strain 0: keep those that do not overlap across the sheared
+  // Lees-Edwards boundary either (a reader refuses a deep overlap).
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    bool apart = true;
+    for (std::size_t j = 0; j < c.size() && apart; ++j)
+      apart = c.box.minimum_image(c.positions[j] - placed.positions[i], c.strain).norm() > placed.radii[i] + c.radii[j];
+    if (!apart) continue;
+    c.positions.push_back(placed.positions[i]);
+    c.radii.push_back(placed.radii[i]);
+  }
   return c;
 }
 

@@ -18,7 +18,10 @@ inline constexpr std::string_view configuration_format = "oobleck-configuration-
 
 // LF_DEM text: "# np1 np2 vf lx ly lz vf1 vf2 disp", "# <values>", then "x y z a" per line.
 // Strain = disp / lz. Every problem is an InputError naming the file and line. Positions are
-// kept as written (not wrapped into the box).
+// kept as written (not wrapped into the box). Also refused: what breaks the limits of
+// geometry/starting_configuration.hpp (radii, positions far outside the box, |strain|, an overlap
+// deeper than kMaxStartOverlap; a shallower one is a warning on stderr) and a file that is not a
+// regular file (a FIFO, /dev/zero).
 Configuration read_lfdem(const std::filesystem::path& file);
 // Numbers in their shortest exact form, so reading back gives the same doubles (strain up to
 // the rounding of disp = strain · lz). np1 counts the particles of the smallest radius, np2
@@ -34,7 +37,8 @@ void write_configuration(hdf5::Group& group, const Configuration& configuration)
 Configuration read_configuration(const hdf5::Group& group);
 
 // By extension: .dat or .txt → LF_DEM text, .h5 or .hdf5 → HDF5 (case-insensitive); else
-// InputError. Every configuration read has passed Configuration::validate().
+// InputError. Every configuration read has passed Configuration::validate(); the HDF5 file reader
+// (not the run-file groups) checks the starting limits as read_lfdem does.
 Configuration read_configuration(const std::filesystem::path& file);
 void write_configuration(const std::filesystem::path& file, const Configuration& configuration);
 

@@ -6,14 +6,16 @@
 #pragma once
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace oobleck {
 
-// Failure inside a callback that a smaller step may cure (singular matrix, NaN).
-struct RecoverableFailure {
-  std::string what;
+// Failure inside a callback that a smaller step may cure (singular matrix, NaN). A
+// std::runtime_error, so where one escapes a step (an observer's evaluation) it is reported, not std::terminate.
+struct RecoverableFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // The state y and y' = f(t, y): what every integrator uses (CVRhsFn).
