@@ -216,8 +216,9 @@ TEST(ConfigurationIo, hdf5_round_trip_is_exact) {
   const hdf5::File file = hdf5::File::open_read_only(dir / "conf.h5");
   const hdf5::Group group = file.open_group("configuration");
   EXPECT_EQ(group.read_attribute_string("format"), "oobleck-configuration-1");
-  EXPECT_EQ(group.dataset("positions").shape(), (std::vector<hsize_t>{60, 3}));
-  EXPECT_EQ(group.dataset("radii").shape(), (std::vector<hsize_t>{60}));
+  const hsize_t n = original.size();
+  EXPECT_EQ(group.dataset("positions").shape(), (std::vector<hsize_t>{n, 3}));
+  EXPECT_EQ(group.dataset("radii").shape(), (std::vector<hsize_t>{n}));
 }
 
 TEST(ConfigurationIo, lfdem_and_hdf5_copies_are_identical) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +17,13 @@ namespace oobleck {
 // std::runtime_error, so where one escapes a step (an observer's evaluation) it is reported, not std::terminate.
 struct RecoverableFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// The stiffest contact: the shortest relaxation time (strain units) of a contact spring against
+// the pair's resistance, and which contact and mode it is (explicit stability, diagnostics).
+struct ContactRelaxation {
+  double time = std::numeric_limits<double>::infinity();  // none: no contact
+  std::string contact;                                     // e.g. "pair 3-7 (touching, stuck): tangential spring"
 };
 
 // The state y and y' = f(t, y): what every integrator uses (CVRhsFn).
@@ -102,6 +110,9 @@ class StepHooks {
 
   // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
   virtual double max_relative_speed() const { return 0.0; }
+  // The contact with the shortest relaxation time at the last RHS evaluation (explicit steps
+  // are stable below twice it): infinite time when there is none.
+  virtual ContactRelaxation stiffest_contact() const { return {}; }
 };
 
 // A problem with every part: what make_integrator takes and hands out piece by piece.
