@@ -136,18 +136,17 @@ TEST(GridFile, problems_name_the_file_and_line) {
 TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_failures) {
   const fs::path dir = oobleck::testing::temp_dir("sweep_run");
   oobleck::testing::write_smooth_case(dir);
-  // A second configuration with two spheres overlapping by a full radius: those runs fail at
-  // once (overlap beyond the limit: exit code 3, status "failed").
-  oobleck::testing::write_lfdem_configuration(dir / "overlapping.dat", {{5, 5, 5, 1}, {6, 5, 5, 1}}, 10.0);
+  // The runs allowed one step fail after it (a stall: exit code 3, status "failed"). (An
+  // overlapping configuration did this before it became an input error, exit 2, issue 11.)
   std::ofstream(dir / "grid.toml") << R"(base = "smooth.toml"
 [set]
 "run.strain" = 0.02
 "run.output_interval" = 0.002
 [grid]
 "flow.shear_rate" = [0.5, 1]
-"system.configuration" = ["smooth.dat", "overlapping.dat"]
+"integrator.max_steps" = [100000000, 1]
 [labels]
-"system.configuration" = "conf-"
+"integrator.max_steps" = "steps"
 )";
   SweepCommand c;
   c.grid_file = dir / "grid.toml";
@@ -169,7 +168,7 @@ TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_fai
     } else {
       ++failed;
       EXPECT_EQ(r["status"], "failed");
-      EXPECT_NE(r["system.configuration"].find("overlapping.dat"), std::string::npos);
+      EXPECT_EQ(r["integrator.max_steps"], "1");
       EXPECT_FALSE(r["diagnosis"].empty());
     }
   }
@@ -178,7 +177,7 @@ TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_fai
 
   // Mark one finished run as interrupted at its start checkpoint: the next sweep resumes it,
   // skips the other finished one and leaves the failed ones alone.
-  const fs::path resumed = dir / "out" / "shear_rate0.5_conf-smooth" / "run.h5";
+  const fs::path resumed = dir / "out" / "shear_rate0.5_steps1e+08" / "run.h5";
   ASSERT_TRUE(fs::exists(resumed)) << oobleck::testing::read_text(dir / "out" / "sweep.csv");
   RunRecord r = read_run_file(resumed);
   r.status = "interrupted";
@@ -189,9 +188,9 @@ TEST(Sweep, runs_with_workers_skips_finished_resumes_interrupted_and_records_fai
   const auto plan = plan_batch(g.base_case, expand_grid(g), c.out_root, o);
   std::map<std::string, RunAction> action;
   for (const auto& p : plan) action[p.point.name] = p.action;
-  EXPECT_EQ(action["shear_rate0.5_conf-smooth"], RunAction::resume);
-  EXPECT_EQ(action["shear_rate1_conf-smooth"], RunAction::skip_finished);
-  EXPECT_EQ(action["shear_rate1_conf-overlapping"], RunAction::skip_failed);
+  EXPECT_EQ(action["shear_rate0.5_steps1e+08"], RunAction::resume);
+  EXPECT_EQ(action["shear_rate1_steps1e+08"], RunAction::skip_finished);
+  EXPECT_EQ(action["shear_rate1_steps1"], RunAction::skip_failed);
   EXPECT_EQ(command_sweep(c), 3);
   EXPECT_EQ(read_run_file(resumed).status, "finished");
   EXPECT_NE(oobleck::testing::read_text(resumed.parent_path() / "log.txt").find("resume"), std::string::npos);
