@@ -20,7 +20,7 @@ inline constexpr double kMaxBoxExcursion = 1.0;
 // run "finished" with none of it done); at 1e6 the clock still resolves 1e-9.
 inline constexpr double kMaxStartStrain = 1e6;
 // The deepest overlap a_i + a_j − r accepted, as a fraction of the pair's mean radius (a_i + a_j)/2.
-// LF_DEM's sheared states overlap up to 0.026 (its reference runs, min gap); 0.1 is four times that.
+// Measured: the thickened states of tests/regression/data overlap up to 0.0448, LF_DEM's sheared runs 0.026.
 inline constexpr double kMaxStartOverlap = 0.1;
 
 // The first particle that breaks a limit above (radius, position, then the strain: particle 0).
