@@ -61,8 +61,20 @@ void expect_input_error(Read read, const std::vector<std::string>& fragments) {
 }
 
 Configuration sheared_random_configuration(unsigned seed) {
-  Configuration c = support::random_configuration(60, 0.3, seed);
+  const Configuration placed = support::random_configuration(60, 0.3, seed);
+  Configuration c;
+  c.box = placed.box;
   c.strain = 0.37;  // not exactly representable: exercises full-precision writing
+  // Placed without overlaps at strain 0: keep those that do not overlap across the sheared
+  // Lees-Edwards boundary either (a reader refuses a deep overlap).
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    bool apart = true;
+    for (std::size_t j = 0; j < c.size() && apart; ++j)
+      apart = c.box.minimum_image(c.positions[j] - placed.positions[i], c.strain).norm() > placed.radii[i] + c.radii[j];
+    if (!apart) continue;
+    c.positions.push_back(placed.positions[i]);
+    c.radii.push_back(placed.radii[i]);
+  }
   return c;
 }
 
@@ -204,8 +216,9 @@ TEST(ConfigurationIo, hdf5_round_trip_is_exact) {
   const hdf5::File file = hdf5::File::open_read_only(dir / "conf.h5");
   const hdf5::Group group = file.open_group("configuration");
   EXPECT_EQ(group.read_attribute_string("format"), "oobleck-configuration-1");
-  EXPECT_EQ(group.dataset("positions").shape(), (std::vector<hsize_t>{60, 3}));
-  EXPECT_EQ(group.dataset("radii").shape(), (std::vector<hsize_t>{60}));
+  const hsize_t n = original.size();
+  EXPECT_EQ(group.dataset("positions").shape(), (std::vector<hsize_t>{n, 3}));
+  EXPECT_EQ(group.dataset("radii").shape(), (std::vector<hsize_t>{n}));
 }
 
 TEST(ConfigurationIo, lfdem_and_hdf5_copies_are_identical) {
