@@ -43,6 +43,9 @@ namespace {
 // scale, but the reported stress eta_r x rate overflows near 1e308 (1e308 gave inf, "finished");
 // above 1e12 the repulsion (1/rate) is below 1e-12 of the drag: the case is the repulsion-free one.
 constexpr double kMaxFlowScale = 1e12;
+// The smallest: below it the repulsion outweighs the drag by more than 1e12 and the velocities
+// it drives are at round-off (shear_rate 5e-324 gave non-finite velocities, exit 3).
+constexpr double kMinFlowScale = 1e-12;
 
 Bounds above(double lo) { return {lo, std::nullopt, true, false}; }
 Bounds at_least(double lo) { return {lo, std::nullopt, false, false}; }
@@ -175,11 +178,11 @@ const std::vector<KeySpec>& specs() {
         [](auto& p) -> auto& { return p.system.box; }));
     t.push_back(
         only_if(real(
-                    "flow", "shear_rate", above_up_to(0, kMaxFlowScale), "rate control: 6 pi eta0 a1^2 gammadot / F_R*",
+                    "flow", "shear_rate", from_to(kMinFlowScale, kMaxFlowScale), "rate control: 6 pi eta0 a1^2 gammadot / F_R*",
                     [](auto& p) -> auto& { return p.flow.shear_rate; }),
                 rate_control));
     t.push_back(only_if(real(
-                            "flow", "stress", above_up_to(0, kMaxFlowScale), "stress control: eta_r times the rate",
+                            "flow", "stress", from_to(kMinFlowScale, kMaxFlowScale), "stress control: eta_r times the rate",
                             [](auto& p) -> auto& { return p.flow.stress; }),
                         stress_control));
     t.push_back(choice(

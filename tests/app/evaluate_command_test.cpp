@@ -80,7 +80,7 @@ TEST(EvaluateCommand, bad_input_exits_2_with_one_line_naming_file_line_and_range
   const fs::path bad = write_case(dir, "bad.toml", "[system]\nn = 64\nphi = 0.4\n[flow]\nshear_rate = -1\n");
   const Command c = run("evaluate " + bad.string(), dir);
   EXPECT_EQ(c.code, 2);
-  EXPECT_NE(c.err.find("bad.toml:5: flow.shear_rate = -1 is out of range (accepted: > 0 and <= 1000000000000)"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("bad.toml:5: flow.shear_rate = -1 is out of range (accepted: >= 1e-12 and <= 1000000000000)"), std::string::npos) << c.err;
   EXPECT_EQ(std::count(c.err.begin(), c.err.end(), '\n'), 1) << c.err;
   const Command unknown = run("evaluate " + bad.string() + " --set flow.shear_rat=1", dir);
   EXPECT_EQ(unknown.code, 2);

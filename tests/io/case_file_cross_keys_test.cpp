@@ -62,14 +62,19 @@ TEST(CaseFileCrossKeys, a_taper_wider_than_the_pair_range_is_refused_at_the_line
       0.01);
 }
 
-// Found on main at 2da53fb: shear_rate 1e308 "finished" with an infinite stress.
-TEST(CaseFileCrossKeys, a_flow_scale_whose_stress_would_overflow_is_out_of_range) {
+// Found on main at 2da53fb: shear_rate 1e308 "finished" with an infinite stress, and 5e-324
+// aborted (non-finite velocities).
+TEST(CaseFileCrossKeys, a_flow_scale_whose_stress_would_overflow_or_vanish_is_out_of_range) {
   EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rate=1e308"}),
-            "--set flow.shear_rate=1e308: flow.shear_rate = 1e+308 is out of range (accepted: > 0 and <= "
+            "--set flow.shear_rate=1e308: flow.shear_rate = 1e+308 is out of range (accepted: >= 1e-12 and <= "
             "1000000000000)");
   EXPECT_EQ(parse_error("[system]\nn = 64\nphi = 0.4\n[flow]\nstress = 1e13\n"),
-            "case.toml:5: flow.stress = 10000000000000 is out of range (accepted: > 0 and <= 1000000000000)");
+            "case.toml:5: flow.stress = 10000000000000 is out of range (accepted: >= 1e-12 and <= 1000000000000)");
+  EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rate=5e-324"}),
+            "--set flow.shear_rate=5e-324: flow.shear_rate = 5e-324 is out of range (accepted: >= 1e-12 and <= "
+            "1000000000000)");
   EXPECT_EQ(parse_case(kMinimal, "c.toml", {"flow.shear_rate=1e12"}).flow.shear_rate, 1e12);
+  EXPECT_EQ(parse_case(kMinimal, "c.toml", {"flow.shear_rate=1e-12"}).flow.shear_rate, 1e-12);
 }
 
 // Found on main at 2da53fb: n = 123456789 died with std::bad_alloc (exit 3).

@@ -80,7 +80,7 @@ TEST(CaseFile, wrong_type_names_the_expected_type) {
 
 TEST(CaseFile, out_of_range_names_the_accepted_range) {
   const std::string rate = parse_error("[system]\nn = 16\nphi = 0.3\n\n\n[flow]\nshear_rate = -1\n");
-  EXPECT_EQ(rate, "case.toml:7: flow.shear_rate = -1 is out of range (accepted: > 0 and <= 1000000000000)");
+  EXPECT_EQ(rate, "case.toml:7: flow.shear_rate = -1 is out of range (accepted: >= 1e-12 and <= 1000000000000)");
   const auto range_of = [](const std::string& section, const std::string& line) {
     return parse_error(minimal_with(section, line));
   };

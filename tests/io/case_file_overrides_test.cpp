@@ -39,7 +39,7 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
 
   // Validated like the file's values, located at the --set.
   EXPECT_EQ(parse_error(kMinimal, {"flow.shear_rate=-1"}),
-            "--set flow.shear_rate=-1: flow.shear_rate = -1 is out of range (accepted: > 0 and <= 1000000000000)");
+            "--set flow.shear_rate=-1: flow.shear_rate = -1 is out of range (accepted: >= 1e-12 and <= 1000000000000)");
   EXPECT_EQ(parse_error(kMinimal, {"integrator.method=rk4"}),
             "--set integrator.method=rk4: integrator.method = \"rk4\" is not accepted (accepted: " + every_method() +
                 ")");
