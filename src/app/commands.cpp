@@ -66,6 +66,23 @@ int command_restart(const RestartCommand& c) {
   if (!fs::exists(c.run_file)) throw InputError(c.run_file, 0, "run file not found");
   const ExclusiveLock lock(run_lock_file(c.run_file), c.run_file.string());
   remove_stale_temporaries_of(c.run_file);
+  if (!c.strain) {  // a finished run continued to its own end would only rewrite its file
+    const RunRecord r = read_run_file(c.run_file);
+    if (r.status == "finished") {
+      const double done = r.series.rows() ? r.series.column("strain").back() - r.start_strain : 0.0;
+      const std::string note = fmt::format(
+          "finished at strain {:.6g}: nothing to do; `oobleck restart {} --strain S` runs "
+          "it further",
+          done, c.run_file.string());
+      std::fprintf(stderr, "%s\n", note.c_str());
+      if (c.json) {
+        nlohmann::json j = run_summary(r);
+        j["note"] = note;
+        std::cout << j.dump(2) << std::endl;
+      }
+      return 0;
+    }
+  }
   auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides);
   const int code = sim->run();
   if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;

@@ -220,7 +220,7 @@ void Simulation::progress(double t, bool final) {
   const double done = t - record_.start_strain, total = record_.end_strain - record_.start_strain;
   const double elapsed = now - wall_start_;
   const double fraction = total > 0 ? done / total : 1;
-  const double eta_seconds = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  const double eta_seconds = remaining_wall_seconds(segment_start_strain_, t, record_.end_strain, elapsed);
   const auto& ts = record_.series;
   const double eta_r = ts.rows() ? ts.column("viscosity").back() : std::nan("");
   const double z = ts.rows() ? ts.column("contacts_per_particle").back() : std::nan("");
@@ -249,8 +249,14 @@ int Simulation::run() {
   }
 }
 
+double remaining_wall_seconds(double segment_start, double strain, double end_strain, double segment_seconds) {
+  const double done = strain - segment_start;
+  return done > 0 ? segment_seconds * std::max(0.0, end_strain - strain) / done : 0;
+}
+
 int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
+  segment_start_strain_ = integrator_->time();
   const RunParameters& rp = record_.parameters.run;
   const double t0 = record_.start_strain, t_end = record_.end_strain;
   const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);

@@ -199,6 +199,30 @@ nlohmann::json sweep_json(const std::string& name, const fs::path& root, const f
   return j;
 }
 
+// The --dry-run --json array: per planned run its name, folder, overrides, what is on disk
+// (pending: no run file; else its stored status) and what a sweep would do with it.
+nlohmann::json planned_runs_json(const std::vector<PlannedRun>& plan) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const PlannedRun& p : plan) {
+    std::string status = "pending";
+    if (fs::exists(p.dir / "run.h5")) {
+      try {
+        status = read_run_file(p.dir / "run.h5").status;
+      } catch (const std::exception&) {
+        status = "unreadable";
+      }
+    }
+    runs.push_back({{"name", p.point.name},
+                    {"folder", p.dir.string()},
+                    {"overrides", p.point.overrides},
+                    {"status", status},
+                    {"action", to_string(p.action)},
+                    {"reason", p.reason},
+                    {"command", p.command}});
+  }
+  return runs;
+}
+
 }  // namespace
 
 CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, double skip_fraction, int blocks) {
@@ -276,6 +300,12 @@ int command_sweep(const SweepCommand& c) {
         info << "      " << line << "\n";
       }
     }
+    if (c.json)
+      std::cout << nlohmann::json{{"name", grid.name},
+                                  {"root", fs::absolute(root).string()},
+                                  {"runs", planned_runs_json(plan)}}
+                       .dump(2)
+                << std::endl;
     return 0;
   }
   BatchResult result;
@@ -300,6 +330,11 @@ int command_sweep(const SweepCommand& c) {
     info << fmt::format("this time: {} started ({} finished, {} failed, {} interrupted), {} skipped, {} not started\n",
                         result.started, result.finished, result.failed, result.interrupted, result.skipped,
                         result.not_started);
+  if (result.was_interrupted) {
+    info << "interrupted; what each run of this sweep left on disk:\n";
+    for (std::size_t k = 0; k < plan.size(); ++k)
+      if (!result.ends[k].empty()) info << fmt::format("  {}: {}\n", plan[k].point.name, result.ends[k]);
+  }
   for (std::size_t k = 0; k < table.rows(); ++k)
     if (table.cell(k, "status") == "failed")
       info << fmt::format("  failed: {}: {}\n", table.cell(k, "run"), table.cell(k, "diagnosis"));

@@ -185,6 +185,31 @@ std::vector<PlannedRun> plan_batch(const fs::path& base_case, const std::vector<
   return plan;
 }
 
+std::string run_end_text(const fs::path& dir, int exit_code) {
+  std::optional<RunRecord> r;
+  try {
+    r = read_run_file(dir / "run.h5");
+  } catch (const std::exception&) {
+  }
+  const double reached =
+      r && r->series.rows() && r->series.has("strain") ? r->series.column("strain").back() - r->start_strain : 0.0;
+  if (exit_code == 0 && r && r->status == "finished") return fmt::format("finished at strain {:.6g}", reached);
+  if (exit_code == 130) {
+    if (!r || !r->checkpoint) return fmt::format("interrupted at strain {:.6g}; no checkpoint written", reached);
+    return fmt::format(
+        "interrupted (last row at strain {:.6g}); checkpointed at strain {:.6g}: the same sweep resumes "
+        "from there",
+        reached, r->checkpoint->strain - r->start_strain);
+  }
+  std::string diagnosis = r ? r->diagnosis : std::string();
+  if (diagnosis.empty()) {  // the last line of the log says why
+    std::ifstream log(dir / "log.txt");
+    for (std::string line; std::getline(log, line);)
+      if (!line.empty() && line.rfind("==", 0) != 0) diagnosis = line;
+  }
+  return fmt::format("failed (exit {}) at strain {:.6g}: {}", exit_code, reached, diagnosis);
+}
+
 BatchResult run_batch(const std::vector<PlannedRun>& plan, const fs::path& root, const BatchOptions& o) {
   BatchResult result;
   result.exit_codes.assign(plan.size(), -1);
@@ -194,61 +219,50 @@ BatchResult run_batch(const std::vector<PlannedRun>& plan, const fs::path& root,
   std::vector<Job> jobs;
   std::vector<std::size_t> which;
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    const PlannedRun& p = plan[k];
-    if (p.command.empty()) {
+    if (plan[k].command.empty()) {
       ++result.skipped;
       continue;
     }
-    fs::create_directories(p.dir);
-    {
-      std::ofstream(p.dir / "command.txt") << command_line(p.command) << "\n";
-      std::ofstream log(p.dir / "log.txt", std::ios::app);
-      log << fmt::format("== {} {}: {}\n== {}\n", now_text(), to_string(p.action), p.reason, command_line(p.command));
-    }
-    jobs.push_back({p.point.name, p.command, p.dir / "log.txt"});
+    jobs.push_back({plan[k].point.name, plan[k].command, plan[k].dir / "log.txt"});
     which.push_back(k);
   }
+  result.ends.assign(plan.size(), "");
   const std::size_t total = jobs.size();
   std::size_t done = 0, launched = 0;
   JobCallbacks callbacks;
-  callbacks.started = [&](std::size_t j) {
+  callbacks.started = [&](std::size_t j) {  // before the worker exists: its output follows this line
     ++launched;
+    const PlannedRun& p = plan[which[j]];
+    fs::create_directories(p.dir);
+    std::ofstream(p.dir / "command.txt") << command_line(p.command) << "\n";
+    std::ofstream(p.dir / "log.txt", std::ios::app)
+        << fmt::format("== {} {}: {}\n== {}\n", now_text(), to_string(p.action), p.reason, command_line(p.command));
     if (o.progress)
       std::fprintf(stderr, "[%zu/%zu] %s: %s (%s)\n", launched, total, jobs[j].label.c_str(),
-                   to_string(plan[which[j]].action).c_str(), plan[which[j]].reason.c_str());
+                   to_string(p.action).c_str(), p.reason.c_str());
   };
   callbacks.finished = [&](std::size_t j, const JobOutcome& outcome) {
     ++done;
     const PlannedRun& p = plan[which[j]];
     result.exit_codes[which[j]] = outcome.exit_code;
-    std::string what;
-    if (outcome.exit_code == 0) {
+    if (outcome.exit_code == 0)
       ++result.finished;
-      what = "finished";
-    } else if (outcome.exit_code == 130) {
+    else if (outcome.exit_code == 130)
       ++result.interrupted;
-      what = "interrupted (checkpoint written; run the same command again to resume)";
-    } else {
+    else
       ++result.failed;
-      std::string diagnosis;
-      try {
-        diagnosis = read_run_file(p.dir / "run.h5").diagnosis;
-      } catch (const std::exception&) {
-      }
-      if (diagnosis.empty()) {  // the last line of the log says why
-        std::ifstream log(p.dir / "log.txt");
-        for (std::string line; std::getline(log, line);)
-          if (!line.empty() && line.rfind("==", 0) != 0) diagnosis = line;
-      }
-      what = fmt::format("FAILED (exit {}): {}", outcome.exit_code, diagnosis);
-    }
+    const std::string what = run_end_text(p.dir, outcome.exit_code);
+    result.ends[which[j]] = what;
+    std::ofstream(p.dir / "log.txt", std::ios::app) << fmt::format("== {} end: {}\n", now_text(), what);
     if (o.progress)
       std::fprintf(stderr, "[%zu/%zu] %s: %s, %.1f s\n", done, total, p.point.name.c_str(), what.c_str(), outcome.wall_seconds);
   };
   const std::vector<JobOutcome> outcomes = run_jobs(jobs, o.jobs, callbacks);
-  for (const auto& out : outcomes) {
-    if (out.started) ++result.started;
-    else ++result.not_started;
+  for (std::size_t j = 0; j < outcomes.size(); ++j) {
+    if (outcomes[j].started)
+      ++result.started;
+    else
+      ++result.not_started, result.ends[which[j]] = "not started";
   }
   result.was_interrupted = interrupt_requested() || result.interrupted > 0;
   return result;

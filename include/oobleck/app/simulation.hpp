@@ -23,6 +23,10 @@ struct SimulationOptions {
   double overlap_limit = 0.5;      // max_overlap (h/ā) beyond this is a solver failure
 };
 
+// The progress line's ETA: the strain left at the pace of this segment (a run, or one restart
+// of it), i.e. the strain done since segment_start over its wall seconds; 0 before any strain.
+double remaining_wall_seconds(double segment_start, double strain, double end_strain, double segment_seconds);
+
 // The initial configuration of a case: its file, or a generated packing.
 Configuration initial_configuration(const CaseParameters& p);
 
@@ -62,6 +66,7 @@ class Simulation {
   std::unique_ptr<Integrator> integrator_;
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
+  double segment_start_strain_ = 0;  // where this run or restart began stepping (the ETA's origin)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
   std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk
 };

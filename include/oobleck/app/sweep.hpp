@@ -155,11 +155,19 @@ std::vector<PlannedRun> plan_batch(const std::filesystem::path& base_case, const
 
 struct BatchResult {
   std::vector<int> exit_codes;  // per planned run: -1 skipped or not started
+  std::vector<std::string> ends;  // per planned run: run_end_text, "not started", or "" (skipped)
   int started = 0, finished = 0, failed = 0, interrupted = 0, skipped = 0, not_started = 0;
   bool was_interrupted = false;
 };
 
-// Runs the planned runs with options.jobs workers; each run's output goes to DIR/log.txt.
+// What a worker's run left on disk, read from DIR/run.h5 (and DIR/log.txt for a failure that
+// wrote no run file): "finished at strain X", "interrupted ...; checkpointed at strain X" (or
+// that no checkpoint was written), "failed (exit E) at strain X: diagnosis". Strains since the run's start.
+std::string run_end_text(const std::filesystem::path& dir, int exit_code);
+
+// Runs the planned runs with options.jobs workers; each run's output goes to DIR/log.txt,
+// between a "== <time> <action>: <reason>" line when it starts and "== <time> end: <run_end_text>"
+// when it ends (a run that never started leaves no log).
 // Holds an exclusive lock on root/.oobleck-batch.lock while running (a second sweep of the
 // same root is refused with an InputError).
 BatchResult run_batch(const std::vector<PlannedRun>& plan, const std::filesystem::path& root,
