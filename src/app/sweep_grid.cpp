@@ -1,4 +1,6 @@
 // Grid files: parsing (toml++), checking, and expansion into run points.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -8,10 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include "oobleck/app/sweep.hpp"
+#include "oobleck/io/case_base.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -379,9 +379,7 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
       g.name = *node.value<std::string>();
       if (const auto bad = unsafe_folder_name("name", g.name)) fail(origin, line, *bad);  // out/<name>
     } else if (key == "base") {
-      if (!node.is_string()) fail(origin, line, "base must be a string (the base case file)");
-      g.base_case = grid_relative_path(node, folder);
-      if (!fs::exists(g.base_case)) fail(origin, line, fmt::format("base = {}: no such file", g.base_case.string()));
+      g.base_case = base_file(node.value_exact<std::string>(), origin, line, {g.file});
     } else if (key == "out") {
       if (!node.is_string()) fail(origin, line, "out must be a string (the output root)");
       g.out = grid_relative_path(node, folder);

@@ -17,6 +17,7 @@
 #include "case_schema.hpp"
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/io/case_base.hpp"
 #include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
@@ -246,17 +247,18 @@ bool valid_utf8(std::string_view s) {
   return true;
 }
 
-// Resolves a relative path against the case file's folder (file values) or the working
-// directory (--set values, as shell users expect).
+// Resolves a relative path against the folder of the file that gives it (a base's own values
+// against the base's folder), or the working directory (--set values, as shell users expect).
 fs::path resolve(const fs::path& p, const Where& where, const fs::path& case_folder) {
   if (p.empty() || p.is_absolute()) return p.lexically_normal();
-  return ((where.from_override() ? fs::current_path() : case_folder) / p).lexically_normal();
+  if (where.from_override()) return (fs::current_path() / p).lexically_normal();
+  return ((where.file.empty() ? case_folder : fs::absolute(where.file).parent_path()) / p).lexically_normal();
 }
 
 // The keys a case gives, by dotted name, each with where it was given (a file line or a --set).
 struct GivenKeys {
   fs::path origin;
-  toml::table file;                        // owns the file's nodes
+  std::list<toml::table> files;            // own the nodes of the file and of its bases
   std::list<toml::table> override_values;  // owns the overrides' nodes (stable addresses)
   std::map<std::string, Entry> entries;
   std::map<std::string, Where> section_where;
@@ -269,22 +271,51 @@ struct GivenKeys {
   }
 };
 
-// Parses the file and records every key it gives; unknown ones are reported earliest line first.
-void read_file_keys(std::string_view toml_text, GivenKeys& given) {
-  const fs::path& origin = given.origin;
+void read_keys_of(std::string_view toml_text, const fs::path& origin, GivenKeys& given, std::vector<fs::path>& chain);
+
+// `base = "FILE"`: the base's keys (and its bases', checked for cycles) first, each where it
+// was given; the keys of this file then replace them (and their alternatives, as --set does).
+void read_base_keys(const toml::table& file, const fs::path& origin, GivenKeys& given, std::vector<fs::path>& chain) {
+  const toml::node* node = file.get("base");
+  if (!node) return;
+  const fs::path base =
+      base_file(node->value_exact<std::string>(), origin, line_of(file.find("base")->first.source()), chain);
+  std::ifstream in(base, std::ios::binary);
+  if (!in) fail(in_file(base, 0), fmt::format("cannot open the case file ({})", std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  read_keys_of(text.str(), base, given, chain);
+}
+
+// Parses one file of a base chain and records every key it gives; unknown ones are reported
+// earliest line first.
+void read_keys_of(std::string_view toml_text, const fs::path& origin, GivenKeys& given, std::vector<fs::path>& chain) {
+  toml::table& file = given.files.emplace_back();
   try {
-    given.file = toml::parse(toml_text, origin.string());
+    file = toml::parse(toml_text, origin.string());
   } catch (const toml::parse_error& e) {
     fail(in_file(origin, line_of(e.source())),
          fmt::format("TOML syntax error at column {}: {}", e.source().begin.column, one_line(e.description())));
   }
-
+  const bool is_base = !chain.empty();  // its name and output.dir name its own run: not inherited
+  chain.push_back(origin.empty() ? origin : fs::absolute(origin).lexically_normal());
+  read_base_keys(file, origin, given, chain);
+  chain.pop_back();
+  const auto give = [&](const std::string& dotted, const toml::node& node, const Where& where) {
+    if (is_base && (dotted == "name" || dotted == "output.dir")) return;
+    for (const std::string& other : alternatives_of(dotted)) {  // a base's alternative gives way; this file's stays
+      const auto it = given.entries.find(other);
+      if (it != given.entries.end() && it->second.where.file != origin) given.entries.erase(it);
+    }
+    given.entries[dotted] = {&node, where};
+  };
   std::vector<InputError> problems;
-  for (auto&& [name, node] : given.file) {
+  for (auto&& [name, node] : file) {
     const std::string key(name.str());
     const Where where = in_file(origin, line_of(name.source()));
+    if (key == "base") continue;
     if (find_spec("", key)) {
-      given.entries[key] = {&node, where};
+      give(key, node, where);
     } else if (is_section(key)) {
       const toml::table* table = node.as_table();
       if (!table) {
@@ -296,7 +327,7 @@ void read_file_keys(std::string_view toml_text, GivenKeys& given) {
       for (auto&& [sub_name, sub_node] : *table) {
         const Where sub_where = in_file(origin, line_of(sub_name.source()));
         if (find_spec(key, sub_name.str()))
-          given.entries[key + "." + std::string(sub_name.str())] = {&sub_node, sub_where};
+          give(key + "." + std::string(sub_name.str()), sub_node, sub_where);
         else
           problems.push_back(error_at(sub_where, unknown_key_message(key, sub_name.str())));
       }
@@ -308,6 +339,12 @@ void read_file_keys(std::string_view toml_text, GivenKeys& given) {
   if (!problems.empty())
     throw *std::min_element(problems.begin(), problems.end(),
                             [](const InputError& a, const InputError& b) { return a.line() < b.line(); });
+}
+
+// Parses the case file (and its bases) and records every key it gives.
+void read_file_keys(std::string_view toml_text, GivenKeys& given) {
+  std::vector<fs::path> chain;
+  read_keys_of(toml_text, given.origin, given, chain);
 }
 
 // One --set KEY=VALUE: replaces the file's value of KEY (and of its alternatives, see alternatives_of).
@@ -420,6 +457,26 @@ void check_law_keys(const GivenKeys& given, const CaseParameters& p) {
 }
 
 }  // namespace
+
+fs::path base_file(const std::optional<std::string>& value, const fs::path& file, long line,
+                   const std::vector<fs::path>& chain) {
+  if (!value) throw InputError(file, line, "base must be a string (the base case file)");
+  const fs::path written = *value;
+  const fs::path folder = file.empty() ? fs::current_path() : fs::absolute(file).parent_path();
+  const fs::path base = (written.is_absolute() ? written : folder / written).lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(base, ec))
+    throw InputError(file, line, fmt::format("base = {}: no such file", base.string()));
+  for (const fs::path& f : chain)
+    if (!f.empty() && fs::equivalent(f, base, ec)) {
+      std::string cycle;
+      for (const fs::path& g : chain) cycle += g.filename().string() + " -> ";
+      throw InputError(file, line,
+                       fmt::format("base = {}: a cycle of bases ({}{})", toml_string(written.string()), cycle,
+                                   base.filename().string()));
+    }
+  return base;
+}
 
 // A generated bidisperse case needs one large sphere: n_large = round(n / (1 + size_ratio^3))
 // (geometry/packing.hpp) was 0 for size_ratio 3 at n = 12, and the case ran monodisperse.
