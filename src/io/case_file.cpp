@@ -347,6 +347,22 @@ void read_file_keys(std::string_view toml_text, GivenKeys& given) {
   read_keys_of(toml_text, given.origin, given, chain);
 }
 
+// A --set of the other control key than the case file's would switch rate and stress control
+// silently: --set changes the control's value only; a case with `base =` switches it.
+void refuse_control_switch(const std::string& dotted, const Where& where, const GivenKeys& given) {
+  if (dotted != "flow.shear_rate" && dotted != "flow.stress") return;
+  const std::string other = dotted == "flow.stress" ? "flow.shear_rate" : "flow.stress";
+  if (!given.has(other) || given.where_of(other).from_override()) return;
+  const Where& file = given.where_of(other);
+  const std::string value = trim(std::string_view(where.override_text).substr(where.override_text.find('=') + 1));
+  fail(where,
+       fmt::format("the case gives {} ({}:{}: {} control); --set changes the value of the case's control "
+                   "but does not switch it: a case file with base = {} and [flow] {} = {} runs it under {} control",
+                   other, file.file.string(), file.line, other == "flow.stress" ? "stress" : "rate",
+                   toml_string(file.file.filename().string()), dotted.substr(5), value,
+                   dotted == "flow.stress" ? "stress" : "rate"));
+}
+
 // One --set KEY=VALUE: replaces the file's value of KEY (and of its alternatives, see alternatives_of).
 void apply_override(const std::string& text, GivenKeys& given) {
   const Where where = in_override(text);
@@ -379,6 +395,7 @@ void apply_override(const std::string& text, GivenKeys& given) {
     parsed = toml::table{};
     parsed.insert("v", value);
   }
+  refuse_control_switch(dotted, where, given);
   given.override_values.push_back(std::move(parsed));
   for (const std::string& other : alternatives_of(dotted)) {
     const auto it = given.entries.find(other);

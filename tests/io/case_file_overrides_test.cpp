@@ -47,11 +47,9 @@ TEST(CaseFile, set_override_changes_and_is_validated) {
             "--set flow.shear_rate=fast: flow.shear_rate = \"fast\" has the wrong type: expected a float (integers "
             "accepted), got a string");
 
-  // An override of one alternative replaces the file's other one.
-  const CaseParameters stress = parse_case(kMinimal, "case.toml", {"flow.stress=2"});
-  EXPECT_EQ(stress.flow.control, FlowControl::stress);
-  EXPECT_DOUBLE_EQ(stress.flow.reference_rate(), 2.0);
-  EXPECT_NE(parse_error(kMinimal, {"flow.stress=2", "flow.shear_rate=1"}).find("not both"), std::string::npos);
+  // An override of the other control key than the file's does not switch the control (issue 12):
+  // see tests/io/control_override_test.cpp.
+  EXPECT_NE(parse_error(kMinimal, {"flow.stress=2"}).find("does not switch it"), std::string::npos);
 }
 
 // Found by tests/fuzz/case_file_fuzz: a bare --set value with invalid UTF-8 was accepted, and
