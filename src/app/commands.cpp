@@ -1,17 +1,19 @@
 #include "oobleck/app/commands.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
-#include <fmt/format.h>
-
+#include "oobleck/app/case_settings.hpp"
 #include "oobleck/app/simulation.hpp"
+#include "oobleck/app/sweep.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
-#include "oobleck/app/case_settings.hpp"
 
 namespace oobleck {
 
@@ -139,9 +141,44 @@ int command_init(const InitCommand& c) {
   return 0;
 }
 
+namespace {
+
+// Whether the last half is steady (drift of η_r between its halves) and the overlaps small:
+// one line of `info`, and its --json "checks" object.
+nlohmann::json steady_checks(const RunStatistics& s) {
+  nlohmann::json j;
+  j["viscosity_drift_sigmas"] =
+      std::isnan(s.viscosity_drift_sigmas) ? nlohmann::json() : nlohmann::json(s.viscosity_drift_sigmas);
+  j["max_overlap_peak"] = std::isnan(s.max_overlap_peak) ? nlohmann::json() : nlohmann::json(s.max_overlap_peak);
+  j["flags"] = s.flags;
+  return j;
+}
+
+std::string steady_checks_line(const RunStatistics& s) {
+  const std::string drift =
+      std::isnan(s.viscosity_drift_sigmas)
+          ? "drift of eta_r between the halves of the last half: too few rows to test"
+          : fmt::format("drift of eta_r between the halves of the last half {:.2g} sigma ({})",
+                        s.viscosity_drift_sigmas,
+                        s.viscosity_drift_sigmas > kDriftFlagSigmas
+                            ? fmt::format("DRIFTING: above {:g} sigma, not a steady mean", kDriftFlagSigmas)
+                            : "steady");
+  const std::string overlap = std::isnan(s.max_overlap_peak)
+                                  ? ""
+                                  : fmt::format("; max overlap {:.2f}% of the mean radius{}", 100 * s.max_overlap_peak,
+                                                s.max_overlap_peak > kOverlapFlagFraction
+                                                    ? fmt::format(" (FLAGGED: above {:g}%)", 100 * kOverlapFlagFraction)
+                                                    : "");
+  return "  " + drift + overlap + "\n";
+}
+
+}  // namespace
+
 int command_info(const InfoCommand& c) {
   const RunRecord r = read_run_file(c.run_file);
-  const nlohmann::json j = run_summary(r);
+  nlohmann::json j = run_summary(r);
+  const RunStatistics steady = run_statistics(r);
+  j["checks"] = steady_checks(steady);
   if (c.json) {
     std::cout << j.dump(2) << std::endl;
     return 0;
@@ -157,6 +194,7 @@ int command_info(const InfoCommand& c) {
   std::cout << fmt::format("  eta_r now {:.5g}, mean over the last half {:.5g}; contacts/particle {:.3f}\n",
                            j[key("viscosity")].get<double>(), j["mean"][key("viscosity")].get<double>(),
                            j[key("contacts_per_particle")].get<double>());
+  std::cout << steady_checks_line(steady);
   for (const CounterGroup group : {CounterGroup::solver, CounterGroup::cost}) {
     std::string line;
     for (const IntegratorCounter& counter : kIntegratorCounters) {

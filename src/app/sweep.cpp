@@ -58,6 +58,28 @@ SteadyMean steady_mean(const std::vector<double>& values, const std::vector<doub
   return out;
 }
 
+double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
+                    int blocks) {
+  const std::size_t m = std::min(values.size(), strain.size());
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
+  if (!(lo <= hi)) return nan;
+  const double start = lo + skip_fraction * (hi - lo);
+  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
+  std::vector<double> v, s;  // the window steady_mean averages
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k]))
+      v.push_back(values[k]), s.push_back(strain[k]);
+  if (v.size() < 4) return nan;
+  const std::size_t half = v.size() / 2;
+  const std::vector<double> v1(v.begin(), v.begin() + half), s1(s.begin(), s.begin() + half);
+  const std::vector<double> v2(v.begin() + half, v.end()), s2(s.begin() + half, s.end());
+  const SteadyMean a = steady_mean(v1, s1, 0.0, blocks), b = steady_mean(v2, s2, 0.0, blocks);
+  const double combined = std::sqrt(a.error * a.error + b.error * b.error);
+  return combined > 0 ? std::abs(b.mean - a.mean) / combined : nan;
+}
+
 const std::vector<std::string>& steady_columns() {
   static const std::vector<std::string> columns = [] {
     std::vector<std::string> names;
@@ -91,6 +113,10 @@ RunStatistics run_statistics(const RunRecord& r, double skip_fraction, int block
         peak = std::isnan(peak) ? ov[k] : std::max(peak, ov[k]);
     s.max_overlap_peak = peak;
   }
+  const std::string eta = QuantityName("viscosity").str();
+  if (r.series.has(eta)) s.viscosity_drift_sigmas = drift_sigmas(r.series.column(eta), strain, skip_fraction, blocks);
+  if (s.viscosity_drift_sigmas > kDriftFlagSigmas) s.flags = "drift";
+  if (s.max_overlap_peak > kOverlapFlagFraction) s.flags += s.flags.empty() ? "overlap" : ";overlap";
   return s;
 }
 
@@ -157,17 +183,20 @@ std::string unquoted(const std::string& text) {
 
 // One line per run: status, steady η_r ± error, contacts per particle, overlap peak.
 void print_runs(std::ostream& info, const CsvTable& table) {
-  info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}\n", "run", "status", "eta_r (mean ± s.e.)", "Z", "overlap");
+  info << fmt::format("\n{:<40} {:<11} {:>22} {:>7} {:>9}  {}\n", "run", "status", "eta_r (mean ± s.e.)", "Z",
+                      "overlap", "flags");
   const std::string eta = QuantityName("viscosity").str(), z = QuantityName("contacts_per_particle").str();
   for (std::size_t k = 0; k < table.rows(); ++k) {
     const auto num = [&](const std::string& col) {
       const std::string s = table.cell(k, col);
       return s.empty() ? nan : std::stod(s);
     };
-    info << fmt::format("{:<40} {:<11} {:>22} {:>7} {:>9}\n", table.cell(k, "run"), table.cell(k, "status"),
-                        std::isnan(num(eta)) ? "" : fmt::format("{:.4g} ± {:.2g}", num(eta), num(eta + "_err")),
-                        std::isnan(num(z)) ? "" : fmt::format("{:.2f}", num(z)),
-                        std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")));
+    info << fmt::format(
+        "{:<40} {:<11} {:>22} {:>7} {:>9}  {}\n", table.cell(k, "run"), table.cell(k, "status"),
+        std::isnan(num(eta)) ? "" : fmt::format("{:.4g} ± {:.2g}", num(eta), num(eta + "_err")),
+        std::isnan(num(z)) ? "" : fmt::format("{:.2f}", num(z)),
+        std::isnan(num("max_overlap_peak")) ? "" : fmt::format("{:.2f}%", 100 * num("max_overlap_peak")),
+        table.cell(k, "flags"));
   }
 }
 
@@ -260,6 +289,8 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, 
     t.set("method", c ? c->integrator.method : std::string());
     for (const auto& col : steady_columns()) t.set(col, s.means.count(col) ? s.means.at(col) : SteadyMean{});
     t.set("max_overlap_peak", s.max_overlap_peak);
+    t.set("viscosity_drift_sigmas", s.viscosity_drift_sigmas);
+    t.set("flags", s.flags);
     const std::string eta = QuantityName("viscosity").str();
     t.set("samples", static_cast<double>(s.means.count(eta) ? s.means.at(eta).samples : 0));
     for (const IntegratorCounter& counter : kIntegratorCounters)

@@ -33,6 +33,15 @@ struct SteadyMean {
 SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain,
                        double skip_fraction = 0.5, int blocks = 8);
 
+// Drift over the averaged window (the rows steady_mean keeps): the difference of the means of
+// its first and second halves (by rows) in their combined standard errors,
+// |m2 - m1| / sqrt(e1² + e2²), each half's error from `blocks` block means as in steady_mean.
+// NaN with fewer than 4 rows in the window or a zero combined error.
+double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction = 0.5,
+                    int blocks = 8);
+constexpr double kDriftFlagSigmas = 3;         // above: the window is not steady ("drift")
+constexpr double kOverlapFlagFraction = 0.05;  // max overlap above this fraction of the mean radius ("overlap")
+
 // The time-series columns every sweep row reports as mean ± error: the summary quantities of
 // kOutputQuantities (app/output_quantities.hpp), in table order.
 const std::vector<std::string>& steady_columns();
@@ -44,6 +53,8 @@ struct RunStatistics {
   double phi = 0, strain_done = 0, from_strain = 0;  // strain since the run's start
   std::map<std::string, SteadyMean> means;           // by time-series column (steady_columns())
   double max_overlap_peak = std::numeric_limits<double>::quiet_NaN();  // over the steady part
+  double viscosity_drift_sigmas = std::numeric_limits<double>::quiet_NaN();  // drift_sigmas of η_r
+  std::string flags;  // "drift", "overlap", both joined by ';', or "" (kDriftFlagSigmas, kOverlapFlagFraction)
   IntegratorStats stats;
 };
 RunStatistics run_statistics(const RunRecord& record, double skip_fraction = 0.5, int blocks = 8);
