@@ -110,6 +110,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
     r.parameters.run.strain = *strain;
     r.end_strain = r.start_strain + *strain;
   }
+  check_checkpoint_events(run_file, r, r.parameters.run);
   const Checkpoint& c = *r.checkpoint;
   check_configuration_fits(r.parameters, c.configuration, "the checkpoint's configuration");
   r.series.truncate(c.rows);
