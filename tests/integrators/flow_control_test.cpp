@@ -71,11 +71,14 @@ TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_t
     ASSERT_GT(held.counts.contacts, 0) << "no contact: the springs would not be tested";
 
     const double scale = target / found;  // hydrodynamic units at Γ̇ instead of σ̃
-    CaseParameters rate_case = parse_case(
-        kStressControlled, "rate_control.toml",
-        {fmt::format("flow.shear_rate={:.17g}", found), fmt::format("contact.kn={:.17g}", kn * scale),
-         fmt::format("contact.kt={:.17g}", 0.5 * kn * scale), fmt::format("contact.relaxation_time={:.17g}", relaxation / scale),
-         "integrator.rhs_tolerance=0"});
+    // The same case under rate control: --set changes a control's value but never switches it.
+    std::string rate_text = kStressControlled;
+    rate_text.replace(rate_text.find("stress = 0.8"), 12, "shear_rate = 1");
+    CaseParameters rate_case =
+        parse_case(rate_text, "rate_control.toml",
+                   {fmt::format("flow.shear_rate={:.17g}", found), fmt::format("contact.kn={:.17g}", kn * scale),
+                    fmt::format("contact.kt={:.17g}", 0.5 * kn * scale),
+                    fmt::format("contact.relaxation_time={:.17g}", relaxation / scale), "integrator.rhs_tolerance=0"});
     Suspension rate_problem(run.configuration(), settings_from_case(rate_case),
                             run.problem->contact_history(run.state().data()));
     const Observation o = rate_problem.observe(strain, rate_problem.state().data());
