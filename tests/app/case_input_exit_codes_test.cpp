@@ -31,7 +31,7 @@ TEST(CaseInputExitCodes, run_and_evaluate_refuse_the_same_meaningless_cases_with
       {"integrator.method=backward-euler", "integrator.dt=0.0"},  // dt out of range
       {"integrator.method=backward-euler"},                       // no dt: the case gives one; see the next
       {"integrator.events=exact"},                                // euler does not locate events
-      {"integrator.method=bdf-dae", "flow.stress=1"},             // the DAE form under stress control
+      {"flow.stress=1"},                                          // would switch to stress control
       {"system.n=16"},                                            // box too small for the pair range
       {"integrator.skin=100"},                                    // skin too large for the box
       {"system.size_ratio=3", "system.n=40"},                     // a large sphere that does not fit
@@ -54,6 +54,10 @@ TEST(CaseInputExitCodes, run_and_evaluate_refuse_the_same_meaningless_cases_with
     EXPECT_EQ(run_binary(evaluate), 2);
     EXPECT_EQ(run_binary(run), 2);
   }
+  // The DAE form under stress control (the stress case derived with base =, as --set cannot switch).
+  const std::string stress = write(dir / "stress.toml", "base = \"case.toml\"\n[flow]\nstress = 1\n").string();
+  EXPECT_EQ(run_binary({"evaluate", stress, "--set", "integrator.method=bdf-dae"}), 2);
+  EXPECT_EQ(run_binary({"evaluate", stress}), 0);
 }
 
 // Found on main at 2da53fb: a dilute box (side 1e5, 100 spheres) asked the cell list for 3e13 cells.
