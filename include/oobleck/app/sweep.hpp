@@ -33,6 +33,15 @@ struct SteadyMean {
 SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain,
                        double skip_fraction = 0.5, int blocks = 8);
 
+// Drift over the averaged window (the rows steady_mean keeps): the difference of the means of
+// its first and second halves (by rows) in their combined standard errors,
+// |m2 - m1| / sqrt(e1² + e2²), each half's error from `blocks` block means as in steady_mean.
+// NaN with fewer than 4 rows in the window or a zero combined error.
+double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction = 0.5,
+                    int blocks = 8);
+constexpr double kDriftFlagSigmas = 3;         // above: the window is not steady ("drift")
+constexpr double kOverlapFlagFraction = 0.05;  // max overlap above this fraction of the mean radius ("overlap")
+
 // The time-series columns every sweep row reports as mean ± error: the summary quantities of
 // kOutputQuantities (app/output_quantities.hpp), in table order.
 const std::vector<std::string>& steady_columns();
@@ -44,6 +53,8 @@ struct RunStatistics {
   double phi = 0, strain_done = 0, from_strain = 0;  // strain since the run's start
   std::map<std::string, SteadyMean> means;           // by time-series column (steady_columns())
   double max_overlap_peak = std::numeric_limits<double>::quiet_NaN();  // over the steady part
+  double viscosity_drift_sigmas = std::numeric_limits<double>::quiet_NaN();  // drift_sigmas of η_r
+  std::string flags;  // "drift", "overlap", both joined by ';', or "" (kDriftFlagSigmas, kOverlapFlagFraction)
   IntegratorStats stats;
 };
 RunStatistics run_statistics(const RunRecord& record, double skip_fraction = 0.5, int blocks = 8);
@@ -155,11 +166,19 @@ std::vector<PlannedRun> plan_batch(const std::filesystem::path& base_case, const
 
 struct BatchResult {
   std::vector<int> exit_codes;  // per planned run: -1 skipped or not started
+  std::vector<std::string> ends;  // per planned run: run_end_text, "not started", or "" (skipped)
   int started = 0, finished = 0, failed = 0, interrupted = 0, skipped = 0, not_started = 0;
   bool was_interrupted = false;
 };
 
-// Runs the planned runs with options.jobs workers; each run's output goes to DIR/log.txt.
+// What a worker's run left on disk, read from DIR/run.h5 (and DIR/log.txt for a failure that
+// wrote no run file): "finished at strain X", "interrupted ...; checkpointed at strain X" (or
+// that no checkpoint was written), "failed (exit E) at strain X: diagnosis". Strains since the run's start.
+std::string run_end_text(const std::filesystem::path& dir, int exit_code);
+
+// Runs the planned runs with options.jobs workers; each run's output goes to DIR/log.txt,
+// between a "== <time> <action>: <reason>" line when it starts and "== <time> end: <run_end_text>"
+// when it ends (a run that never started leaves no log).
 // Holds an exclusive lock on root/.oobleck-batch.lock while running (a second sweep of the
 // same root is refused with an InputError).
 BatchResult run_batch(const std::vector<PlannedRun>& plan, const std::filesystem::path& root,
