@@ -151,7 +151,7 @@ void BackwardEuler::advance(double t_out) {
     step(dt);
     if (last) t_ = t_out;
     settle();
-    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) rebuild();
   }
   done_.wall_seconds += timer.seconds();
 }

@@ -14,12 +14,17 @@ namespace oobleck {
 ExplicitStepper::ExplicitStepper(OdeRhs& ode, StepHooks& steps, const IntegratorParameters& p, double t0, Scheme scheme)
     : ode_(ode), steps_(steps), params_(p), scheme_(scheme), t_(t0), y_(ode.state()), stall_guard_(p, t0) {}
 
-void ExplicitStepper::restart() {
+void ExplicitStepper::rebuild() {
   steps_.restart(t_, y_.data());
   y_ = ode_.state();
   oscillation_.reset();
   ++stats_.rebuilds;
   ++stats_.reinits;
+}
+
+void ExplicitStepper::restart() {
+  rebuild();
+  stall_guard_.start_segment(t_);
 }
 
 double ExplicitStepper::step_size(double t_out) {
@@ -93,7 +98,7 @@ void ExplicitStepper::advance(double t_out) {
           stiffest.contact.empty() ? "none touching" : stiffest.contact));
     }
     stall_guard_.after_step(t_, t_out, name(), [&] { return describe_step_limit(dt); });
-    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) restart();
+    if (t_ < t_out && steps_.needs_restart(t_, y_.data())) rebuild();
   }
   stats_.wall_seconds += timer.seconds();
 }

@@ -10,6 +10,12 @@ double StallGuard::steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+void StallGuard::start_segment(double t) {
+  steps_ = window_steps_ = 0;
+  window_start_ = wall_window_strain_ = t;
+  wall_window_start_ = clock_();
+}
+
 std::optional<std::string> StallGuard::check_wall_window(double t) {
   const double now = clock_(), elapsed = now - wall_window_start_;
   if (elapsed < stall_seconds_) return std::nullopt;
@@ -27,7 +33,7 @@ std::optional<std::string> StallGuard::check_wall_window(double t) {
 std::optional<std::string> StallGuard::count_step(double t, double t_out) {
   ++steps_;
   if (steps_ >= max_steps_ && t < t_out)
-    return fmt::format("integrator.max_steps = {} steps taken, short of strain {:.9g}", max_steps_, t_out);
+    return fmt::format("integrator.max_steps = {} steps taken since the last checkpoint, short of strain {:.9g}", max_steps_, t_out);
   if (auto why = check_wall_window(t)) return why;
   if (++window_steps_ < kWindow) return std::nullopt;
   // Strain progress, not the sum of steps: a located event returns before its step's end.

@@ -24,9 +24,14 @@ void SundialsIntegrator::reinitialize() {
   ++done_.reinits;
 }
 
-void SundialsIntegrator::restart() {
+void SundialsIntegrator::rebuild() {
   reinitialize();
   ++done_.rebuilds;
+}
+
+void SundialsIntegrator::restart() {
+  rebuild();
+  stall_guard_.start_segment(t_);
 }
 
 void SundialsIntegrator::rethrow_pending() {
@@ -81,7 +86,7 @@ void SundialsStepper::advance(double t_out) {
       continue;
     }
     if (t_ < t_out && steps_.needs_restart(t_, y_.data())) {
-      restart();
+      rebuild();
     } else {
       steps_.hold_modes(t_, y_.data());  // the new contact and range states, from this step end
     }

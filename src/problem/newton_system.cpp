@@ -17,6 +17,7 @@ Eigen::Matrix3d position_lambda_inverse(double gamma) {
 
 void NewtonSystem::set_pattern(const BlockSparseMatrix& r) {
   matrix_ = r;
+  handles_.clear();  // handles into the old pattern: a new list of the same length has other blocks
   ScopedTimer t(costs_.factorization);
   if (method_ == NewtonMethod::gmres_symmetric) {
     symmetric_ = r;

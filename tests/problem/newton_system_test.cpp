@@ -165,3 +165,35 @@ TEST(NewtonSystem, dae_newton_solve_matches_finite_difference_jacobian) {
   for (std::size_t k = 0; k < nu; ++k) got[ny + k] = du[k];
   EXPECT_LT((got - expected).norm(), 1e-6 * expected.norm());
 }
+
+// A pair-list rebuild that keeps the number of pairs but changes which they are (here the
+// middle sphere leaves its left neighbour for its right one) must place each slot's Newton
+// blocks where the new pattern has them: the Newton matrix after the rebuild equals the one
+// of a suspension built afresh at that configuration (a resumed run), bit for bit. The block
+// handles of the old pattern were kept, and the uninterrupted run diverged from a resumed one.
+TEST(NewtonSystem, a_rebuild_to_other_pairs_of_the_same_count_assembles_the_matrix_of_a_fresh_build) {
+  Configuration conf;
+  conf.box = Box(20, 20, 20);
+  conf.radii = {1.0, 1.0, 1.0};
+  conf.positions = {Vec3(5, 10, 10), Vec3(7.1, 10, 10), Vec3(12, 10, 10)};
+  SuspensionSettings settings;
+  settings.model.contact = {300.0, 150.0, 1.0, 0.05};
+  settings.skin = 0.3;
+  settings.newton_method = NewtonMethod::direct;
+  Suspension moved(conf, settings);
+  ASSERT_EQ(moved.force_balance().pairs().size(), 1u);
+  const double t = 0, gamma = 1e-2;
+  std::vector<double> y = moved.state();
+  moved.newton_setup(t, y.data(), gamma);  // the handles of pair 0-1
+  y[3] += 2.8;                              // sphere 1 to x = 9.9: 0.1 from sphere 2, 2.9 from sphere 0
+  moved.restart(t, y.data());
+  ASSERT_EQ(moved.force_balance().pairs().size(), 1u);
+  ASSERT_EQ(moved.force_balance().pairs()[0].i, 1);
+  y = moved.state();
+  moved.newton_setup(t, y.data(), gamma);
+  Suspension fresh(moved.configuration(t, y.data()), settings, moved.contact_history(y.data()));
+  std::vector<double> y_fresh = fresh.state();
+  ASSERT_EQ(y_fresh, y);
+  fresh.newton_setup(t, y_fresh.data(), gamma);
+  EXPECT_EQ(moved.newton_system().matrix().values(), fresh.newton_system().matrix().values());
+}

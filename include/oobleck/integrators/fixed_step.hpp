@@ -27,6 +27,7 @@ class ExplicitStepper final : public Integrator {
   // The step at (t_, y_) after its first evaluation, landing on t_out; sets stiffest_ and capped_.
   double step_size(double t_out);
   std::string describe_step_limit(double dt) const;
+  void rebuild();  // re-initialize after the problem's pair-list rebuild (the stall counters go on)
 
   OdeRhs& ode_;
   StepHooks& steps_;

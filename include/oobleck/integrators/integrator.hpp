@@ -17,8 +17,9 @@ class Integrator {
   virtual ~Integrator() = default;
   // Integrate to exactly t_out (never past it), restarting at pair-list rebuilds and events.
   virtual void advance(double t_out) = 0;
-  // Stop and re-initialize at the current time (the problem restarts too): used at
-  // checkpoints so a restarted run follows the same path as an uninterrupted one.
+  // Stop and re-initialize at the current time (the problem restarts too, and the stall
+  // counters start afresh): used at checkpoints so a run resumed from one follows the same
+  // path as an uninterrupted one.
   virtual void restart() = 0;
   virtual double time() const = 0;
   virtual const std::vector<double>& state() const = 0;

@@ -1,6 +1,7 @@
-// Stall detection every integrator shares (its step count against integrator.max_steps, its
-// strain progress over a window of steps against integrator.min_step and over a window of wall
-// seconds against integrator.stall_strain), and the explicit methods' instability watch. Not step control.
+// Stall detection every integrator shares (its step count since the run's start or the last
+// checkpoint against integrator.max_steps, its strain progress over a window of steps against
+// integrator.min_step and over a window of wall seconds against integrator.stall_strain), and
+// the explicit methods' instability watch. Not step control.
 #pragma once
 
 #include <cstddef>
@@ -46,6 +47,9 @@ class StallGuard {
                                     describe_limit()));
   }
   long steps() const { return steps_; }
+  // A checkpoint at strain t: every count and window starts afresh, as in a run resumed from
+  // it (which has only what the checkpoint saved), so the two stall at the same step.
+  void start_segment(double t);
 
  private:
   // The stall reason after one more step ending at t, if it stalled.

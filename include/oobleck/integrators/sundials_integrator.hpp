@@ -30,8 +30,7 @@ class SundialsIntegrator : public Integrator {
   double time() const override { return t_; }
   const std::vector<double>& state() const override { return y_; }
   double last_step() const override { return last_step_; }
-  // Pair-list rebuild: the problem remaps its state (the length may change), and the
-  // SUNDIALS memory is created afresh for it.
+  // A checkpoint: rebuild(), and the stall counters start afresh.
   void restart() override;
 
  protected:
@@ -42,6 +41,9 @@ class SundialsIntegrator : public Integrator {
   // New SUNDIALS memory at the current state after the problem restarted (rebuild or a
   // located event): counted as a reinit.
   void reinitialize();
+  // Pair-list rebuild: the problem remaps its state (the length may change), and the
+  // SUNDIALS memory is created afresh for it.
+  void rebuild();
 
   // Runs `f` inside a SUNDIALS callback: 0 on success, 1 for a recoverable failure (SUNDIALS
   // retries with a smaller step), -1 for anything else, kept for rethrow_pending().
@@ -79,7 +81,7 @@ class SundialsIntegrator : public Integrator {
   sundials::SolverMemory mem_;  // after ls_: freed first (it refers to the linear solver)
   double t_ = 0, last_step_ = 0;
   std::vector<double> y_;
-  StallGuard stall_guard_;  // integrator.max_steps and min_step over this object's steps
+  StallGuard stall_guard_;  // integrator.max_steps, min_step, stall_seconds: since the start or the last checkpoint
   IntegratorStats done_;    // counters of SUNDIALS instances already freed, and the integrator's own
   long refreshes_ = 0;      // Newton re-linearizations inside a solve (contact set changed)
   std::exception_ptr pending_;
