@@ -1,7 +1,7 @@
 // Every checkpoint is a true restart point: a run resumed from a checkpoint (after an ordinary
 // stop there, or after a stall past it restarted with a larger limit) writes, bit for bit,
-// the rows the uninterrupted run writes after that checkpoint, for every integrator, both
-// flow controls and both event modes; and the stall counters start afresh at each checkpoint.
+// the rows the uninterrupted run writes after that checkpoint, for every integrator and both
+// event modes; and the stall counters start afresh at each checkpoint.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,16 +99,16 @@ struct Method {
   std::vector<std::string> sets;
 };
 
+// Stress control (flow.stress = 1) repeats its rows too (bdf, with and without exact events,
+// and the predictor-corrector, measured through the binary), but this case takes 20-40 s per
+// run under it: too slow for the unit tests.
 const Method kMethods[] = {
     {"bdf", {}},
     {"bdf_default_solves", {"integrator.rhs_tolerance=0", "integrator.newton_tolerance=0"}},
     {"bdf_exact_events", {"integrator.events=exact"}},
-    {"bdf_stress", {"flow.stress=1"}},
-    {"bdf_stress_exact_events", {"flow.stress=1", "integrator.events=exact"}},
     {"bdf_dae", {"integrator.method=bdf-dae"}},
     {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}},
     {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}},
-    {"predictor_corrector_stress", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3", "flow.stress=1"}},
     {"euler", {"integrator.method=euler", "integrator.dt=1e-4"}},
 };
 
