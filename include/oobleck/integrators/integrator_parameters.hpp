@@ -22,7 +22,7 @@ struct IntegratorParameters {
   double newton_tolerance = 1e-9;  // GMRES on the Newton matrix, preconditioned by a stale factor (0: factor every setup)
   int max_order = 5;               // bdf: 1..5
   int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
-  long max_steps = 100000000;      // since the start or the last checkpoint, > 0
+  long max_steps = 100000000;      // per run segment, > 0
   // Stall floor on the mean step over StallGuard::kWindow steps, times max(1, |strain|), > 0.
   // 1e-11: measured smallest window means 3e-5 (quickstart, bdf) and 6e-6 (predictor-corrector,
   // k_n = 1e6), 1e5x above it; the k_n = 1e8 collapse of issue 9 is at ~1e-12.
