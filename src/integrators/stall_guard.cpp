@@ -11,8 +11,9 @@ double StallGuard::steady_seconds() {
 }
 
 void StallGuard::start_segment(double t) {
-  steps_ = window_steps_ = 0;
-  window_start_ = wall_window_strain_ = t;
+  // The min_step window goes on: checkpoints closer than kWindow steps would never close it.
+  steps_ = 0;
+  wall_window_strain_ = t;
   wall_window_start_ = clock_();
 }
 

@@ -47,8 +47,8 @@ class StallGuard {
                                     describe_limit()));
   }
   long steps() const { return steps_; }
-  // A checkpoint at strain t: every count and window starts afresh, as in a run resumed from
-  // it (which has only what the checkpoint saved), so the two stall at the same step.
+  // A checkpoint at strain t: the max_steps count and the wall window start afresh, as in a
+  // run resumed from it (the min_step window goes on: close checkpoints would never close it).
   void start_segment(double t);
 
  private:
