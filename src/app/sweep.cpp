@@ -22,21 +22,33 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// The rows steady_mean averages: finite values at finite strains past the first skip_fraction
+// of the strain range (first row to last), with their strains.
+struct AveragedWindow {
+  std::vector<double> values, strains;
+};
+AveragedWindow averaged_window(const std::vector<double>& values, const std::vector<double>& strain,
+                               double skip_fraction) {
+  AveragedWindow w;
+  const std::size_t m = std::min(values.size(), strain.size());
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
+  if (!(lo <= hi)) return w;
+  const double start = lo + skip_fraction * (hi - lo);
+  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
+  for (std::size_t k = 0; k < m; ++k)
+    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k]))
+      w.values.push_back(values[k]), w.strains.push_back(strain[k]);
+  return w;
+}
 }
 
 SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
                        int blocks) {
   SteadyMean out;
-  const std::size_t m = std::min(values.size(), strain.size());
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
-  if (!(lo <= hi)) return out;
-  const double start = lo + skip_fraction * (hi - lo);
-  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
-  std::vector<double> v;
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k])) v.push_back(values[k]);
+  const std::vector<double> v = averaged_window(values, strain, skip_fraction).values;
   out.samples = v.size();
   if (v.empty()) return out;
   out.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -60,17 +72,8 @@ SteadyMean steady_mean(const std::vector<double>& values, const std::vector<doub
 
 double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
                     int blocks) {
-  const std::size_t m = std::min(values.size(), strain.size());
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
-  if (!(lo <= hi)) return nan;
-  const double start = lo + skip_fraction * (hi - lo);
-  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
-  std::vector<double> v, s;  // the window steady_mean averages
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k]))
-      v.push_back(values[k]), s.push_back(strain[k]);
+  const AveragedWindow w = averaged_window(values, strain, skip_fraction);  // the window steady_mean averages
+  const std::vector<double>&v = w.values, &s = w.strains;
   if (v.size() < 4) return nan;
   const std::size_t half = v.size() / 2;
   const std::vector<double> v1(v.begin(), v.begin() + half), s1(s.begin(), s.begin() + half);
