@@ -26,7 +26,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* lfdem_header_names = "np1 np2 vf lx ly lz vf1 vf2 disp";
+// What write_lfdem puts on the first header line: LF_DEM's generator writes the first nine
+// (its `disp` is always 0), LF_DEM's reader takes the Lees-Edwards shift from `dispx`.
+constexpr const char* lfdem_header_names = "np1 np2 vf lx ly lz vf1 vf2 disp dispx";
+// Every name a header may have (LF_DEM maps line 1's names to line 2's values, in any order).
+constexpr const char* lfdem_required_names = "np1 np2 vf lx ly lz vf1 vf2";
+constexpr const char* lfdem_optional_names = "disp dispx dispy";
 constexpr const char* lfdem_particle_fields = "expected 4 numbers 'x y z a'";
 
 std::vector<std::string> split_fields(const std::string& line) {
@@ -125,6 +130,63 @@ InputError input_error_from(const hdf5::Error& e) {
 
 double volume_of(double radius) { return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
 
+// The header values oobleck uses; shift is the Lees-Edwards displacement along x (LF_DEM's
+// dispx; `disp` in files from LF_DEM's generator and older oobleck).
+struct LfdemHeader {
+  double np1 = 0, np2 = 0, lx = 0, ly = 0, lz = 0, shift = 0;
+};
+
+// Line 1: '#' and names, each once, from the required and optional lists; line 2: '#' and one
+// number per name. A file with both disp and dispx must give the same shift in each.
+LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
+  const auto required = split_fields(lfdem_required_names), optional = split_fields(lfdem_optional_names);
+  const std::string expected_names = fmt::format("expected the LF_DEM header '# {}' (accepted names: {} {})",
+                                                 lfdem_header_names, lfdem_required_names, lfdem_optional_names);
+  std::string line;
+  if (!reader.next(line)) throw InputError(file, 1, "file is empty, " + expected_names);
+  if (line.empty() || line.front() != '#') throw InputError(file, 1, expected_names);
+  const auto names = split_fields(line.substr(1));
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const bool known = std::ranges::find(required, names[k]) != required.end() ||
+                       std::ranges::find(optional, names[k]) != optional.end();
+    if (!known) throw InputError(file, 1, fmt::format("unknown name '{}', {}", names[k], expected_names));
+    if (std::count(names.begin(), names.end(), names[k]) > 1)
+      throw InputError(file, 1, fmt::format("name '{}' appears twice, {}", names[k], expected_names));
+  }
+  for (const auto& name : required)
+    if (std::ranges::find(names, name) == names.end())
+      throw InputError(file, 1, fmt::format("missing name '{}', {}", name, expected_names));
+
+  const std::string expected_values = fmt::format("expected '# ' and {} numbers, one for each name of line 1", names.size());
+  if (!reader.next(line)) throw InputError(file, 2, "file ends after the first header line, " + expected_values);
+  if (line.empty() || line.front() != '#') throw InputError(file, 2, expected_values);
+  const auto fields = split_fields(line.substr(1));
+  if (fields.size() != names.size())
+    throw InputError(file, 2, fmt::format("{}, found {} fields", expected_values, fields.size()));
+  std::vector<double> values(fields.size());
+  for (std::size_t k = 0; k < fields.size(); ++k)
+    if (!parse_number(fields[k], values[k]) || !std::isfinite(values[k]))
+      throw InputError(file, 2, fmt::format("{}, {} = '{}' is not a finite number", expected_values, names[k], fields[k]));
+  const auto value_of = [&](std::string_view name) -> const double* {
+    const auto at = std::ranges::find(names, name);
+    return at == names.end() ? nullptr : &values[static_cast<std::size_t>(at - names.begin())];
+  };
+  for (const char* count : {"np1", "np2"})
+    if (const double n = *value_of(count); !(n >= 0 && n < 1e12 && std::floor(n) == n))
+      throw InputError(file, 2, fmt::format("{} = {} is not a particle count (accepted: integer ≥ 0)", count, n));
+  for (const char* length : {"lx", "ly", "lz"})
+    if (!(*value_of(length) > 0))
+      throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", length, *value_of(length)));
+  if (const double* dispy = value_of("dispy"); dispy && *dispy != 0)
+    throw InputError(file, 2, fmt::format("dispy = {} is not supported (accepted: 0; oobleck shears along x only)", *dispy));
+  const double *disp = value_of("disp"), *dispx = value_of("dispx");
+  if (disp && dispx && *disp != *dispx)
+    throw InputError(file, 2, fmt::format("disp = {} and dispx = {} differ (both are the Lees-Edwards shift; "
+                                          "accepted: equal values, or either one alone)", *disp, *dispx));
+  return {*value_of("np1"), *value_of("np2"), *value_of("lx"), *value_of("ly"), *value_of("lz"),
+          dispx ? *dispx : disp ? *disp : 0.0};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -134,37 +196,12 @@ Configuration read_lfdem(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file, 0, fmt::format("cannot open configuration file for reading ({})", std::strerror(errno)));
   LineReader reader(in);
-  std::string line;
-
-  const std::string expected_names = fmt::format("expected the LF_DEM header '# {}'", lfdem_header_names);
-  if (!reader.next(line)) throw InputError(file, 1, "file is empty, " + expected_names);
-  if (line.empty() || line.front() != '#') throw InputError(file, 1, expected_names);
-  if (split_fields(line.substr(1)) != split_fields(lfdem_header_names)) throw InputError(file, 1, expected_names);
-
-  const std::string expected_values = fmt::format("expected '# ' and 9 numbers '{}'", lfdem_header_names);
-  if (!reader.next(line)) throw InputError(file, 2, "file ends after the first header line, " + expected_values);
-  if (line.empty() || line.front() != '#') throw InputError(file, 2, expected_values);
-  const auto header_fields = split_fields(line.substr(1));
-  if (header_fields.size() != 9)
-    throw InputError(file, 2, fmt::format("{}, found {} fields", expected_values, header_fields.size()));
-  double header[9];
-  for (int k = 0; k < 9; ++k)
-    if (!parse_number(header_fields[k], header[k]))
-      throw InputError(file, 2, fmt::format("{}, '{}' is not a number", expected_values, header_fields[k]));
-  const auto header_name = split_fields(lfdem_header_names);
-  for (int k : {0, 1})
-    if (!(header[k] >= 0 && header[k] < 1e12 && std::floor(header[k]) == header[k]))
-      throw InputError(file, 2, fmt::format("{} = {} is not a particle count (accepted: integer ≥ 0)", header_name[k],
-                                            header_fields[k]));
-  for (int k : {3, 4, 5})
-    if (!(header[k] > 0 && std::isfinite(header[k])))
-      throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", header_name[k], header_fields[k]));
-  if (!std::isfinite(header[8])) throw InputError(file, 2, fmt::format("disp = {} is not finite", header_fields[8]));
-  const auto expected_count = static_cast<std::size_t>(header[0] + header[1]);
+  const LfdemHeader header = read_lfdem_header(reader, file);
+  const auto expected_count = static_cast<std::size_t>(header.np1 + header.np2);
 
   Configuration configuration;
-  configuration.box = Box(header[3], header[4], header[5]);
-  configuration.strain = header[8] / header[5];  // disp is the Lees-Edwards shift strain · lz
+  configuration.box = Box(header.lx, header.ly, header.lz);
+  configuration.strain = header.shift / header.lz;  // the Lees-Edwards shift is strain · lz
   // A header may claim more particles than the file can hold (≥ 8 bytes a line): reserve no more.
   std::error_code size_error;
   const std::uintmax_t bytes = fs::file_size(file, size_error);
@@ -173,6 +210,7 @@ Configuration read_lfdem(const fs::path& file) {
   configuration.radii.reserve(std::min(expected_count, reservable));
   std::vector<long> lines;  // the line of each particle, for the messages of check_starting
   lines.reserve(std::min(expected_count, reservable));
+  std::string line;
   while (reader.next(line)) {
     if (is_blank(line)) continue;
     const long at = reader.number();
@@ -216,9 +254,10 @@ void write_lfdem(const fs::path& file, const Configuration& configuration) {
   }
   const double box_volume = c.box.volume();
   // fmt's "{}" is the shortest representation that reads back as the same double.
-  std::string text = fmt::format("# {}\n# {} {} {} {} {} {} {} {} {}\n", lfdem_header_names, np1, c.size() - np1,
+  const double shift = c.strain * c.box.lz();  // written as disp (LF_DEM's generator) and dispx (what LF_DEM reads)
+  std::string text = fmt::format("# {}\n# {} {} {} {} {} {} {} {} {} {}\n", lfdem_header_names, np1, c.size() - np1,
                                  (small_volume + large_volume) / box_volume, c.box.lx(), c.box.ly(), c.box.lz(),
-                                 small_volume / box_volume, large_volume / box_volume, c.strain * c.box.lz());
+                                 small_volume / box_volume, large_volume / box_volume, shift, shift);
   auto out_text = std::back_inserter(text);
   for (std::size_t i = 0; i < c.size(); ++i) {
     const Vec3& x = c.positions[i];

@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -130,7 +133,86 @@ TEST(ConfigurationIo, lfdem_writer_output_reads_back_as_the_same_file) {
   std::ifstream a(dir / "a.dat"), b(dir / "b.dat");
   const std::string text_a((std::istreambuf_iterator<char>(a)), {}), text_b((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(text_a, text_b);
-  EXPECT_EQ(text_a.rfind("# np1 np2 vf lx ly lz vf1 vf2 disp\n# 188 68 ", 0), 0u) << text_a.substr(0, 120);
+  EXPECT_EQ(text_a.rfind("# np1 np2 vf lx ly lz vf1 vf2 disp dispx\n# 188 68 ", 0), 0u) << text_a.substr(0, 120);
+}
+
+// LF_DEM's reader (Configuration.h, setMetadataBase) maps the names of line 1 to the values of
+// line 2 and takes the Lees-Edwards shift from dispx (0 when absent): the written shift must be there.
+TEST(ConfigurationIo, lfdem_writer_puts_the_shift_where_lfdem_reads_it) {
+  const fs::path dir = support::temp_dir("lfdem_dispx");
+  const Configuration original = sheared_random_configuration(4);
+  write_lfdem(dir / "conf.dat", original);
+  std::ifstream in(dir / "conf.dat");
+  std::string names_line, values_line;
+  std::getline(in, names_line);
+  std::getline(in, values_line);
+  const auto fields = [](const std::string& line) {
+    std::istringstream in_line(line);
+    return std::vector<std::string>(std::istream_iterator<std::string>(in_line), {});
+  };
+  const auto names = fields(names_line), values = fields(values_line);
+  ASSERT_EQ(names.size(), values.size()) << "LF_DEM refuses a header whose two lines differ in length";
+  std::map<std::string, std::string> header;
+  for (std::size_t k = 1; k < names.size(); ++k) header[names[k]] = values[k];  // [0] is '#'
+  ASSERT_TRUE(header.count("dispx")) << names_line;
+  EXPECT_EQ(std::stod(header["dispx"]), original.strain * original.box.lz());
+  EXPECT_EQ(header["disp"], header["dispx"]);
+  EXPECT_EQ(std::stod(header["lx"]), original.box.lx());
+}
+
+TEST(ConfigurationIo, lfdem_shift_is_read_from_dispx_or_disp_in_any_order) {
+  const fs::path dir = support::temp_dir("lfdem_shift_keys");
+  const std::string particle = "1 2 3 1\n";
+  const struct {
+    const char* name;
+    std::string header;
+    double strain;
+  } cases[] = {
+      {"dispx_only", "# np1 np2 vf lx ly lz vf1 vf2 dispx\n# 1 0 0.1 10 10 8 0.1 0 2\n", 0.25},
+      {"disp_only", "# np1 np2 vf lx ly lz vf1 vf2 disp\n# 1 0 0.1 10 10 8 0.1 0 4\n", 0.5},
+      {"both_equal", "# np1 np2 vf lx ly lz vf1 vf2 disp dispx\n# 1 0 0.1 10 10 8 0.1 0 -2 -2\n", -0.25},
+      {"reordered_with_dispy", "# lz dispx dispy np2 np1 vf vf1 vf2 lx ly\n# 8 6 0 0 1 0.1 0.1 0 10 10\n", 0.75},
+      {"no_shift", "# np1 np2 vf lx ly lz vf1 vf2\n# 1 0 0.1 10 10 8 0.1 0\n", 0.0},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    write_text(dir / (std::string(c.name) + ".dat"), c.header + particle);
+    const Configuration read = read_lfdem(dir / (std::string(c.name) + ".dat"));
+    EXPECT_EQ(read.strain, c.strain);
+    EXPECT_EQ(read.box.lx(), 10.0);
+    EXPECT_EQ(read.box.lz(), 8.0);
+    ASSERT_EQ(read.size(), 1u);
+  }
+}
+
+TEST(ConfigurationIo, lfdem_header_with_conflicting_or_unknown_names_is_an_input_error) {
+  const fs::path dir = support::temp_dir("lfdem_header_names");
+  const std::string particle = "1 2 3 1\n";
+  const struct {
+    const char* name;
+    std::string header;
+    std::string line;
+    std::vector<std::string> says;
+  } cases[] = {
+      {"shifts_differ", "# np1 np2 vf lx ly lz vf1 vf2 disp dispx\n# 1 0 0.1 10 10 8 0.1 0 2 3\n", ":2: ",
+       {"disp = 2 and dispx = 3 differ"}},
+      {"dispy", "# np1 np2 vf lx ly lz vf1 vf2 dispx dispy\n# 1 0 0.1 10 10 8 0.1 0 2 1\n", ":2: ", {"dispy = 1"}},
+      {"unknown", "# np1 np2 vf lx ly lz vf1 vf2 radius_in\n# 1 0 0.1 10 10 8 0.1 0 2\n", ":1: ",
+       {"unknown name 'radius_in'", "dispx"}},
+      {"twice", "# np1 np2 vf lx ly lz vf1 vf2 dispx dispx\n# 1 0 0.1 10 10 8 0.1 0 2 2\n", ":1: ",
+       {"name 'dispx' appears twice"}},
+      {"missing", "# np1 np2 vf lx ly vf1 vf2 dispx\n# 1 0 0.1 10 10 0.1 0 2\n", ":1: ", {"missing name 'lz'"}},
+      {"infinite_shift", "# np1 np2 vf lx ly lz vf1 vf2 dispx\n# 1 0 0.1 10 10 8 0.1 0 inf\n", ":2: ",
+       {"dispx = 'inf' is not a finite number"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path file = dir / (std::string(c.name) + ".dat");
+    write_text(file, c.header + particle);
+    std::vector<std::string> fragments{file.string() + c.line};
+    fragments.insert(fragments.end(), c.says.begin(), c.says.end());
+    expect_input_error([&] { read_configuration(file); }, fragments);
+  }
 }
 
 TEST(ConfigurationIo, lfdem_accepts_trailing_spaces_crlf_and_blank_lines) {

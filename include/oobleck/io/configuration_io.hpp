@@ -16,15 +16,18 @@ namespace oobleck {
 // format = configuration_format.
 inline constexpr std::string_view configuration_format = "oobleck-configuration-1";
 
-// LF_DEM text: "# np1 np2 vf lx ly lz vf1 vf2 disp", "# <values>", then "x y z a" per line.
-// Strain = disp / lz. Every problem is an InputError naming the file and line. Positions are
+// LF_DEM text: "# <names>", "# <one value per name>", then "x y z a" per line. The names, in
+// any order, each once: np1 np2 vf lx ly lz vf1 vf2, and optionally the Lees-Edwards shift as
+// dispx (what LF_DEM reads) and/or disp (LF_DEM's generator, older oobleck; equal if both) and
+// dispy = 0. Strain = shift / lz. Every problem is an InputError naming the file and line. Positions are
 // kept as written (not wrapped into the box). Also refused: what breaks the limits of
 // geometry/starting_configuration.hpp (radii, positions far outside the box, |strain|, an overlap
 // deeper than kMaxStartOverlap; a shallower one is a warning on stderr) and a file that is not a
 // regular file (a FIFO, /dev/zero).
 Configuration read_lfdem(const std::filesystem::path& file);
+// Header "np1 np2 vf lx ly lz vf1 vf2 disp dispx" (the shift in both, so LF_DEM reads it).
 // Numbers in their shortest exact form, so reading back gives the same doubles (strain up to
-// the rounding of disp = strain · lz). np1 counts the particles of the smallest radius, np2
+// the rounding of the shift strain · lz). np1 counts the particles of the smallest radius, np2
 // the rest; particles keep their order.
 void write_lfdem(const std::filesystem::path& file, const Configuration& configuration);
 
