@@ -111,7 +111,7 @@ def plot_network(run, snapshot_index=-1):
     return fig
 
 
-def plot_clusters(runs, rows, prl_axis=False):
+def plot_clusters(runs, rows):
     """n_cc/n vs strain for every run (colour: (φ, μ, k_n) group, line style: μ), and, with
     two or more runs, the steady mean vs Γ̇ in a second panel with the same colours."""
     many = len(rows) >= 2
@@ -151,7 +151,7 @@ def plot_clusters(runs, rows, prl_axis=False):
             if not members:
                 continue
             members.sort(key=lambda r: r["shear_rate"])
-            x, xlabel = oa.rate_axis([r["shear_rate"] for r in members], prl_axis)
+            x, xlabel = oa.rate_axis([r["shear_rate"] for r in members])
             y = np.array([r["largest_cluster_fraction"] for r in members])
             err = np.nan_to_num(np.array([r["largest_cluster_fraction_err"] for r in members]))
             ax.errorbar(x, y, yerr=err, marker="o", markersize=4, capsize=2, color=cmap(gi % 10),
@@ -189,7 +189,7 @@ def main(argv=None):
     pick = min(max(a.network_run, 0), len(runs) - 1)
     written = oa.save_figure(plot_network(runs[pick], a.snapshot), stem + "_network")
     rows = [oa.run_row(r, a.skip_fraction, a.blocks) for r in runs if len(r.strain)]
-    written += oa.save_figure(plot_clusters(runs, rows, a.prl_axis), stem + "_cluster")
+    written += oa.save_figure(plot_clusters(runs, rows), stem + "_cluster")
     print("\n".join(written))
     return 0
 

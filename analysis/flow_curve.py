@@ -11,7 +11,7 @@ What it shows
 
 How to run
     /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
-    /usr/bin/python3 analysis/flow_curve.py out/phi0.56_*/run.h5 --prl-axis --out fig1ab
+    /usr/bin/python3 analysis/flow_curve.py out/phi0.56_*/run.h5 --out fig1ab
     Paths are run.h5 files or folders searched recursively for run.h5. Writes STEM.png,
     STEM.pdf and STEM.csv (one row per run, every steady mean with its error; --csv to move it).
 
@@ -19,9 +19,8 @@ How to read it
     A flat line is Newtonian; a slope between 0 and 1 on the left panel is continuous shear
     thickening (CST); a jump of η_r over a small range of Γ̇ (local slope d ln η_r / d ln Γ̇ ≥ 1,
     i.e. σ̃ growing at least like Γ̇²) is discontinuous shear thickening (DST). On the right
-    panel DST appears as a near-vertical rise at a common onset stress. With --prl-axis, Γ̇
-    and σ̃ are multiplied by 2, the mapping to the PRL's unit inferred in docs/model.md (not
-    established): compare with the PRL only on that axis, and keep the caveat in mind.
+    panel DST appears as a near-vertical rise at a common onset stress. Γ̇ and σ̃ are in the
+    PRL's (and LF_DEM's) unit: compare with the PRL's figure directly (docs/model.md, Units).
 """
 
 import sys
@@ -32,7 +31,7 @@ import oobleck_analysis as oa
 from oobleck_analysis import plt
 
 
-def plot_flow_curves(rows, prl_axis=False):
+def plot_flow_curves(rows):
     fig, (ax_rate, ax_stress) = plt.subplots(1, 2, figsize=(11, 4.5))
     # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
     keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
@@ -49,10 +48,10 @@ def plot_flow_curves(rows, prl_axis=False):
             style = oa.mu_linestyle(mu)
             eta = np.array([r["viscosity"] for r in line])
             eta_err = np.nan_to_num(np.array([r["viscosity_err"] for r in line]))
-            rate, rate_lab = oa.rate_axis([r["shear_rate"] for r in line], prl_axis)
-            rate_err = np.nan_to_num(oa.rate_axis([r["shear_rate_err"] for r in line], prl_axis)[0])
-            stress, stress_lab = oa.stress_axis([r["stress"] for r in line], prl_axis)
-            stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line], prl_axis)[0])
+            rate, rate_lab = oa.rate_axis([r["shear_rate"] for r in line])
+            rate_err = np.nan_to_num(oa.rate_axis([r["shear_rate_err"] for r in line])[0])
+            stress, stress_lab = oa.stress_axis([r["stress"] for r in line])
+            stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line])[0])
             label = f"φ={phi:.3g}, $k_n$={kn:.3g}{size}, μ={mu:g}"
             for ax, x, xerr in ((ax_rate, rate, rate_err), (ax_stress, stress, stress_err)):
                 order = np.argsort(x)
@@ -90,7 +89,7 @@ def main(argv=None):
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
-    fig = plot_flow_curves(rows, a.prl_axis)
+    fig = plot_flow_curves(rows)
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))

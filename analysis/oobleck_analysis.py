@@ -4,7 +4,7 @@
 What it is: a small library used by flow_curve.py, phase_diagram.py, stress_eigenvalues.py,
 contact_network.py and timeseries.py. It reads the HDF5 run file written by `oobleck run`
 (layout in docs/interface.md), computes steady-state means with block-average error bars,
-maps our shear-rate unit to the PRL's (inferred) one, collects many runs into table rows
+labels the rate and stress axes, collects many runs into table rows
 and writes them as CSV, and saves figures as PNG and PDF.
 What it is not: a simulator or a file writer for oobleck; it never modifies a run file.
 
@@ -46,9 +46,6 @@ CONTACT_STRESS_EIGENVALUES = ["contact_stress_eigenvalue_1", "contact_stress_eig
                               "contact_stress_eigenvalue_3"]
 # Report levels (the dataset attribute `report`) whose columns are averaged into table rows.
 AVERAGED_REPORTS = ("observable", "summary")
-
-PRL_FACTOR = 2.0  # model.md: "the PRL's Γ̇ is probably 2x this one" (an inferred mapping)
-
 
 def _native(value):
     """h5py attribute value -> plain Python value (str, int, float, bool, list)."""
@@ -293,35 +290,24 @@ def steady_mean(values, strain, skip_fraction=0.5, blocks=8):
     return float(v.mean()), float(means.std(ddof=1) / math.sqrt(nb))
 
 
-# --- the PRL's axes ---------------------------------------------------------------------------
+# --- the rate and stress axes (the PRL's and LF_DEM's unit: docs/model.md, Units) -------------
 
-def rate_label(prl_axis=False):
-    if prl_axis:
-        return r"$\dot\Gamma_{\rm PRL} = 2\dot\Gamma$ (inferred mapping, see model.md)"
+def rate_label():
     return r"$\dot\Gamma = 6\pi\eta_0 a_1^2\dot\gamma/F_R^*$"
 
 
-def stress_label(prl_axis=False):
-    if prl_axis:
-        return r"$\tilde\sigma_{\rm PRL} = 2\tilde\sigma$ (inferred mapping, see model.md)"
+def stress_label():
     return r"$\tilde\sigma = \eta_r\dot\Gamma$"
 
 
-def rate_axis(shear_rate, prl_axis=False):
-    """Our Γ̇ (LF_DEM's repulsive unit) -> the value to plot, and its axis label.
-
-    With prl_axis=True, Γ̇ is multiplied by 2: model.md infers that the PRL normalises by the
-    contact repulsion of a small-small pair, F_R*/2, so that its Γ̇ is 2x ours. This is an
-    inferred mapping, and the label says so.
-    """
-    x = np.asarray(shear_rate, dtype=float)
-    return (x * PRL_FACTOR if prl_axis else x), rate_label(prl_axis)
+def rate_axis(shear_rate):
+    """Our Γ̇ (LF_DEM's repulsive unit, the PRL's) -> the values to plot, and the axis label."""
+    return np.asarray(shear_rate, dtype=float), rate_label()
 
 
-def stress_axis(stress, prl_axis=False):
-    """Our σ̃ = η_r Γ̇ -> the value to plot and its label (x2 on the inferred PRL axis)."""
-    s = np.asarray(stress, dtype=float)
-    return (s * PRL_FACTOR if prl_axis else s), stress_label(prl_axis)
+def stress_axis(stress):
+    """Our σ̃ = η_r Γ̇ -> the values to plot, and the axis label."""
+    return np.asarray(stress, dtype=float), stress_label()
 
 
 # --- figures ----------------------------------------------------------------------------------
@@ -532,17 +518,13 @@ def parse_script_arguments(parser, argv=None):
     return args, files, stem
 
 
-def add_common_arguments(parser, prl=True):
-    """--skip-fraction, --blocks (and --prl-axis) shared by the scripts."""
+def add_common_arguments(parser):
+    """--skip-fraction, --blocks shared by the scripts."""
     parser.add_argument("--skip-fraction", type=float, default=0.5,
                         help="fraction of the strain range dropped as transient before "
                              "averaging (default 0.5)")
     parser.add_argument("--blocks", type=int, default=8,
                         help="number of blocks for the standard error of the mean (default 8)")
-    if prl:
-        parser.add_argument("--prl-axis", action="store_true",
-                            help="plot Γ̇ and σ̃ multiplied by 2, the PRL's unit under the "
-                                 "mapping inferred in model.md (labelled as such)")
     return parser
 
 

@@ -16,7 +16,7 @@ What it shows
 
 How to run
     /usr/bin/python3 analysis/phase_diagram.py out/ --out figures/phase_diagram
-    /usr/bin/python3 analysis/phase_diagram.py out/ --axis stress --mu 1 --prl-axis
+    /usr/bin/python3 analysis/phase_diagram.py out/ --axis stress --mu 1
     Writes STEM.png, STEM.pdf, and STEM_exponents.csv (one row per neighbour interval: φ, μ,
     k_n, both rates and stresses, β, and whether it counts as DST).
 
@@ -129,7 +129,7 @@ def _log_axis(ax, log_values):
         ax.yaxis.set_minor_formatter(mticker.FuncFormatter(minor_label))
 
 
-def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
+def plot_panel(ax, rows, intervals, axis, norm):
     """One μ panel. The vertical axis holds log10(Γ̇) (or log10 σ̃), labelled as a log axis,
     so that contours are interpolated in log coordinates."""
     ykey = "shear_rate" if axis == "rate" else "stress"
@@ -137,12 +137,12 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
     rows = [r for r in rows if _positive(r[ykey]) and _positive(r["viscosity"])
             and oa._finite(r["phi"])]
     ax.set_xlabel("φ")
-    ax.set_ylabel(to_axis([1.0], prl_axis)[1])
+    ax.set_ylabel(to_axis([1.0])[1])
     if len(rows) == 0:
         ax.text(0.5, 0.5, "no usable runs", transform=ax.transAxes, ha="center")
         return None
     phi = np.array([r["phi"] for r in rows], dtype=float)
-    log_y = np.log10(to_axis([r[ykey] for r in rows], prl_axis)[0])
+    log_y = np.log10(to_axis([r[ykey] for r in rows])[0])
     eta = np.array([r["viscosity"] for r in rows], dtype=float)
     # Average repeated state points (several k_n or n) for the contours.
     points = {}
@@ -169,8 +169,8 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
     dst = [iv for iv in intervals if iv["dst"]]
     if dst:
         ph = np.array([iv["phi"] for iv in dst])
-        lo = np.log10(to_axis([iv[ykey + "_low"] for iv in dst], prl_axis)[0])
-        hi = np.log10(to_axis([iv[ykey + "_high"] for iv in dst], prl_axis)[0])
+        lo = np.log10(to_axis([iv[ykey + "_low"] for iv in dst])[0])
+        hi = np.log10(to_axis([iv[ykey + "_high"] for iv in dst])[0])
         ax.scatter(np.r_[ph, ph], np.r_[lo, hi], s=110, facecolors="none", edgecolors="red",
                    linewidths=1.2, zorder=4, label="ends of a DST interval")
         ax.scatter(ph, 0.5 * (lo + hi), marker="D", color="red", s=25, zorder=5,
@@ -218,7 +218,7 @@ def main(argv=None):
     for ax, mu in zip(axes[0], mus):
         sel = [r for r in rows if abs(r["mu"] - mu) < 1e-9]
         ivs = [iv for iv in intervals if abs(iv["mu"] - mu) < 1e-9]
-        sc = plot_panel(ax, sel, ivs, a.axis, a.prl_axis, norm)
+        sc = plot_panel(ax, sel, ivs, a.axis, norm)
         scatter = sc or scatter
         ax.set_title(f"μ = {mu:g}  (PRL Fig. 1c)", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)

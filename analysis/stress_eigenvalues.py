@@ -14,7 +14,7 @@ What it shows
 
 How to run
     /usr/bin/python3 analysis/stress_eigenvalues.py out/phi056_rate1/run.h5 --out eig_strain
-    /usr/bin/python3 analysis/stress_eigenvalues.py out/phi056_*/ --out fig2b [--prl-axis]
+    /usr/bin/python3 analysis/stress_eigenvalues.py out/phi056_*/ --out fig2b
 
 How to read it
     Hydrodynamically dominated (unthickened) states have a nearly traceless total stress
@@ -59,7 +59,7 @@ def plot_vs_strain(run):
     return fig
 
 
-def plot_vs_rate(rows, prl_axis=False):
+def plot_vs_rate(rows):
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     markers = "osD^v<>ph*"
     groups = oa.group_rows(rows, ("phi", "mu", "kn"))
@@ -68,7 +68,7 @@ def plot_vs_rate(rows, prl_axis=False):
         if not members:
             continue
         members.sort(key=lambda r: r["shear_rate"])
-        x, xlabel = oa.rate_axis([r["shear_rate"] for r in members], prl_axis)
+        x, xlabel = oa.rate_axis([r["shear_rate"] for r in members])
         marker = markers[gi % len(markers)]
         tag = f"φ={phi:.3g}, μ={mu:g}, $k_n$={kn:.3g}" if len(groups) > 1 else ""
         for k, (total, contact) in enumerate(zip(oa.STRESS_EIGENVALUES,
@@ -117,7 +117,7 @@ def main(argv=None):
         if not rows:
             print("stress_eigenvalues: no readable runs", file=sys.stderr)
             return 2
-        fig = plot_vs_rate(rows, a.prl_axis)
+        fig = plot_vs_rate(rows)
     print("\n".join(oa.save_figure(fig, stem)))
     return 0
 

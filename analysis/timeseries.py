@@ -104,7 +104,7 @@ def main(argv=None):
     p = oa.script_parser(__doc__, "timeseries",
                          "output stem (STEM.png/pdf; with several runs STEM_<k>_<name>)")
     p.add_argument("--linear", action="store_true", help="linear viscosity axis")
-    oa.add_common_arguments(p, prl=False)
+    oa.add_common_arguments(p)
     a, files, stem = oa.parse_script_arguments(p, argv)
     if not files:
         print("timeseries: no run.h5 found", file=sys.stderr)

@@ -26,6 +26,11 @@ gtest_discover_tests(oobleck_tests
 # The analysis scripts (analysis/, Python with Debian's numpy, h5py, matplotlib) make their figures.
 add_test(NAME analysis_scripts_make_their_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/analysis_scripts_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis)
 set_tests_properties(analysis_scripts_make_their_figures PROPERTIES LABELS unit TIMEOUT 300)
+# lfdem_compare.py reads LF_DEM's data files by name; its reference part needs ../shared/data (skipped without it).
+add_test(NAME lfdem_compare_reads_lfdem_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/lfdem_compare_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis
+                 ${PROJECT_SOURCE_DIR}/../shared/data/lfdem)
+set_tests_properties(lfdem_compare_reads_lfdem_outputs PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # The layer order, the 600-line file and 80-line function limits of docs/architecture.md: a new violation fails the suite.
 add_test(NAME architecture_layers_and_sizes

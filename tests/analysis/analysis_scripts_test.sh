@@ -80,22 +80,25 @@ figure() {  # figure STEM: STEM.png and STEM.pdf exist, are non-empty and look r
 }
 
 fig="$tmp/figures"
-# Flow curves, from a folder (recursive search) and from files with the PRL axis.
+# Flow curves, from a folder (recursive search) and from files.
 script flow_curve.py "$tmp/runs" --out "$fig/flow_curve"
 figure "$fig/flow_curve"
 [ -s "$fig/flow_curve.csv" ] || fail "flow_curve.csv missing"
 rows=$(($(wc -l < "$fig/flow_curve.csv") - 1))
 [ "$rows" -eq 3 ] || fail "flow_curve.csv has $rows rows, expected 3 (one per run)"
-script flow_curve.py "${two[@]}" --prl-axis --out "$fig/flow_curve_prl" --csv "$fig/other.csv"
-figure "$fig/flow_curve_prl"
+script flow_curve.py "${two[@]}" --out "$fig/flow_curve_two" --csv "$fig/other.csv"
+figure "$fig/flow_curve_two"
 [ -s "$fig/other.csv" ] || fail "flow_curve.py --csv did not write the CSV where asked"
+# The PRL's rate unit is ours (docs/model.md, Units): no rescaled "PRL axis" option is left.
+"$analysis/flow_curve.py" "$one" --prl-axis --out "$fig/no_prl_axis" > "$tmp/script.log" 2>&1 &&
+  fail "flow_curve.py accepted --prl-axis (removed: the PRL's unit is oobleck's)"
 
 # Phase diagram: three non-collinear points (contours), two (scatter only), one, stress axis.
 script phase_diagram.py "$tmp/runs" --out "$fig/phase_diagram"
 figure "$fig/phase_diagram"
 script phase_diagram.py "${two[@]}" --out "$fig/phase_diagram_two"
 figure "$fig/phase_diagram_two"
-script phase_diagram.py "$one" --axis stress --prl-axis --out "$fig/phase_diagram_one"
+script phase_diagram.py "$one" --axis stress --out "$fig/phase_diagram_one"
 figure "$fig/phase_diagram_one"
 
 # Stress eigenvalues: vs strain (one run) and vs rate (several).
@@ -135,8 +138,8 @@ m, e = oa.steady_mean(np.full(20, 3.0), np.linspace(0, 1, 20))
 assert m == 3.0 and e == 0.0, (m, e)
 m, e = oa.steady_mean([], [])
 assert np.isnan(m) and np.isnan(e)
-x, label = oa.rate_axis([0.1], prl_axis=True)
-assert x[0] == 0.2 and "inferred" in label
+x, label = oa.rate_axis([0.1])
+assert x[0] == 0.1 and "Gamma" in label  # the PRL's unit is ours: no rescaled axis
 assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
 PY
 
