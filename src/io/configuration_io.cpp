@@ -157,7 +157,8 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
     if (std::ranges::find(names, name) == names.end())
       throw InputError(file, 1, fmt::format("missing name '{}', {}", name, expected_names));
 
-  const std::string expected_values = fmt::format("expected '# ' and {} numbers, one for each name of line 1", names.size());
+  const std::string expected_values =
+      fmt::format("expected '# ' and {} numbers, one for each name of line 1", names.size());
   if (!reader.next(line)) throw InputError(file, 2, "file ends after the first header line, " + expected_values);
   if (line.empty() || line.front() != '#') throw InputError(file, 2, expected_values);
   const auto fields = split_fields(line.substr(1));
@@ -166,7 +167,8 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
   std::vector<double> values(fields.size());
   for (std::size_t k = 0; k < fields.size(); ++k)
     if (!parse_number(fields[k], values[k]) || !std::isfinite(values[k]))
-      throw InputError(file, 2, fmt::format("{}, {} = '{}' is not a finite number", expected_values, names[k], fields[k]));
+      throw InputError(file, 2,
+                       fmt::format("{}, {} = '{}' is not a finite number", expected_values, names[k], fields[k]));
   const auto value_of = [&](std::string_view name) -> const double* {
     const auto at = std::ranges::find(names, name);
     return at == names.end() ? nullptr : &values[static_cast<std::size_t>(at - names.begin())];
@@ -178,13 +180,16 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
     if (!(*value_of(length) > 0))
       throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", length, *value_of(length)));
   if (const double* dispy = value_of("dispy"); dispy && *dispy != 0)
-    throw InputError(file, 2, fmt::format("dispy = {} is not supported (accepted: 0; oobleck shears along x only)", *dispy));
+    throw InputError(file, 2,
+                     fmt::format("dispy = {} is not supported (accepted: 0; oobleck shears along x only)", *dispy));
   const double *disp = value_of("disp"), *dispx = value_of("dispx");
   if (disp && dispx && *disp != *dispx)
-    throw InputError(file, 2, fmt::format("disp = {} and dispx = {} differ (both are the Lees-Edwards shift; "
-                                          "accepted: equal values, or either one alone)", *disp, *dispx));
-  return {*value_of("np1"), *value_of("np2"), *value_of("lx"), *value_of("ly"), *value_of("lz"),
-          dispx ? *dispx : disp ? *disp : 0.0};
+    throw InputError(file, 2,
+                     fmt::format("disp = {} and dispx = {} differ (both are the Lees-Edwards shift; "
+                                 "accepted: equal values, or either one alone)",
+                                 *disp, *dispx));
+  return {*value_of("np1"), *value_of("np2"), *value_of("lx"),
+          *value_of("ly"),  *value_of("lz"),  dispx ? *dispx : disp ? *disp : 0.0};
 }
 
 }  // namespace
