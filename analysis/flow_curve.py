@@ -8,6 +8,9 @@ What it shows
     block averages as error bar. Runs are joined into lines by (φ, k_n, μ): the colour names
     the (φ, k_n) group, the line style the friction (μ = 1 solid, 0.1 dashed, 0 dotted,
     anything else dash-dot), as in the PRL. η_r includes the solvent 1 and the Einstein 5φ/2.
+    Hollow markers are runs flagged as `oobleck info` and sweep.csv flag them: η_r drifts
+    between the halves of the averaged window by more than 3 standard errors, or the largest
+    overlap in the window exceeds 5 % of the mean radius; their means are not steady values.
 
 How to run
     /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
@@ -32,16 +35,25 @@ import oobleck_analysis as oa
 from oobleck_analysis import plt
 
 
-def plot_flow_curves(rows, prl_axis=False):
+def draw_points(ax, x, y, flagged, colour):
+    """Filled markers for steady runs, hollow ones for runs flagged for drift or overlap."""
+    for mask, face in ((~flagged, colour), (flagged, "none")):
+        if mask.any():
+            ax.plot(x[mask], y[mask], linestyle="none", marker="o", markersize=5, color=colour,
+                    markerfacecolor=face, markeredgewidth=1.2, zorder=3)
+
+
+def plot_flow_curves(rows, prl_axis=False, skip_fraction=0.5, blocks=8):
     fig, (ax_rate, ax_stress) = plt.subplots(1, 2, figsize=(11, 4.5))
     # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
     keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
     groups = oa.group_rows(rows, keys)
-    colours = plt.get_cmap("viridis" if len(groups) > 10 else "tab10")
+    colours = oa.distinct_colours(len(groups))
+    any_flagged = False
     for gi, (key, members) in enumerate(groups):
         phi, kn = key[0], key[1]
         size = f", n={key[2]}" if len(key) > 2 else ""
-        colour = colours(gi / max(1, len(groups) - 1)) if len(groups) > 10 else colours(gi % 10)
+        colour = colours[gi]
         for (mu,), line in oa.group_rows(members, ("mu",)):
             line = [r for r in line if oa._finite(r["viscosity"]) and oa._finite(r["shear_rate"])]
             if not line:
@@ -54,28 +66,34 @@ def plot_flow_curves(rows, prl_axis=False):
             stress, stress_lab = oa.stress_axis([r["stress"] for r in line], prl_axis)
             stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line], prl_axis)[0])
             label = f"φ={phi:.3g}, $k_n$={kn:.3g}{size}, μ={mu:g}"
+            flagged = np.array([oa.is_flagged(r) for r in line])
+            any_flagged = any_flagged or flagged.any()
             for ax, x, xerr in ((ax_rate, rate, rate_err), (ax_stress, stress, stress_err)):
                 order = np.argsort(x)
                 ax.errorbar(x[order], eta[order], yerr=eta_err[order], xerr=xerr[order],
-                            color=colour, linestyle=style, marker="o", markersize=4,
-                            capsize=2, label=label)
+                            color=colour, linestyle=style, marker="none", capsize=2, label=label)
+                draw_points(ax, x, eta, flagged, colour)
             ax_rate.set_xlabel(rate_lab)
             ax_stress.set_xlabel(stress_lab)
     for ax, title in ((ax_rate, "(a) η_r vs rate (PRL Fig. 1a)"),
                       (ax_stress, "(b) η_r vs stress (PRL Fig. 1b)")):
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_ylabel(r"$\eta_r$ (incl. 1 + 5φ/2)")
+        ax.set_ylabel(oa.ETA_R_LABEL + " (incl. 1 + 5φ/2)")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     if not rows:
         for ax in (ax_rate, ax_stress):
             ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center")
     else:
-        ax_stress.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+        handles, _ = ax_stress.get_legend_handles_labels()
+        if any_flagged:
+            handles.append(oa.flagged_legend_handle())
+        ax_stress.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                          title="colour: (φ, $k_n$); line: μ", title_fontsize=7)
-    fig.suptitle(f"Flow curves, {len(rows)} run(s); error bars: block-average standard error "
-                 "of the steady part", fontsize=9)
+    sizes = sorted({r["n"] for r in rows if r["n"]})
+    fig.suptitle(f"Flow curves, {len(rows)} run(s), n = {', '.join(str(n) for n in sizes)}; "
+                 f"{oa.averaging_window_text(skip_fraction, blocks)} (error bars)", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -90,7 +108,7 @@ def main(argv=None):
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
-    fig = plot_flow_curves(rows, a.prl_axis)
+    fig = plot_flow_curves(rows, a.prl_axis, a.skip_fraction, a.blocks)
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))

@@ -36,6 +36,8 @@ __all__ = [
     "Run", "Series", "Snapshot", "open_run", "steady_mean", "rate_axis", "stress_axis", "rate_label",
     "stress_label", "save_figure", "find_runs", "collect_rows", "write_csv", "group_rows",
     "mu_linestyle", "tidy_log_ticks", "minimum_image", "add_common_arguments", "plt",
+    "drift_sigmas", "averaging_window_text", "is_flagged", "flagged_legend_handle", "distinct_colours",
+    "symlog_threshold", "sheared_cell", "wrap_into_sheared_cell", "ETA_R_LABEL",
 ]
 
 # Names, units and descriptions of the time series come from the run file (oobleck writes its
@@ -44,6 +46,13 @@ __all__ = [
 STRESS_EIGENVALUES = ["stress_eigenvalue_1", "stress_eigenvalue_2", "stress_eigenvalue_3"]
 CONTACT_STRESS_EIGENVALUES = ["contact_stress_eigenvalue_1", "contact_stress_eigenvalue_2",
                               "contact_stress_eigenvalue_3"]
+# The axis label of the relative viscosity (the file's unit "eta0" says: divided by η0).
+ETA_R_LABEL = r"relative viscosity $\eta_r = \eta/\eta_0$"
+# The flags of `oobleck info` and sweep.csv (app/sweep.hpp kDriftFlagSigmas, kOverlapFlagFraction):
+# the averaged window drifts by more than 3 standard errors, or the largest overlap in it tops 5 %.
+DRIFT_FLAG_SIGMAS = 3.0
+OVERLAP_FLAG_FRACTION = 0.05
+FLAGGED_LABEL = "hollow: flagged (drift > 3σ or overlap > 5 % in the window)"
 # Report levels (the dataset attribute `report`) whose columns are averaged into table rows.
 AVERAGED_REPORTS = ("observable", "summary")
 
@@ -273,17 +282,7 @@ def steady_mean(values, strain, skip_fraction=0.5, blocks=8):
     std(block means, ddof=1)/sqrt(number of blocks). With one usable value the error is NaN;
     with none both are NaN.
     """
-    values = np.asarray(values, dtype=float).ravel()
-    strain = np.asarray(strain, dtype=float).ravel()
-    m = min(len(values), len(strain))
-    values, strain = values[:m], strain[:m]
-    ok = np.isfinite(strain)
-    if not ok.any():
-        return math.nan, math.nan
-    lo, hi = strain[ok].min(), strain[ok].max()
-    start = lo + skip_fraction * (hi - lo)
-    keep = ok & (strain >= start - 1e-12 * max(1.0, abs(hi))) & np.isfinite(values)
-    v = values[keep]
+    v = _averaged_window(values, strain, skip_fraction)[0]
     if v.size == 0:
         return math.nan, math.nan
     if v.size == 1:
@@ -291,6 +290,90 @@ def steady_mean(values, strain, skip_fraction=0.5, blocks=8):
     nb = max(2, min(int(blocks), v.size))
     means = np.array([b.mean() for b in np.array_split(v, nb)])
     return float(v.mean()), float(means.std(ddof=1) / math.sqrt(nb))
+
+
+def _averaged_window(values, strain, skip_fraction):
+    """The rows steady_mean averages: (values, strains) with strain ≥ the window's start."""
+    values = np.asarray(values, dtype=float).ravel()
+    strain = np.asarray(strain, dtype=float).ravel()
+    m = min(len(values), len(strain))
+    values, strain = values[:m], strain[:m]
+    ok = np.isfinite(strain)
+    if not ok.any():
+        return values[:0], strain[:0]
+    lo, hi = strain[ok].min(), strain[ok].max()
+    start = lo + skip_fraction * (hi - lo)
+    keep = ok & (strain >= start - 1e-12 * max(1.0, abs(hi))) & np.isfinite(values)
+    return values[keep], strain[keep]
+
+
+def drift_sigmas(values, strain, skip_fraction=0.5, blocks=8):
+    """Drift over the averaged window, as oobleck's drift_sigmas (info, sweep.csv): the means of
+    its first and second halves (by rows) apart in their combined standard errors,
+    |m2 - m1| / sqrt(e1² + e2²). NaN with fewer than 4 rows or a zero combined error."""
+    v, s = _averaged_window(values, strain, skip_fraction)
+    if v.size < 4:
+        return math.nan
+    half = v.size // 2
+    m1, e1 = steady_mean(v[:half], s[:half], 0.0, blocks)
+    m2, e2 = steady_mean(v[half:], s[half:], 0.0, blocks)
+    combined = math.sqrt(e1 * e1 + e2 * e2)
+    return abs(m2 - m1) / combined if combined > 0 else math.nan
+
+
+def averaging_window_text(skip_fraction=0.5, blocks=8):
+    """How the steady means were taken, for figure titles."""
+    return f"means over the last {100 * (1 - skip_fraction):.0f} % of each run's strain, errors from {blocks} blocks"
+
+
+def is_flagged(row):
+    """True when a table row (run_row) carries the drift or overlap flag."""
+    return bool(row.get("flags"))
+
+
+def flagged_legend_handle(colour="0.3"):
+    """A legend entry saying what hollow markers mean."""
+    from matplotlib.lines import Line2D
+    return Line2D([], [], marker="o", linestyle="none", markerfacecolor="none", markeredgecolor=colour,
+                  label=FLAGGED_LABEL)
+
+
+def distinct_colours(count):
+    """count colours that tell runs apart: tab10 up to 10, else evenly spaced on viridis."""
+    if count <= 10:
+        return [plt.get_cmap("tab10")(k) for k in range(count)]
+    cmap = plt.get_cmap("viridis")
+    return [cmap(k / (count - 1)) for k in range(count)]
+
+
+def symlog_threshold(values):
+    """The linear range of a symlog axis for these values: the smallest |value| that is not
+    negligible (above 1e-3 of the largest), so that values of both signs stay readable."""
+    v = np.abs(np.asarray(values, dtype=float).ravel())
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size == 0:
+        return 1.0
+    big = v.max()
+    small = v[v >= 1e-3 * big]
+    return float(10 ** math.floor(math.log10(small.min())))
+
+
+def sheared_cell(box, strain):
+    """The Lees-Edwards cell vectors a, b, c (rows) as `oobleck export` writes them:
+    a = (Lx, 0, 0), b = (0, Ly, 0), c = (tilt, 0, Lz), tilt = strain·Lz reduced into [0, Lx)."""
+    lx, ly, lz = (float(b) for b in box)
+    tilt = (strain * lz) % lx if math.isfinite(strain) else 0.0
+    return np.array([[lx, 0, 0], [0, ly, 0], [tilt, 0, lz]])
+
+
+def wrap_into_sheared_cell(positions, box, strain):
+    """Positions (z in [0, Lz)) shifted by multiples of Lx so that x - tilt·z/Lz is in [0, Lx):
+    inside the sheared cell, the same lattice of periodic images."""
+    p = np.array(positions, dtype=float, copy=True).reshape(-1, 3)
+    cell = sheared_cell(box, strain)
+    lx, slope = cell[0, 0], cell[2, 0] / cell[2, 2]
+    p[:, 0] -= lx * np.floor((p[:, 0] - slope * p[:, 2]) / lx)
+    return p
 
 
 # --- the PRL's axes ---------------------------------------------------------------------------
@@ -427,7 +510,10 @@ def run_row(run, skip_fraction=0.5, blocks=8):
     Keys: path, name, status, control, n, phi, mu, kn, kt, target_rate, target_stress,
     end_strain, rows, then for each averaged column c: c (mean) and c_err (standard error);
     viscosity, shear_rate, stress and largest_cluster are always there (NaN if absent).
-    largest_cluster is also given divided by n as largest_cluster_fraction(_err).
+    largest_cluster is also given divided by n as largest_cluster_fraction(_err). Then, as
+    `oobleck info` and sweep.csv give them: viscosity_drift_sigmas (drift_sigmas of η_r),
+    max_overlap_peak (the largest max_overlap in the window) and flags ("drift", "overlap",
+    both joined by ';', or "").
     """
     p = run.parameters
     row = {
@@ -443,6 +529,17 @@ def run_row(run, skip_fraction=0.5, blocks=8):
     for c in ("viscosity", "shear_rate", "stress", "largest_cluster"):  # used below and by the scripts
         if c not in run.series:  # (a name the file's table lacks raises KeyError here)
             row[c], row[c + "_err"] = math.nan, math.nan
+    strain = run.strain
+    eta = run.column("viscosity")
+    row["viscosity_drift_sigmas"] = drift_sigmas(eta, strain, skip_fraction, blocks)
+    overlap = _averaged_window(run.column("max_overlap"), strain, skip_fraction)[0]
+    row["max_overlap_peak"] = float(overlap.max()) if overlap.size else math.nan
+    flags = []
+    if row["viscosity_drift_sigmas"] > DRIFT_FLAG_SIGMAS:
+        flags.append("drift")
+    if row["max_overlap_peak"] > OVERLAP_FLAG_FRACTION:
+        flags.append("overlap")
+    row["flags"] = ";".join(flags)
     if run.n:
         row["largest_cluster_fraction"] = row["largest_cluster"] / run.n
         row["largest_cluster_fraction_err"] = row["largest_cluster_err"] / run.n

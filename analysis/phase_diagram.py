@@ -12,7 +12,8 @@ What it shows
     thickening. Both ends of such an interval are ringed in red, the interval midpoint is a red
     diamond, and the lowest DST interval of each φ is joined across φ into the DST line
     (red dashed). One panel per friction coefficient μ. With --axis stress the vertical
-    axis is σ̃ = η_r Γ̇ instead.
+    axis is σ̃ = η_r Γ̇ instead. Hollow rings (in the colour of η_r) are runs flagged as
+    `oobleck info` and sweep.csv flag them (drift > 3σ or overlap > 5 % in the averaged window).
 
 How to run
     /usr/bin/python3 analysis/phase_diagram.py out/ --out figures/phase_diagram
@@ -163,8 +164,12 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
             note = "contouring failed: scatter only"
     elif tri is not None:
         note = "η_r uniform: no contours"
-    sc = ax.scatter(phi, log_y, c=eta, cmap="viridis", norm=norm, s=40, edgecolors="k",
-                    linewidths=0.4, zorder=3)
+    flagged = np.array([oa.is_flagged(r) for r in rows])
+    sc = ax.scatter(phi[~flagged], log_y[~flagged], c=eta[~flagged], cmap="viridis", norm=norm, s=40,
+                    edgecolors="k", linewidths=0.4, zorder=3)
+    if flagged.any():  # hollow: the ring in the colour of η_r
+        ax.scatter(phi[flagged], log_y[flagged], s=40, facecolors="none",
+                   edgecolors=plt.get_cmap("viridis")(norm(eta[flagged])), linewidths=1.6, zorder=3)
     # DST marks.
     dst = [iv for iv in intervals if iv["dst"]]
     if dst:
@@ -181,7 +186,11 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
         xs = sorted(onset)
         if len(xs) >= 2:
             ax.plot(xs, [onset[v] for v in xs], "r--", lw=1.2, zorder=4, label="DST line (onset)")
-        ax.legend(fontsize=7, loc="best")
+    handles, _ = ax.get_legend_handles_labels()
+    if flagged.any():
+        handles.append(oa.flagged_legend_handle())
+    if handles:
+        ax.legend(handles=handles, fontsize=7, loc="best")
     ax.text(0.01, 0.01, note, transform=ax.transAxes, fontsize=7, color="0.3")
     _log_axis(ax, np.r_[log_y, cy])
     if len(np.unique(np.round(phi, 9))) == 1:
@@ -220,8 +229,10 @@ def main(argv=None):
         ivs = [iv for iv in intervals if abs(iv["mu"] - mu) < 1e-9]
         sc = plot_panel(ax, sel, ivs, a.axis, a.prl_axis, norm)
         scatter = sc or scatter
-        ax.set_title(f"μ = {mu:g}  (PRL Fig. 1c)", fontsize=10)
+        sizes = ", ".join(str(n) for n in sorted({r["n"] for r in sel if r["n"]}))
+        ax.set_title(f"μ = {mu:g}, n = {sizes}  (PRL Fig. 1c)", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
+    fig.suptitle(oa.averaging_window_text(a.skip_fraction, a.blocks), fontsize=8)
     fig.tight_layout()
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label=r"steady $\eta_r$", pad=0.02)

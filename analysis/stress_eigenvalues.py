@@ -37,8 +37,25 @@ from oobleck_analysis import plt
 COLOURS = ["tab:blue", "tab:orange", "tab:green"]
 
 
+def eigenvalue_range(ax, values):
+    """Sets the y-range from all values: their central 90 % with room on either side (the
+    start-up rows, where the trace is near 0, would otherwise set it alone), widened to the
+    full range when that is less than twice as wide. Returns how many values lie outside."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return 0
+    lo, hi = np.percentile(v, [5, 95])
+    pad = max(0.25 * (hi - lo), 0.05)
+    lo, hi = min(lo - pad, -0.05), max(hi + pad, 0.05)
+    if v.max() - v.min() <= 2 * (hi - lo):
+        lo, hi = min(lo, v.min() - pad), max(hi, v.max() + pad)
+    ax.set_ylim(lo, hi)
+    return int(np.count_nonzero((v < lo) | (v > hi)))
+
+
 def plot_vs_strain(run):
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(9, 4.5))
     strain = run.strain
     for k, (total, contact) in enumerate(zip(oa.STRESS_EIGENVALUES, oa.CONTACT_STRESS_EIGENVALUES)):
         if total in run.series:
@@ -52,14 +69,27 @@ def plot_vs_strain(run):
     ax.set_xlabel("strain γ")
     unit = run.units.get("stress_eigenvalue_1", "|trace|")
     ax.set_ylabel(f"eigenvalue / {unit}")
-    ax.set_title(f"Stress eigenvalues vs strain: {run.name} ({run.label()})", fontsize=9)
-    ax.legend(fontsize=7, ncol=2)
+    values = np.concatenate([run.series[c] for c in oa.STRESS_EIGENVALUES + oa.CONTACT_STRESS_EIGENVALUES
+                             if c in run.series] or [np.zeros(0)])
+    clipped = eigenvalue_range(ax, values)
+    if clipped:  # the whole range, start-up included, in a linear inset
+        inset = ax.inset_axes([1.04, 0.0, 0.3, 0.45])  # beside the axes, under the legend
+        for line in list(ax.get_lines()):
+            if line.get_label().startswith(("total", "contact")):
+                inset.plot(*line.get_data(), line.get_linestyle(), color=line.get_color(), lw=0.8)
+        inset.set_title("all rows", fontsize=6)
+        inset.tick_params(labelsize=6)
+    title = f"Stress eigenvalues vs strain: {run.name} ({run.label()}), n = {run.n}"
+    if clipped:
+        title += f"\ny-range: the central 90 % of all {values.size} values; {clipped} start-up values beyond it (inset: all)"
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     return fig
 
 
-def plot_vs_rate(rows, prl_axis=False):
+def plot_vs_rate(rows, prl_axis=False, skip_fraction=0.5, blocks=8):
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     markers = "osD^v<>ph*"
     groups = oa.group_rows(rows, ("phi", "mu", "kn"))
@@ -88,8 +118,9 @@ def plot_vs_rate(rows, prl_axis=False):
     ax.set_xscale("log")
     ax.axhline(0, color="0.6", lw=0.6)
     ax.set_ylabel("steady eigenvalue / |trace|")
-    ax.set_title("Stress eigenvalues vs rate (PRL Fig. 2b); solid: total, dashed/open: contact",
-                 fontsize=9)
+    sizes = ", ".join(str(n) for n in sorted({r["n"] for r in rows if r["n"]}))
+    ax.set_title(f"Stress eigenvalues vs rate (PRL Fig. 2b), n = {sizes}; solid: total, dashed/open: contact\n"
+                 f"{oa.averaging_window_text(skip_fraction, blocks)}", fontsize=9)
     ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
@@ -117,7 +148,7 @@ def main(argv=None):
         if not rows:
             print("stress_eigenvalues: no readable runs", file=sys.stderr)
             return 2
-        fig = plot_vs_rate(rows, a.prl_axis)
+        fig = plot_vs_rate(rows, a.prl_axis, a.skip_fraction, a.blocks)
     print("\n".join(oa.save_figure(fig, stem)))
     return 0
 

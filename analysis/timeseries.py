@@ -6,8 +6,10 @@ What it shows
     solvent (1), Einstein one-body (5φ/2), hydrodynamic lubrication, contact springs,
     contact dashpots, repulsion — against strain; the dotted horizontal line is the steady
     mean of η_r (from the --skip-fraction point on, shaded) with its block-average error in
-    the legend. Log axis by default: zero or negative values (a component before the first
-    contact, a dashpot term of either sign) are not drawn there — use --linear to see them.
+    the legend. Log axis by default; when a component reaches zero or below (a component
+    before the first contact, a dashpot term of either sign) the axis is symmetric-log instead
+    (linear within ±linthresh, given in the title), so every value is drawn; --linear for a
+    linear axis.
     Bottom panel: contacts per particle (all, frictional, sliding; left axis) and the largest
     overlap as a fraction of the mean radius (right axis, red). This is the start-up curve
     behind every point of PRL Fig. 1 (the PRL's reference run: η_r from ~18 to ~10³ within
@@ -59,19 +61,26 @@ def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
                         label=rf"steady $\eta_r$ = {mean:.4g} ± {np.nan_to_num(err):.2g}")
             start = strain.min() + skip_fraction * (strain.max() - strain.min())
             top.axvspan(start, strain.max(), color="0.9", zorder=0)
+    drawn = [run.series["viscosity"]] if "viscosity" in run.series else []
     for k, col in enumerate(run.viscosity_components()):
         label, colour = run.descriptions[col], COMPONENT_COLOURS[k % len(COMPONENT_COLOURS)]
         y = run.series[col]
-        if not linear and np.any(np.isfinite(y) & (y <= 0)):
+        if np.any(np.isfinite(y) & (y <= 0)):
             masked.append(label)
-        top.plot(strain, y if linear else np.where(y > 0, y, np.nan), color=colour, lw=1,
-                 label=label)
-    if not linear:
+        drawn.append(y)
+        top.plot(strain, y, color=colour, lw=1, label=label)
+    scale = "linear" if linear else ("symlog" if masked else "log")
+    if scale == "symlog":  # components of either sign (dashpots, repulsion): log beyond ±linthresh
+        linthresh = oa.symlog_threshold(np.concatenate(drawn))
+        top.set_yscale("symlog", linthresh=linthresh)
+        top.axhline(0, color="0.6", lw=0.6)
+    elif scale == "log":
         top.set_yscale("log")
-    top.set_ylabel(f"viscosity ({run.units.get('viscosity', 'eta0')})")
-    title = f"{run.name}: {run.label(('phi', 'mu', 'kn', 'rate'))}, n = {run.n}, status {run.status}"
-    if masked:
-        title += "\n(log axis: non-positive values of " + ", ".join(masked) + " not drawn)"
+    top.set_ylabel(oa.ETA_R_LABEL + " and its parts")
+    title = (f"{run.name}: {run.label(('phi', 'mu', 'kn', 'rate'))}, n = {run.n}, status {run.status}\n"
+             f"shaded: averaged window ({oa.averaging_window_text(skip_fraction, blocks)})")
+    if scale == "symlog":
+        title += f"\nsymlog axis (linear within ±{linthresh:g}): " + ", ".join(masked) + " reach ≤ 0"
     top.set_title(title, fontsize=9)
     top.legend(fontsize=7, ncol=2, loc="best")
     top.grid(True, which="both", alpha=0.3)
