@@ -169,7 +169,8 @@ def plot_panel(ax, rows, intervals, axis, prl_axis, norm):
                     edgecolors="k", linewidths=0.4, zorder=3)
     if flagged.any():  # hollow: the ring in the colour of η_r
         ax.scatter(phi[flagged], log_y[flagged], s=40, facecolors="none",
-                   edgecolors=plt.get_cmap("viridis")(norm(eta[flagged])), linewidths=1.6, zorder=3)
+                   edgecolors=plt.get_cmap("viridis")(norm(eta[flagged])), linewidths=1.6, zorder=3,
+                   gid="flagged")
     # DST marks.
     dst = [iv for iv in intervals if iv["dst"]]
     if dst:

@@ -14,7 +14,9 @@
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/problem/ode_problem.hpp"
+#include "oobleck/hydrodynamics/lubrication.hpp"
 #include "oobleck/stress/contact_network.hpp"
+#include "oobleck/stress/particle_stress.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"
@@ -40,6 +42,21 @@ IntegratorStats solver_costs(const Suspension& p) {
   s.gmres_iterations = n.iterative_iterations;
   return s;
 }
+
+// Velocities and stress shares of the last observation (record_snapshot's), per particle.
+void record_particle_motion(const Suspension& problem, Snapshot& s) {
+  const Eigen::VectorXd& u = problem.last_velocities();  // (U_i − U∞, Ω_i − Ω∞) per particle
+  const double shear_rate = problem.last_shear_rate();
+  const std::size_t n = problem.particle_count();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.velocities.emplace_back(u.segment<3>(static_cast<Eigen::Index>(6 * i)));
+    s.angular_velocities.emplace_back(u.segment<3>(static_cast<Eigen::Index>(6 * i + 3)));
+  }
+  const double to_eta0_rate = 1.0 / (solvent_viscosity * shear_rate);  // as rheology() normalizes
+  for (const Mat3& m : particle_stresses(problem.force_balance(), u, shear_rate))
+    s.particle_stress.push_back(m * to_eta0_rate);
+}
+
 }  // namespace
 
 namespace fs = std::filesystem;
@@ -187,6 +204,7 @@ void Simulation::record_snapshot(double t) {
     if (terms[k].touching)
       s.contacts.push_back({pairs[k].i, pairs[k].j, terms[k].contact.normal_force * to_case_force,
                             terms[k].contact.tangential_force * to_case_force, stretch[k], terms[k].contact.sliding});
+  record_particle_motion(*problem_, s);
   record_.snapshots.push_back(std::move(s));
 }
 

@@ -234,6 +234,40 @@ ContactHistory read_history(const hdf5::Group& g, std::size_t n) {
   return h;
 }
 
+// Velocities, angular velocities (n × 3) and particle stresses (9n, row-major 3×3) of a
+// snapshot: all three or none (files before they were recorded).
+void write_particle_motion(hdf5::Group& g, const Snapshot& s) {
+  if (s.velocities.empty()) return;
+  g.write("velocities", s.velocities).write_attribute("units", "a1 gamma_dot_ref, relative to the imposed flow");
+  g.write("angular_velocities", s.angular_velocities)
+      .write_attribute("units", "gamma_dot_ref, relative to the imposed rotation");
+  std::vector<double> flat;
+  for (const Mat3& m : s.particle_stress)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) flat.push_back(m(r, c));
+  g.write("particle_stress", flat).write_attribute("units", "eta0 gamma_dot, row-major 3x3 per particle");
+}
+
+void read_particle_motion(const hdf5::Group& g, Snapshot& s) {
+  const bool any = g.exists("velocities") || g.exists("angular_velocities") || g.exists("particle_stress");
+  if (!any) return;
+  const std::size_t n = s.configuration.size();
+  for (const char* name : {"velocities", "angular_velocities", "particle_stress"})
+    if (!g.exists(name)) corrupt(g, name, "is missing (the snapshot has the other per-particle datasets)");
+  s.velocities = g.read_vec3s("velocities");
+  s.angular_velocities = g.read_vec3s("angular_velocities");
+  const std::vector<double> flat = g.read_doubles("particle_stress");
+  require_length(g, "velocities", s.velocities, n, "the particle count");
+  require_length(g, "angular_velocities", s.angular_velocities, n, "the particle count");
+  require_length(g, "particle_stress", flat, 9 * n, "9 × the particle count");
+  require_finite(g, "velocities", s.velocities);
+  require_finite(g, "angular_velocities", s.angular_velocities);
+  require_finite(g, "particle_stress", flat);
+  s.particle_stress.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    s.particle_stress[i] = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(flat.data() + 9 * i);
+}
+
 // /snapshots/<k>: strain, time, the configuration of the run's n particles and its contacts.
 Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   Snapshot s;
@@ -262,6 +296,7 @@ Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
     if (sl[c] != 0 && sl[c] != 1) corrupt(cg, "sliding", fmt::format("entry {} is {}, not 0 or 1", c, sl[c]));
     s.contacts.push_back({pi[c], pj[c], fn[c], ft[c], xi[c], sl[c] != 0});
   }
+  read_particle_motion(g, s);
   return s;
 }
 
@@ -359,6 +394,7 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
       cg.write("tangential_force", ft).write_attribute("units", "F_R*");
       cg.write("stretch", xi).write_attribute("units", "a1");
       cg.write("sliding", sliding);
+      write_particle_motion(g, s);
     }
     if (r.checkpoint) {
       const Checkpoint& c = *r.checkpoint;

@@ -140,6 +140,114 @@ assert x[0] == 0.2 and "inferred" in label
 assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
 PY
 
+# The figures say what they show: labels, scales, colours, hollow flagged points, titles.
+PYTHONPATH="$analysis" MPLBACKEND=Agg "$python" - "$tmp/runs" "$tmp/info.json" <<'PY' || fail "figure content check failed"
+import json, math, sys
+import numpy as np
+import matplotlib.colors as mcolors
+import oobleck_analysis as oa
+import flow_curve, phase_diagram, timeseries, stress_eigenvalues, contact_network
+files = oa.find_runs([sys.argv[1]])
+runs = [oa.open_run(f) for f in files]
+info = json.load(open(sys.argv[2]))
+one = oa.open_run(files[1])  # phi0.50_rate0.5, the run info.json describes
+assert one.path.endswith("phi0.50_rate0.5/run.h5"), one.path
+
+# Drift and overlap flags: the numbers `oobleck info` reports.
+row = oa.run_row(one)
+checks = info["checks"]
+for key in ("viscosity_drift_sigmas", "max_overlap_peak"):
+    ref = checks[key]
+    if ref is None:
+        assert math.isnan(row[key]), (key, row[key])
+    else:
+        assert abs(row[key] - ref) <= 1e-9 * max(1.0, abs(ref)), (key, row[key], ref)
+assert row["flags"] == checks["flags"], (row["flags"], checks["flags"])
+assert oa.drift_sigmas(np.r_[np.ones(10), 2 + 0.01 * np.sin(np.arange(10.0))], np.arange(20.0), 0.0) > 3
+
+def hollow_lines(ax):
+    return [l for l in ax.get_lines() if len(l.get_xdata()) and l.get_markerfacecolor() == "none"]
+
+def legend_texts(ax):
+    leg = ax.get_legend()
+    return [t.get_text() for t in leg.get_texts()] if leg else []
+
+# Flow curves: η_r label, flagged runs hollow and named in the legend, n and window in the title.
+rows = oa.collect_rows(files)
+for r in rows:
+    r["flags"] = ""
+fig = flow_curve.plot_flow_curves(rows)
+ax_rate, ax_stress = fig.axes[:2]
+assert "eta_r" in ax_rate.get_ylabel() and "eta0" not in ax_rate.get_ylabel(), ax_rate.get_ylabel()
+assert not hollow_lines(ax_rate) and not any("flagged" in t for t in legend_texts(ax_stress))
+assert "n = 48" in fig._suptitle.get_text() and "last 50 %" in fig._suptitle.get_text(), fig._suptitle.get_text()
+rows[0]["flags"] = "drift"
+fig = flow_curve.plot_flow_curves(rows)
+ax_rate, ax_stress = fig.axes[:2]
+assert len(hollow_lines(ax_rate)) == 1 and len(hollow_lines(ax_rate)[0].get_xdata()) == 1, hollow_lines(ax_rate)
+assert any("hollow: flagged" in t for t in legend_texts(ax_stress)), legend_texts(ax_stress)
+
+# Phase diagram: the flagged run is a hollow ring, the legend says so.
+fig, ax = oa.plt.subplots()
+norm = mcolors.LogNorm(1, 1000)
+phase_diagram.plot_panel(ax, rows, [], "rate", False, norm)
+fig.canvas.draw()  # (colour-mapped face colours exist only once drawn)
+hollow = [c for c in ax.collections if c.get_gid() == "flagged" and len(c.get_facecolors()) == 0]
+assert len(hollow) == 1 and len(hollow[0].get_offsets()) == 1, [c.get_facecolors() for c in ax.collections]
+assert any("hollow: flagged" in t for t in legend_texts(ax)), legend_texts(ax)
+
+# Time series: the η_r label; a log axis while every part is positive, symlog once one is not.
+run = oa.open_run(files[1])
+for col in run.viscosity_components():
+    run.series[col] = np.abs(run.series[col]) + 1e-3
+top = timeseries.plot_run(run).axes[0]
+assert top.get_yscale() == "log" and "eta_r" in top.get_ylabel() and "eta0" not in top.get_ylabel()
+assert "n = 48" in top.get_title() and "last 50 %" in top.get_title(), top.get_title()
+run.series["viscosity_dashpot"][3] = -2.0
+top = timeseries.plot_run(run).axes[0]
+assert top.get_yscale() == "symlog", top.get_yscale()
+assert any(np.any(np.asarray(l.get_ydata(), dtype=float) < 0) for l in top.get_lines()), "the negative value is not drawn"
+
+# Stress eigenvalues: the range comes from all rows; start-up outliers do not set it.
+run = oa.open_run(files[1])
+values = np.concatenate([run.series[c] for c in oa.STRESS_EIGENVALUES])
+lo, hi = stress_eigenvalues.plot_vs_strain(run).axes[0].get_ylim()
+assert lo <= np.percentile(values, 5) and hi >= np.percentile(values, 95), (lo, hi)
+run.series["stress_eigenvalue_3"][0] = 1e3
+fig = stress_eigenvalues.plot_vs_strain(run)
+lo, hi = fig.axes[0].get_ylim()
+assert hi < 1e3 and "beyond it" in fig.axes[0].get_title() and len(fig.axes[0].child_axes) == 1, \
+    (hi, fig.axes[0].get_title())
+assert "n = 48" in fig.axes[0].get_title()
+
+# Cluster panel: one colour per run, each in the legend.
+cluster_rows = [oa.run_row(r) for r in runs]
+fig = contact_network.plot_clusters(runs, cluster_rows)
+ax = fig.axes[0]
+colours = {mcolors.to_hex(l.get_color()) for l in ax.get_lines()}
+assert len(ax.get_lines()) == len(runs) == 3 and len(colours) == 3, colours
+assert len(legend_texts(ax)) == 3, legend_texts(ax)
+
+# Network: discs scaled by radius (area ∝ a²), the cell sheared by strain·Lz.
+run = runs[0]
+snap = run.snapshots[-1]
+snap.radii = snap.radii.copy()
+snap.radii[0] = 2 * snap.radii[1]
+fig = contact_network.plot_network(run, -1)
+ax = fig.axes[0]
+discs = [c for c in ax.collections if hasattr(c, "get_sizes") and len(c.get_sizes()) == snap.n]
+assert len(discs) == 1, [len(c.get_sizes()) for c in ax.collections]
+sizes = discs[0].get_sizes()
+assert abs(sizes[0] / sizes[1] - 4.0) < 1e-9, sizes[:2]
+assert np.allclose(sizes / snap.radii ** 2, sizes[0] / snap.radii[0] ** 2)
+edges = contact_network.cell_edges(snap.box, snap.strain)
+tilt = (snap.strain * snap.box[2]) % snap.box[0]
+assert len(edges) == 12 and any(np.allclose(e[1], [tilt, 0, snap.box[2]]) for e in edges), edges
+wrapped = oa.wrap_into_sheared_cell(snap.positions, snap.box, snap.strain)
+u = wrapped[:, 0] - tilt * wrapped[:, 2] / snap.box[2]
+assert np.all(u >= -1e-12) and np.all(u < snap.box[0] + 1e-12), u
+PY
+
 # Names and units come from the file: the quantity table oobleck writes into /timeseries.
 # Every column name the scripts use must be one the file declares (a misspelt name raises),
 # and a file without the declarations (an older oobleck) still works.

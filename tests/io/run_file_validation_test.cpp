@@ -195,3 +195,47 @@ TEST_F(RunFileValidation, a_snapshot_group_not_named_by_its_index_is_refused) {
 }
 
 }  // namespace
+
+TEST_F(RunFileValidation, per_particle_motion_of_the_wrong_length_or_half_missing_names_the_dataset) {
+  ASSERT_EQ(original_.snapshots[1].velocities.size(), n()) << "snapshots record the particle velocities";
+  ASSERT_EQ(original_.snapshots[1].particle_stress.size(), n());
+  {
+    auto g = edit().open_group("snapshots/1");
+    std::vector<Vec3> v = g.read_vec3s("velocities");
+    v.pop_back();
+    g.write("velocities", v);
+  }
+  expect_unreadable(file_, {"/snapshots/1/velocities", "particle count"});
+  expect_every_command_refuses();
+  {
+    auto g = edit().open_group("snapshots/1");
+    g.write("velocities", original_.snapshots[1].velocities);
+    std::vector<double> s = g.read_doubles("particle_stress");
+    s.resize(s.size() - 3);
+    g.write("particle_stress", s);
+  }
+  expect_unreadable(file_, {"/snapshots/1/particle_stress", "9 × the particle count"});
+  {
+    auto g = edit().open_group("snapshots/1");
+    ASSERT_GE(H5Ldelete(g.id(), "velocities", H5P_DEFAULT), 0);  // the others stay: half a record
+  }
+  expect_unreadable(file_, {"/snapshots/1/velocities", "missing"});
+}
+
+TEST_F(RunFileValidation, snapshots_without_per_particle_motion_read_as_older_files_wrote_them) {
+  {
+    auto f = edit();
+    for (std::size_t k = 0; k < original_.snapshots.size(); ++k) {
+      auto g = f.open_group("snapshots/" + std::to_string(k));
+      for (const char* name : {"velocities", "angular_velocities", "particle_stress"})
+        ASSERT_GE(H5Ldelete(g.id(), name, H5P_DEFAULT), 0);
+    }
+  }
+  const oobleck::RunRecord r = oobleck::read_run_file(file_);
+  ASSERT_EQ(r.snapshots.size(), original_.snapshots.size());
+  EXPECT_TRUE(r.snapshots[1].velocities.empty() && r.snapshots[1].particle_stress.empty());
+  EXPECT_EQ(r.snapshots[1].configuration.positions, original_.snapshots[1].configuration.positions);
+  EXPECT_EQ(oobleck::testing::run_binary({"export", file_.string(), "--format", "all", "--out",
+                                          (dir_ / "export").string()}),
+            0);
+}

@@ -111,7 +111,7 @@ TEST(SnapshotExport, xyz_has_count_lattice_and_one_line_per_particle) {
   EXPECT_EQ(xyz_value(header, "pbc"), "T T T");
   EXPECT_EQ(xyz_value(header, "Comment"), "a 'quoted' comment");
 
-  const std::vector<std::string> species{"S", "L", "L", "S"};
+  const std::vector<std::string> species{"Si", "La", "La", "Si"};
   const std::vector<int> contacts{1, 2, 0, 1};
   for (std::size_t i = 0; i < 4; ++i) {
     ASSERT_TRUE(std::getline(in, line)) << "particle " << i;
@@ -217,7 +217,7 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
   oobleck::write_run_file(run_file, record);
 
   ExportOptions bad_format{run_file, dir / "bad", "pdb", std::nullopt};
-  expect_input_error([&] { oobleck::command_export(bad_format); }, {"pdb", "xyz, vtk, both"});
+  expect_input_error([&] { oobleck::command_export(bad_format); }, {"pdb", "xyz, vtk, vtp, both"});
   for (int index : {2, -1}) {
     ExportOptions bad_index{run_file, dir / "bad", "xyz", index};
     expect_input_error([&] { oobleck::command_export(bad_index); }, {std::to_string(index), "0..1"});
@@ -231,16 +231,16 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
   expect_input_error([&] { oobleck::command_export({empty_file, dir / "bad", "xyz", std::nullopt}); },
                      {"no snapshots"});
 
-  // Everything, both formats: one trajectory with two frames and two VTK files per snapshot.
+  // xyz and vtk: one trajectory with two frames, three VTK files per snapshot, three series.
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(oobleck::command_export({run_file, dir / "all", "both", std::nullopt}), 0);
   const std::string printed = ::testing::internal::GetCapturedStdout();
-  EXPECT_EQ(count_lines(printed), 5) << printed;
+  EXPECT_EQ(count_lines(printed), 1 + 2 * 3 + 3) << printed;
   const std::string trajectory = oobleck::testing::read_text(dir / "all" / "trajectory.xyz");
   EXPECT_EQ(count_lines(trajectory), 2 * (2 + 4));
   EXPECT_NE(trajectory.find("Time=0.8 "), std::string::npos);
   for (int k : {0, 1})
-    for (const char* part : {"particles", "contacts"}) {
+    for (const char* part : {"particles", "contacts", "cell"}) {
       const fs::path f = dir / "all" / ("snapshot_" + std::to_string(k) + "_" + part + ".vtk");
       EXPECT_TRUE(fs::exists(f)) << f;
       EXPECT_NE(printed.find(f.string()), std::string::npos) << printed;
@@ -253,6 +253,6 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
   EXPECT_EQ(count_lines(::testing::internal::GetCapturedStdout()), 1);
   const std::string one = oobleck::testing::read_text(dir / "one" / "snapshot_1.xyz");
   EXPECT_EQ(count_lines(one), 2 + 4);
-  EXPECT_NE(one.find("\nL 5 5 9.5 1.4 1\n"), std::string::npos) << one;
+  EXPECT_NE(one.find("\nLa 5 5 9.5 1.4 1\n"), std::string::npos) << one;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "one"), fs::directory_iterator()), 1);
 }

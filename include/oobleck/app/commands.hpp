@@ -51,7 +51,7 @@ int command_info(const InfoCommand& c);
 struct ExportOptions {
   std::filesystem::path run_file;
   std::filesystem::path out_dir;  // created if absent; empty: <run file's directory>/export
-  std::string format = "xyz";     // xyz | vtk | both
+  std::string format = "xyz";     // xyz | vtk | vtp | both (xyz and vtk) | all (xyz and vtp)
   std::optional<int> snapshot;    // index 0..N-1; absent: all snapshots
 };
 
@@ -59,8 +59,10 @@ struct ExportOptions {
 // of range, a run file without snapshots), and writes into out_dir
 //   xyz, one snapshot k:  snapshot_<k>.xyz
 //   xyz, all snapshots:   trajectory.xyz (one frame per snapshot, OVITO reads it as an animation)
-//   vtk, each snapshot k: snapshot_<k>_particles.vtk and snapshot_<k>_contacts.vtk
-//                         (ParaView groups the numbered files into a time series)
+//   vtk, each snapshot k: snapshot_<k>_{particles,contacts,cell}.vtk (legacy ASCII), and with
+//                         all snapshots {particles,contacts,cell}.vtk.series (strain as time)
+//   vtp, each snapshot k: snapshot_<k>_{particles,contacts,cell}.vtp (XML, appended raw binary),
+//                         and with all snapshots {particles,contacts,cell}.pvd (strain as time)
 // Prints one line per file written to stdout and returns 0.
 int command_export(const ExportOptions& options);
 

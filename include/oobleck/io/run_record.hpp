@@ -62,6 +62,12 @@ struct Snapshot {
   double strain = 0, time = 0;
   Configuration configuration;  // wrapped
   std::vector<ContactRecord> contacts;
+  // Per particle; empty when read from files written before they were recorded (0 or n entries).
+  // Velocities and angular velocities relative to the imposed flow U∞ = γ̇ z x̂ and Ω∞ = (γ̇/2) ŷ,
+  // in a1 γ̇_ref and γ̇_ref; the particle's share of the particle stress over η0 γ̇ (the sums of
+  // the xz entries over all particles are η_r − 1, the solvent's 1 being no particle's).
+  std::vector<Vec3> velocities, angular_velocities;
+  std::vector<Mat3> particle_stress;
 };
 
 // The complete state at a restart point (the integrator re-initializes there in the
