@@ -1,8 +1,8 @@
 // `oobleck export`: the snapshots of a run file as OVITO / ParaView files (the writers are
 // io/snapshot_export.hpp).
-#include <iostream>
-
 #include <fmt/format.h>
+
+#include <iostream>
 
 #include "oobleck/app/commands.hpp"
 #include "oobleck/io/run_record.hpp"
@@ -36,8 +36,7 @@ void export_xyz(const RunRecord& record, const std::vector<int>& indices, bool o
 
 // Particles, contacts and cell of each snapshot in legacy (.vtk) or XML binary (.vtp) VTK, and
 // with several snapshots one time collection per part (.vtk.series or .pvd, strain as time).
-void export_vtk(const RunRecord& record, const std::vector<int>& indices, bool one, const fs::path& out_dir,
-                bool xml) {
+void export_vtk(const RunRecord& record, const std::vector<int>& indices, bool one, const fs::path& out_dir, bool xml) {
   const char* ext = xml ? "vtp" : "vtk";
   const char* kind = xml ? "XML VTK polydata, binary" : "VTK polydata";
   struct Part {
@@ -45,18 +44,22 @@ void export_vtk(const RunRecord& record, const std::vector<int>& indices, bool o
     VtkPolyData (*build)(const Snapshot&);
     TimeCollection collection;
   };
-  Part parts[] = {{"particles", particles_polydata, {}}, {"contacts", contacts_polydata, {}}, {"cell", cell_polydata, {}}};
+  Part parts[] = {
+      {"particles", particles_polydata, {}}, {"contacts", contacts_polydata, {}}, {"cell", cell_polydata, {}}};
   for (int k : indices) {
     const Snapshot& s = record.snapshots[static_cast<std::size_t>(k)];
     for (Part& part : parts) {
       const std::string name = fmt::format("snapshot_{}_{}.{}", k, part.name, ext);
       const VtkPolyData data = part.build(s);
-      if (xml) write_vtp(out_dir / name, data);
-      else write_vtk_legacy(out_dir / name, data);
+      if (xml)
+        write_vtp(out_dir / name, data);
+      else
+        write_vtk_legacy(out_dir / name, data);
       part.collection.emplace_back(s.strain, name);
       const std::string what = part.name == std::string("particles") ? fmt::format("{} particles", data.points.size())
-                               : part.name == std::string("contacts") ? fmt::format("{} contact bonds", data.lines.size())
-                                                                      : std::string("the Lees-Edwards cell");
+                               : part.name == std::string("contacts")
+                                   ? fmt::format("{} contact bonds", data.lines.size())
+                                   : std::string("the Lees-Edwards cell");
       std::cout << fmt::format("{}: {} (ParaView), {} at strain {:.6g}\n", (out_dir / name).string(), kind, what,
                                s.strain);
     }
@@ -64,8 +67,10 @@ void export_vtk(const RunRecord& record, const std::vector<int>& indices, bool o
   if (one) return;
   for (const Part& part : parts) {
     const fs::path file = out_dir / fmt::format("{}.{}", part.name, xml ? "pvd" : "vtk.series");
-    if (xml) write_pvd(file, part.collection);
-    else write_vtk_series(file, part.collection);
+    if (xml)
+      write_pvd(file, part.collection);
+    else
+      write_vtk_series(file, part.collection);
     std::cout << fmt::format("{}: ParaView time collection of the {} files, {} snapshots, strain as time\n",
                              file.string(), part.name, part.collection.size());
   }
@@ -77,14 +82,16 @@ int command_export(const ExportOptions& o) {
   const bool xyz = o.format == "xyz" || o.format == "both" || o.format == "all";
   const bool vtk = o.format == "vtk" || o.format == "both", vtp = o.format == "vtp" || o.format == "all";
   if (!xyz && !vtk && !vtp)
-    throw InputError(fmt::format("--format = '{}' is not supported (accepted: xyz, vtk, vtp, both = xyz and vtk, "
-                                 "all = xyz and vtp)",
-                                 o.format));
+    throw InputError(
+        fmt::format("--format = '{}' is not supported (accepted: xyz, vtk, vtp, both = xyz and vtk, "
+                    "all = xyz and vtp)",
+                    o.format));
   const RunRecord record = read_run_file(o.run_file);
   const int count = static_cast<int>(record.snapshots.size());
   if (count == 0)
-    throw InputError(o.run_file, 0,
-                     "the run file has no snapshots to export (they are recorded every run.snapshot_interval of strain)");
+    throw InputError(
+        o.run_file, 0,
+        "the run file has no snapshots to export (they are recorded every run.snapshot_interval of strain)");
   if (o.snapshot && (*o.snapshot < 0 || *o.snapshot >= count))
     throw InputError(o.run_file, 0,
                      fmt::format("--snapshot = {} is out of range (accepted: 0..{})", *o.snapshot, count - 1));

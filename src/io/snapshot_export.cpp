@@ -1,11 +1,11 @@
 #include "oobleck/io/snapshot_export.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
-
-#include <fmt/format.h>
 
 #include "oobleck/util/errors.hpp"
 
@@ -33,8 +33,8 @@ void check_contact_indices(const Snapshot& s) {
   const auto n = static_cast<long>(s.configuration.size());
   for (const ContactRecord& c : s.contacts)
     if (c.i < 0 || c.j < 0 || c.i >= n || c.j >= n)
-      throw InputError(fmt::format("snapshot at strain {}: contact {}-{} names a particle outside 0..{}", s.strain,
-                                   c.i, c.j, n - 1));
+      throw InputError(fmt::format("snapshot at strain {}: contact {}-{} names a particle outside 0..{}", s.strain, c.i,
+                                   c.j, n - 1));
 }
 
 std::string sanitized(const std::string& comment) {

@@ -1,12 +1,12 @@
 // The VTK writers of io/snapshot_export.hpp: legacy ASCII, XML binary (.vtp) and the time
 // collections (.pvd, .vtk.series).
+#include <fmt/format.h>
+
 #include <bit>
 #include <cstring>
-#include <sstream>
 #include <fstream>
 #include <iterator>
-
-#include <fmt/format.h>
+#include <sstream>
 
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"
@@ -45,8 +45,10 @@ void write_legacy_field(std::ostream& out, const std::vector<VtkArray>& arrays) 
     print_to(out, "{} {} {} {}\n", a.name, a.components, n, a.integer ? "int" : "double");
     for (std::size_t t = 0; t < n; ++t)
       for (std::size_t k = 0; k < m; ++k) {
-        if (a.integer) print_to(out, "{}", a.integers[t * m + k]);
-        else print_to(out, "{}", a.reals[t * m + k]);
+        if (a.integer)
+          print_to(out, "{}", a.integers[t * m + k]);
+        else
+          print_to(out, "{}", a.reals[t * m + k]);
         out << (k + 1 < m ? " " : "\n");
       }
   }

@@ -83,7 +83,8 @@ std::map<std::string, VtpArray> read_vtp(const fs::path& file) {
     const std::string list = (*it)[2];
     for (auto a = std::sregex_iterator(list.begin(), list.end(), attribute); a != std::sregex_iterator(); ++a)
       attrs[(*a)[1]] = (*a)[2];
-    VtpArray array{attrs["type"], attrs["Name"], attrs.count("NumberOfComponents") ? std::stoi(attrs["NumberOfComponents"]) : 1, ""};
+    VtpArray array{attrs["type"], attrs["Name"],
+                   attrs.count("NumberOfComponents") ? std::stoi(attrs["NumberOfComponents"]) : 1, ""};
     EXPECT_EQ(attrs["format"], "appended");
     const std::size_t offset = std::stoul(attrs["offset"]);
     std::uint64_t count = 0;
@@ -183,7 +184,7 @@ TEST(SnapshotExportFormats, the_cell_is_the_sheared_parallelepiped) {
   const oobleck::VtkPolyData cell = oobleck::cell_polydata(sheared_snapshot(false));
   ASSERT_EQ(cell.points.size(), 8u);
   ASSERT_EQ(cell.lines.size(), 12u);
-  EXPECT_NEAR((cell.points[4] - Vec3(3, 0, 10)).norm(), 0, 1e-12);   // c
+  EXPECT_NEAR((cell.points[4] - Vec3(3, 0, 10)).norm(), 0, 1e-12);    // c
   EXPECT_NEAR((cell.points[7] - Vec3(13, 10, 10)).norm(), 0, 1e-12);  // a + b + c
   for (const auto& edge : cell.lines) {
     const double length = (cell.points[edge[1]] - cell.points[edge[0]]).norm();

@@ -253,6 +253,7 @@ TEST(SnapshotExport, export_command_validates_format_and_snapshot_index) {
   EXPECT_EQ(count_lines(::testing::internal::GetCapturedStdout()), 1);
   const std::string one = oobleck::testing::read_text(dir / "one" / "snapshot_1.xyz");
   EXPECT_EQ(count_lines(one), 2 + 4);
-  EXPECT_NE(one.find("\nLa 5 5 9.5 1.4 1\n"), std::string::npos) << one;
+  // Tilt 8 at strain 0.8: x − 0.8 z = 5 − 7.6 < 0, so in the sheared cell particle 1 is at x = 15.
+  EXPECT_NE(one.find("\nLa 15 5 9.5 1.4 1\n"), std::string::npos) << one;
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "one"), fs::directory_iterator()), 1);
 }

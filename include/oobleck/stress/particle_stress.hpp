@@ -3,9 +3,8 @@
 // Not the volume average itself (ForceBalance::stress) and not a rheology (stress.hpp).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "oobleck/geometry/vec3.hpp"
 
