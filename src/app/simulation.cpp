@@ -16,7 +16,7 @@
 #include "oobleck/problem/ode_problem.hpp"
 #include "oobleck/hydrodynamics/lubrication.hpp"
 #include "oobleck/stress/contact_network.hpp"
-#include "oobleck/stress/particle_stress.hpp"
+#include "oobleck/problem/particle_stress.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/timer.hpp"

@@ -1,4 +1,4 @@
-#include "oobleck/stress/particle_stress.hpp"
+#include "oobleck/problem/particle_stress.hpp"
 
 #include "oobleck/geometry/simple_shear.hpp"
 #include "oobleck/hydrodynamics/stokes_drag.hpp"
