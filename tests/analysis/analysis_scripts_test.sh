@@ -6,7 +6,10 @@
 # seconds in all), runs every script of ANALYSIS_DIR on them, and checks that each expected
 # PNG and PDF exists, is non-empty and starts with the right signature, that the collected
 # CSV has one row per run, and that the Python steady mean of the viscosity equals the mean
-# that `oobleck info --json` reports. Exits non-zero with a message on the first failure.
+# that `oobleck info --json` reports; then what the figures show (labels, scales, colours,
+# hollow flagged points, titles: drawn by the scripts' functions and inspected), and that the
+# exports read back (.pvd; .vtp by VTK and the XYZ by ASE where python3-vtk9 / python3-ase are
+# installed). Exits non-zero with a message on the first failure.
 set -u
 
 fail() { echo "analysis_scripts_test: FAIL: $*" >&2; exit 1; }
@@ -246,6 +249,72 @@ assert len(edges) == 12 and any(np.allclose(e[1], [tilt, 0, snap.box[2]]) for e 
 wrapped = oa.wrap_into_sheared_cell(snap.positions, snap.box, snap.strain)
 u = wrapped[:, 0] - tilt * wrapped[:, 2] / snap.box[2]
 assert np.all(u >= -1e-12) and np.all(u < snap.box[0] + 1e-12), u
+PY
+
+# The exports read back: the .pvd lists every snapshot with its strain; with VTK's Python
+# module installed (python3-vtk9) its XML reader loads each .vtp; with ASE (python3-ase) the
+# extended XYZ reads, species as chemical symbols, every particle inside the sheared cell.
+"$oobleck" export "$one" --format all --out "$tmp/export" > "$tmp/export.log" 2>&1 ||
+  { cat "$tmp/export.log" >&2; fail "oobleck export --format all failed"; }
+"$python" - "$one" "$tmp/export" "$oobleck" <<'PY' || fail "export read-back check failed"
+import os, sys
+import xml.etree.ElementTree as ET
+import h5py
+import numpy as np
+run, folder = sys.argv[1], sys.argv[2]
+with h5py.File(run, "r") as f:
+    snaps = [f["snapshots"][str(k)] for k in range(len(f["snapshots"]))]
+    strains = [float(s.attrs["strain"]) for s in snaps]
+    radii = [np.asarray(s["radii"][...]) for s in snaps]
+    velocities = [np.asarray(s["velocities"][...]) for s in snaps]
+for part in ("particles", "contacts", "cell"):
+    sets = ET.parse(os.path.join(folder, part + ".pvd")).getroot().find("Collection").findall("DataSet")
+    assert [float(d.get("timestep")) for d in sets] == strains, (part, [d.get("timestep") for d in sets], strains)
+    for k, d in enumerate(sets):
+        assert d.get("file") == f"snapshot_{k}_{part}.vtp" and os.path.isfile(os.path.join(folder, d.get("file")))
+try:
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+except ImportError:
+    vtk = None
+    print("analysis_scripts_test: python3-vtk9 not installed: the .vtp files are not loaded by VTK", file=sys.stderr)
+if vtk is not None:
+    for k, strain in enumerate(strains):
+        reader = vtk.vtkXMLPolyDataReader()
+        reader.SetFileName(os.path.join(folder, f"snapshot_{k}_particles.vtp"))
+        reader.Update()
+        data = reader.GetOutput()
+        assert data.GetNumberOfPoints() == len(radii[k]) and data.GetNumberOfVerts() == len(radii[k])
+        assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("radius")), radii[k])
+        assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("velocity")), velocities[k])
+        assert vtk_to_numpy(data.GetPointData().GetArray("stress")).shape == (len(radii[k]), 9)
+        assert vtk_to_numpy(data.GetFieldData().GetArray("strain"))[0] == strain
+        cell = vtk.vtkXMLPolyDataReader()
+        cell.SetFileName(os.path.join(folder, f"snapshot_{k}_cell.vtp"))
+        cell.Update()
+        assert cell.GetOutput().GetNumberOfPoints() == 8 and cell.GetOutput().GetNumberOfLines() == 12
+    os.system(f"'{sys.argv[3]}' export '{run}' --format vtk --snapshot 0 --out '{folder}/legacy' > /dev/null")
+    legacy = vtk.vtkPolyDataReader()
+    legacy.SetFileName(os.path.join(folder, "legacy", "snapshot_0_particles.vtk"))
+    legacy.ReadAllFieldsOn()
+    legacy.Update()
+    data = legacy.GetOutput()
+    assert data.GetNumberOfPoints() == len(radii[0]), data.GetNumberOfPoints()
+    assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("velocity")), velocities[0])
+    assert vtk_to_numpy(data.GetFieldData().GetArray("cell_vectors")).size == 9
+try:
+    from ase.io import read
+except ImportError:
+    read = None
+    print("analysis_scripts_test: python3-ase not installed: the extended XYZ is not read by ASE", file=sys.stderr)
+if read is not None:
+    frames = read(os.path.join(folder, "trajectory.xyz"), index=":")
+    assert len(frames) == len(strains)
+    for atoms, r, strain in zip(frames, radii, strains):
+        assert set(atoms.get_chemical_symbols()) <= {"Si", "La"} and len(atoms) == len(r)
+        assert np.array_equal(atoms.arrays["radius"], r) and atoms.info["Time"] == strain
+        scaled = np.linalg.solve(atoms.cell.array.T, atoms.positions.T).T
+        assert scaled.min() >= -1e-12 and scaled.max() < 1 + 1e-12, (scaled.min(), scaled.max())
 PY
 
 # Names and units come from the file: the quantity table oobleck writes into /timeseries.
