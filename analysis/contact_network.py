@@ -107,10 +107,6 @@ def plot_network(run, snapshot_index=-1):
         pass
     ax.view_init(elev=12, azim=-80)
     ax.add_collection3d(Line3DCollection(cell_edges(snap.box, snap.strain), colors="0.35", linewidths=0.8))
-    centres = oa.wrap_into_sheared_cell(snap.positions, snap.box, snap.strain)
-    # Marker area in points²: the particle's diameter in data units at the figure's scale.
-    size = (2.0 * snap.radii * points_per_data_unit(fig, ax)) ** 2
-    ax.scatter(*centres.T, s=size, color="0.6", alpha=0.25, edgecolors="none", depthshade=False)
     segs, fn = network_segments(snap)
     if len(segs):
         fmax = max(float(fn.max()), 1e-300)
@@ -129,6 +125,11 @@ def plot_network(run, snapshot_index=-1):
     ax.set_xlabel("x (flow)")
     ax.set_ylabel("y (vorticity)")
     ax.set_zlabel("z (gradient)")
+    # Last, once the colour bar has taken its room: marker area in points² is the particle's
+    # diameter in data units at the figure's final scale.
+    centres = oa.wrap_into_sheared_cell(snap.positions, snap.box, snap.strain)
+    size = (2.0 * snap.radii * points_per_data_unit(fig, ax)) ** 2
+    ax.scatter(*centres.T, s=size, color="0.6", alpha=0.25, edgecolors="none", depthshade=False)
     ax.set_title(f"Contact network (PRL Fig. 2a): {run.name} ({run.label()})\n"
                  f"snapshot {snap.index} at strain {snap.strain:.4g}, n = {snap.n}, {extra}\n"
                  "Lees-Edwards cell; grey discs: particles at their radius", fontsize=9)
