@@ -109,7 +109,7 @@ void add_export_command(CLI::App& app, CommandLine& cli) {
       app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
   export_cmd->add_option("run", exporting.run_file, "run.h5")->required();
   export_cmd->add_option("--format", exporting.format,
-                          "xyz | vtk (legacy ASCII) | vtp (XML binary) | both (xyz, vtk) | all (xyz, vtp); default xyz");
+                         "xyz | vtk (legacy ASCII) | vtp (XML binary) | both (xyz, vtk) | all (xyz, vtp); default xyz");
   export_cmd->add_option("--snapshot", exporting.snapshot, "snapshot index (default: all)");
   export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
 }
