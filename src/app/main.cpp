@@ -113,6 +113,29 @@ void add_export_command(CLI::App& app, CommandLine& cli) {
   export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
 }
 
+// Slurm job arrays (docs/cluster.md): the script, its submission, the sbatch resources, and the array task.
+void add_sweep_slurm_options(CLI::App* sweep_cmd, SweepCommand& sweep) {
+  const std::string group = "Slurm (docs/cluster.md)";
+  sweep_cmd->add_flag("--slurm", sweep.slurm, "write ROOT/slurm/<name>.sbatch: one array task per pending run")->group(group);
+  sweep_cmd->add_flag("--submit", sweep.submit, "--slurm, then submit the script with sbatch (prints the job id)")->group(group);
+  const std::vector<std::pair<std::string, std::string>> resources = {
+      {"time", "time limit per run (sbatch --time; [slurm] time)"},
+      {"mem", "memory per run (sbatch --mem; [slurm] mem)"},
+      {"cpus-per-task", "CPUs per run, its solver threads (default 1; [slurm] cpus_per_task)"},
+      {"partition", "partition (sbatch --partition; [slurm] partition)"},
+      {"account", "account (sbatch --account; [slurm] account)"},
+      {"throttle", "at most K runs at once (--array=...%K; [slurm] throttle)"},
+      {"signal-seconds", "SIGTERM this long before the time limit (default 300; [slurm] signal_seconds)"},
+      {"max-requeues", "requeues of an interrupted run (default 20; [slurm] max_requeues)"}};
+  for (const auto& [key, help] : resources)
+    sweep_cmd
+        ->add_option_function<std::string>(
+            "--" + key, [&sweep, key = key](const std::string& v) { sweep.slurm_settings.emplace_back(key, v); }, help)
+        ->group(group);
+  // What an array task runs (written into the script, not typed): grid point I.
+  sweep_cmd->add_option("--task", sweep.task, "run grid point I as a Slurm array task")->group("");
+}
+
 void add_sweep_command(CLI::App& app, CommandLine& cli) {
   SweepCommand& sweep = cli.sweep;
   auto* sweep_cmd = cli.sweep_cmd =
@@ -129,6 +152,7 @@ void add_sweep_command(CLI::App& app, CommandLine& cli) {
   sweep_cmd->add_option("--blocks", sweep.blocks, "blocks for the standard errors (default 8)");
   sweep_cmd->add_flag("--json", sweep.json, "print the table as JSON on stdout (the summary goes to stderr)");
   sweep_cmd->add_flag("--quiet", cli.quiet, "no line per run on stderr");
+  add_sweep_slurm_options(sweep_cmd, sweep);
 }
 
 // The options every study shares (case, overrides, output, workers, window, statistics).

@@ -179,6 +179,20 @@ std::optional<CaseParameters> stored_case(const RunRecord& r, const fs::path& fi
   }
 }
 
+// What the last attempt at a run folder ended with, from its log.txt ("== <time> end: <what>",
+// run_batch's last line of an attempt): "" when none ended or one has started since.
+std::string last_attempt_end(const fs::path& dir) {
+  std::ifstream log(dir / "log.txt");
+  std::string end;
+  for (std::string line; std::getline(log, line);) {
+    if (line.rfind("== ", 0) != 0) continue;
+    const auto at = line.find(" end: ");
+    if (at != std::string::npos) end = line.substr(at + 6);
+    else if (line.find(": ") != std::string::npos) end.clear();  // "== <time> <action>: <reason>": a new attempt
+  }
+  return end;
+}
+
 std::string unquoted(const std::string& text) {
   if (text.size() >= 2 && text.front() == '"' && text.back() == '"') return text.substr(1, text.size() - 2);
   return text;
@@ -266,6 +280,7 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, 
     const fs::path file = root / p.name / "run.h5";
     if (!fs::exists(file)) {
       t.set("status", "missing");
+      t.set("diagnosis", last_attempt_end(root / p.name));  // e.g. a worker refused its input (exit 2)
       continue;
     }
     RunRecord r;
@@ -303,10 +318,21 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, 
   return t;
 }
 
+CsvTable write_sweep_table(const std::vector<RunPoint>& points, const fs::path& root, double skip_fraction, int blocks) {
+  const CsvTable table = sweep_table(points, root, skip_fraction, blocks);
+  fs::create_directories(root);
+  table.write(root / "sweep.csv");
+  return table;
+}
+
 int command_sweep(const SweepCommand& c) {
   const Grid grid = load_grid(c.grid_file);
   const std::vector<RunPoint> points = expand_grid(grid);
   const fs::path root = !c.out_root.empty() ? c.out_root : !grid.out.empty() ? grid.out : fs::path("out") / grid.name;
+  if (c.task) return command_sweep_task(c, grid, points, root);
+  if (c.slurm || c.submit) return command_sweep_slurm(c, grid, points, root);
+  if (!c.slurm_settings.empty())
+    throw InputError(fmt::format("--{} is an sbatch resource: it needs --slurm or --submit", c.slurm_settings.front().first));
   BatchOptions o;
   o.executable = c.executable;
   o.jobs = c.jobs > 0 ? c.jobs : std::max(1, available_cores() / std::max(1, solver_threads()));
@@ -349,10 +375,8 @@ int command_sweep(const SweepCommand& c) {
                    available_cores());
     result = run_batch(plan, root, o);
   }
-  const CsvTable table = sweep_table(points, root, c.skip_fraction, c.blocks);
-  fs::create_directories(root);
+  const CsvTable table = write_sweep_table(points, root, c.skip_fraction, c.blocks);
   const fs::path csv = root / "sweep.csv";
-  table.write(csv);
 
   std::map<std::string, int> statuses;
   for (std::size_t k = 0; k < table.rows(); ++k) ++statuses[table.cell(k, "status")];
@@ -370,8 +394,8 @@ int command_sweep(const SweepCommand& c) {
       if (!result.ends[k].empty()) info << fmt::format("  {}: {}\n", plan[k].point.name, result.ends[k]);
   }
   for (std::size_t k = 0; k < table.rows(); ++k)
-    if (table.cell(k, "status") == "failed")
-      info << fmt::format("  failed: {}: {}\n", table.cell(k, "run"), table.cell(k, "diagnosis"));
+    if (table.cell(k, "status") == "failed" || (table.cell(k, "status") == "missing" && !table.cell(k, "diagnosis").empty()))
+      info << fmt::format("  {}: {}: {}\n", table.cell(k, "status"), table.cell(k, "run"), table.cell(k, "diagnosis"));
 
   if (c.json) std::cout << sweep_json(grid.name, root, csv, statuses, result, table).dump(2) << std::endl;
   if (result.was_interrupted) return 130;

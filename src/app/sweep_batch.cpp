@@ -215,7 +215,12 @@ BatchResult run_batch(const std::vector<PlannedRun>& plan, const fs::path& root,
   result.exit_codes.assign(plan.size(), -1);
   fs::create_directories(root);
   // O_CLOEXEC: the workers do not inherit it, so a killed sweep's folder is free again at once.
-  const ExclusiveLock lock(root / ".oobleck-batch.lock", fmt::format("the sweep or study folder {}", root.string()));
+  const fs::path lock_file = root / ".oobleck-batch.lock";
+  const std::string what = fmt::format("the sweep or study folder {}", root.string());
+  std::optional<ExclusiveLock> pool_lock;  // the local pool: the root is its own
+  std::optional<SharedLock> task_lock;     // Slurm array tasks: shared among them
+  if (o.share_root) task_lock.emplace(lock_file, what);
+  else pool_lock.emplace(lock_file, what);
   std::vector<Job> jobs;
   std::vector<std::size_t> which;
   for (std::size_t k = 0; k < plan.size(); ++k) {

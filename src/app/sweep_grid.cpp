@@ -350,6 +350,19 @@ void apply_grid_labels(const toml::table& root, const fs::path& origin, Grid& g)
   });
 }
 
+// [slurm]: the sbatch resources of `sweep --slurm` (keys and ranges: apply_slurm_setting).
+void read_slurm_table(const toml::node& node, const fs::path& origin, Grid& g) {
+  for (auto&& [k, v] : as_table(node, origin, "[slurm]")) {
+    const std::string key(k.str());
+    const long line = line_of(k.source());
+    std::string text;
+    if (const auto* s = v.as_string()) text = s->get();
+    else if (const auto* i = v.as_integer()) text = fmt::format("{}", i->get());
+    else text = value_text(v, origin, "[slurm] " + key);  // a float or boolean: refused with the key's range
+    apply_slurm_setting(g.slurm, key, text, origin, line);
+  }
+}
+
 }  // namespace
 
 std::string toml_value_text(double v) {
@@ -394,9 +407,13 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
       read_grid_rules(node, origin, line, g);
     } else if (key == "variant") {
       read_grid_variants(node, origin, g);
+    } else if (key == "slurm") {
+      read_slurm_table(node, origin, g);
     } else {
       fail(origin, line,
-           fmt::format("unknown key '{}' (accepted: name, base, out, [set], [grid], [labels], [[rule]], [variant.NAME])", key));
+           fmt::format("unknown key '{}' (accepted: name, base, out, [set], [grid], [labels], [[rule]], [variant.NAME], "
+                       "[slurm])",
+                       key));
     }
   }
   if (const auto bad = unsafe_folder_name("name", g.name))  // the default, the grid file's stem, goes into out/<name> too

@@ -65,20 +65,34 @@ std::optional<pid_t> lock_holder(const fs::path& lock_file) {
   return pid;
 }
 
+fs::path run_folder_lock_file(const fs::path& run_folder) { return run_folder / ".oobleck-task.lock"; }
+
+namespace {
+
+// Opens lock_file and flocks it (LOCK_EX or LOCK_SH, never waiting); the descriptor. A lock
+// held the other way is refused with an InputError naming `what` and the holder when known.
+int take_flock(const fs::path& lock_file, const std::string& what, int operation) {
+  const int fd = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(lock_file, 0, fmt::format("cannot create the lock file ({})", std::strerror(errno)));
+  if (::flock(fd, operation | LOCK_NB) == 0) return fd;
+  const int error = errno;
+  // Refused an exclusive lock that a shared one would get: shared holders (their pids are not recorded).
+  const bool shared_holders = error == EWOULDBLOCK && operation == LOCK_EX && ::flock(fd, LOCK_SH | LOCK_NB) == 0;
+  ::close(fd);
+  if (error != EWOULDBLOCK) throw InputError(lock_file, 0, fmt::format("cannot lock ({})", std::strerror(error)));
+  const std::optional<pid_t> holder = lock_holder(lock_file);
+  const std::string who = shared_holders ? std::string("shared by Slurm array tasks of a sweep")
+                          : holder       ? fmt::format("pid {}", *holder)
+                                         : std::string("pid unknown");
+  throw InputError(fmt::format(
+      "{} is in use by another oobleck process ({}, holding the lock {}): wait for it to end, or write somewhere else",
+      what, who, lock_file.string()));
+}
+
+}  // namespace
+
 ExclusiveLock::ExclusiveLock(const fs::path& lock_file, const std::string& what) {
-  fd_ = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw InputError(lock_file, 0, fmt::format("cannot create the lock file ({})", std::strerror(errno)));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int error = errno;
-    ::close(fd_);
-    fd_ = -1;
-    if (error != EWOULDBLOCK) throw InputError(lock_file, 0, fmt::format("cannot lock ({})", std::strerror(error)));
-    const std::optional<pid_t> holder = lock_holder(lock_file);
-    throw InputError(
-        fmt::format("{} is in use by another oobleck process ({}, holding the lock {}): wait for it to "
-                    "end, or write somewhere else",
-                    what, holder ? fmt::format("pid {}", *holder) : std::string("pid unknown"), lock_file.string()));
-  }
+  fd_ = take_flock(lock_file, what, LOCK_EX);
   const std::string pid = std::to_string(::getpid()) + "\n";
   // The pid is for messages only: a failed write leaves the lock held and the pid unknown.
   [[maybe_unused]] const bool pid_written =
@@ -87,6 +101,13 @@ ExclusiveLock::ExclusiveLock(const fs::path& lock_file, const std::string& what)
 
 ExclusiveLock::~ExclusiveLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
+// Shared holders write no pid: the file names the last exclusive holder, shown only to a refused shared one.
+SharedLock::SharedLock(const fs::path& lock_file, const std::string& what) : fd_(take_flock(lock_file, what, LOCK_SH)) {}
+
+SharedLock::~SharedLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 // Parameter sweeps: a grid file (TOML: a base case, lists of values for dotted case keys,
 // rules and named variants) expanded into one run per combination, run by K local worker
-// processes (finished runs skipped, interrupted ones resumed, failures recorded), and
-// collected into one CSV table of steady means with block-average error bars.
+// processes (finished runs skipped, interrupted ones resumed, failures recorded) or by the
+// tasks of a Slurm job array, and collected into one CSV table of steady means with
+// block-average error bars.
 // Not the simulation (app/simulation.hpp) nor the figures (analysis/); the studies reuse it.
 #pragma once
 
@@ -107,6 +108,24 @@ struct GridAxis {
   std::vector<std::string> values;  // TOML value text, in order
 };
 
+// The [slurm] table of a grid file and the sweep's --time, --mem, ... options: what the sbatch
+// script of `sweep --slurm` asks for. Empty strings: the cluster's default.
+struct SlurmSettings {
+  std::string partition, account;
+  std::string time;    // sbatch --time: M, M:S, H:M:S, D-H, D-H:M or D-H:M:S
+  std::string memory;  // sbatch --mem: MB, or a number with K, M, G or T
+  int cpus_per_task = 1;
+  int throttle = 0;           // at most this many array tasks at once (%K); 0: no limit
+  int signal_seconds = 300;   // SIGTERM this long before the time limit (the run checkpoints and is requeued)
+  int max_requeues = 20;      // an interrupted task requeues itself while SLURM_RESTART_COUNT is below this
+};
+
+// Sets one [slurm] key from its text (a TOML string's content or a whole number). A bad key
+// or value is an InputError naming file:line (or, with an empty file, the option --KEY) and
+// the accepted values.
+void apply_slurm_setting(SlurmSettings& s, const std::string& key, const std::string& text,
+                         const std::filesystem::path& file, long line);
+
 struct Grid {
   std::filesystem::path file;       // the grid file
   std::string name;                 // default: the grid file's stem
@@ -116,6 +135,7 @@ struct Grid {
   std::vector<GridAxis> axes;
   std::vector<GridRule> rules;
   std::vector<GridVariant> variants;  // empty: no variant column
+  SlurmSettings slurm;                // [slurm]: defaults when absent
 };
 
 // Reads and checks a grid file (layout: cases/prl2013/README.md). Every problem is an
@@ -149,6 +169,7 @@ struct BatchOptions {
   bool rerun_changed = false;        // start again runs whose stored case differs from the point's
   bool rerun_all = false;            // start every run from scratch
   bool progress = true;              // a line on stderr per run started and ended
+  bool share_root = false;           // a Slurm array task: many share the root (see run_batch)
 };
 
 struct PlannedRun {
@@ -180,7 +201,8 @@ std::string run_end_text(const std::filesystem::path& dir, int exit_code);
 // between a "== <time> <action>: <reason>" line when it starts and "== <time> end: <run_end_text>"
 // when it ends (a run that never started leaves no log).
 // Holds an exclusive lock on root/.oobleck-batch.lock while running (a second sweep of the
-// same root is refused with an InputError).
+// same root is refused with an InputError); with options.share_root a shared one (Slurm array
+// tasks run side by side, and a local sweep of the same root is refused while they do).
 BatchResult run_batch(const std::vector<PlannedRun>& plan, const std::filesystem::path& root,
                       const BatchOptions& options);
 
@@ -195,6 +217,11 @@ struct SweepCommand {
   double skip_fraction = 0.5;
   int blocks = 8;
   std::filesystem::path executable;  // empty: this executable
+  // Slurm: --slurm writes ROOT/slurm/<name>.sbatch (one array task per pending run), --submit
+  // also submits it; --task I is what an array task runs (grid point I).
+  bool slurm = false, submit = false;
+  std::optional<std::size_t> task;
+  std::vector<std::pair<std::string, std::string>> slurm_settings;  // --time=..., applied over [slurm]
 };
 
 // One row per point: coordinates, status, identity, steady means ± errors (steady_columns()),
@@ -205,6 +232,29 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const std::filesystem:
 // Expands, runs (unless dry_run or collect_only), writes ROOT/sweep.csv, prints a summary.
 // Exit code: 0 every run finished, 3 some failed, 130 interrupted, 2 bad input.
 int command_sweep(const SweepCommand& c);
+
+// ---- Slurm job arrays (sweep_slurm.cpp) -------------------------------------------------------
+
+// The sbatch script for the grid points `indices` (into expand_grid's list; they are the array
+// indices): --array with throttle, resources, --signal=B:TERM@signal_seconds, --requeue, and a
+// body that runs `EXE sweep GRID --out ROOT --task $SLURM_ARRAY_TASK_ID` (plus `task_options`),
+// forwards the signal to it, and requeues the array element when it exits 130.
+std::string slurm_script(const Grid& grid, const SlurmSettings& settings, const std::filesystem::path& root,
+                         const std::vector<std::size_t>& indices, const std::filesystem::path& executable,
+                         const std::vector<std::string>& task_options);
+
+// "0-3,5,9-11" (%K appended when throttle > 0): sbatch --array for sorted, distinct indices.
+std::string slurm_array_spec(const std::vector<std::size_t>& indices, int throttle);
+
+// `sweep --slurm` / `--submit` and `sweep --task I` (called by command_sweep).
+int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points,
+                        const std::filesystem::path& root);
+int command_sweep_task(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points,
+                       const std::filesystem::path& root);
+
+// Writes ROOT/sweep.csv for the points (sweep_table) and returns the table.
+CsvTable write_sweep_table(const std::vector<RunPoint>& points, const std::filesystem::path& root,
+                           double skip_fraction, int blocks);
 
 // Formats a TOML value for --set / folder names / CSV cells.
 std::string toml_value_text(double v);

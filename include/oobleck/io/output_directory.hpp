@@ -37,8 +37,25 @@ class ExclusiveLock {
   int fd_ = -1;
 };
 
+// A shared flock on the same kind of lock file: any number of holders at once, refused (an
+// InputError naming `what` and the lock file) while an ExclusiveLock holds it, and holding an
+// ExclusiveLock off. Slurm array tasks of one sweep share its root this way.
+class SharedLock {
+ public:
+  SharedLock(const std::filesystem::path& lock_file, const std::string& what);
+  ~SharedLock();
+  SharedLock(const SharedLock&) = delete;
+  SharedLock& operator=(const SharedLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // The lock file of a run file: <folder>/.<file name>.lock (out/x/.run.h5.lock).
 std::filesystem::path run_lock_file(const std::filesystem::path& run_file);
+// The lock a sweep task holds on a run folder from planning the run to its end, so two tasks
+// (two submissions of one grid) never run one point at once: <folder>/.oobleck-task.lock.
+std::filesystem::path run_folder_lock_file(const std::filesystem::path& run_folder);
 // The pid written into a lock file by its last holder (nullopt: none readable).
 std::optional<pid_t> lock_holder(const std::filesystem::path& lock_file);
 
