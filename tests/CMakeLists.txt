@@ -31,3 +31,17 @@ set_tests_properties(analysis_scripts_make_their_figures PROPERTIES LABELS unit 
 add_test(NAME architecture_layers_and_sizes
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(architecture_layers_and_sizes PROPERTIES LABELS unit TIMEOUT 60)
+
+# Against a real single-node Slurm (label "slurm", `ctest --preset slurm`; root): the fixture
+# starts scripts/slurm-local (installing slurm-wlm and munge if missing) and stops it after.
+set(OOBLECK_SLURM_ENV "OOBLECK_SLURM_DIR=/tmp/oobleck-slurm-ctest;OOBLECK_SLURM_PORT=16827;SLURM_CONF=/tmp/oobleck-slurm-ctest/etc/slurm.conf")
+add_test(NAME slurm_local_start COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-local start)
+add_test(NAME slurm_local_stop COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-local stop)
+set_tests_properties(slurm_local_start PROPERTIES FIXTURES_SETUP slurm LABELS slurm TIMEOUT 600 ENVIRONMENT "${OOBLECK_SLURM_ENV}")
+set_tests_properties(slurm_local_stop PROPERTIES FIXTURES_CLEANUP slurm LABELS slurm TIMEOUT 120 ENVIRONMENT "${OOBLECK_SLURM_ENV}")
+add_test(NAME slurm_array_sweep_equals_local_sweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_array_sweep_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-array)
+add_test(NAME slurm_preempted_task_requeues_and_resumes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_preemption_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-preempt ${PROJECT_SOURCE_DIR}/analysis)
+set_tests_properties(slurm_array_sweep_equals_local_sweep slurm_preempted_task_requeues_and_resumes PROPERTIES
+                     FIXTURES_REQUIRED slurm LABELS slurm TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${OOBLECK_SLURM_ENV}")
