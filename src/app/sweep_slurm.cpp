@@ -9,6 +9,7 @@
 #include <regex>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/sweep.hpp"
@@ -252,7 +253,9 @@ int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vect
   const std::string job = submit(script);
   info << fmt::format("submitted: Slurm job {} ({} array tasks); watch with squeue -j {}; task output in {}\n", job,
                       pending.size(), job, (root / "slurm").string());
-  if (c.json) std::cout << fmt::format("{{\"job\": \"{}\", \"script\": \"{}\", \"tasks\": {}}}\n", job, script.string(), pending.size());
+  if (c.json)
+    std::cout << nlohmann::json{{"job", job}, {"script", fs::absolute(script).string()}, {"tasks", pending.size()}}.dump(2)
+              << std::endl;
   return 0;
 }
 
