@@ -42,6 +42,9 @@ set_tests_properties(slurm_local_stop PROPERTIES FIXTURES_CLEANUP slurm LABELS s
 add_test(NAME slurm_array_sweep_equals_local_sweep
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_array_sweep_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-array)
 add_test(NAME slurm_preempted_task_requeues_and_resumes
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_preemption_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-preempt ${PROJECT_SOURCE_DIR}/analysis)
-set_tests_properties(slurm_array_sweep_equals_local_sweep slurm_preempted_task_requeues_and_resumes PROPERTIES
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_preemption_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-preempt ${PROJECT_SOURCE_DIR}/analysis scancel)
+add_test(NAME slurm_time_limit_signal_requeues_and_resumes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_preemption_test.sh $<TARGET_FILE:oobleck> ${CMAKE_CURRENT_BINARY_DIR}/slurm-time-limit ${PROJECT_SOURCE_DIR}/analysis time-limit)
+set_tests_properties(slurm_array_sweep_equals_local_sweep slurm_preempted_task_requeues_and_resumes
+                     slurm_time_limit_signal_requeues_and_resumes PROPERTIES
                      FIXTURES_REQUIRED slurm LABELS slurm TIMEOUT 300 RUN_SERIAL TRUE ENVIRONMENT "${OOBLECK_SLURM_ENV}")

@@ -1,23 +1,34 @@
 #!/usr/bin/env bash
-# A run preempted in a Slurm array task (scancel --batch --signal=TERM, what the time limit's
-# --signal=B:TERM@... sends) checkpoints, its task requeues itself, and the requeued task resumes
-# it to the end: the same series as an uninterrupted run (compare_series.py says how exactly).
-# Usage: slurm_preemption_test.sh OOBLECK WORK_DIR ANALYSIS_DIR (a running scripts/slurm-local, SLURM_CONF set).
+# A run preempted in a Slurm array task checkpoints, its task requeues itself, and the requeued
+# task resumes it to the end: the same series as an uninterrupted run (compare_series.py says
+# how exactly). Two ways in:
+#   scancel     `scancel --batch --signal=TERM` midway (what a preemption or the time limit sends);
+#   time-limit  a 1-minute limit with --signal=B:TERM@40: Slurm's own signal, then the limit is
+#               raised so that the resumed run can finish.
+# Usage: slurm_preemption_test.sh OOBLECK WORK_DIR ANALYSIS_DIR scancel|time-limit
+# (a running scripts/slurm-local, SLURM_CONF set).
 set -euo pipefail
 oobleck=$1
 here=$(cd "$(dirname "$0")" && pwd)
 analysis=$3
+mode=$4
 source "$here/slurm_test_lib.sh"
 work=$(fresh_dir "$2")
 cd "$work"
-write_case mid.toml 64 0.5 0.6
-cat >grid.toml <<'GRID'
-# One run of ~20-30 s (n = 64 at phi = 0.5 to strain 0.6), to be preempted midway.
+if [ "$mode" = scancel ]; then
+  strain=0.6 limit='time = "10"'   # ~10 s of CPU here: signalled midway by the test
+else
+  strain=3 limit='time = "1"
+signal_seconds = 40'              # ~35-90 s: Slurm signals it 20-50 s after the start
+fi
+write_case mid.toml 64 0.5 $strain
+cat >grid.toml <<GRID
+# One run of n = 64 at phi = 0.5, to be interrupted midway.
 base = "mid.toml"
 [grid]
 "flow.shear_rate" = [1]
 [slurm]
-time = "10"
+$limit
 GRID
 run=shear_rate1
 "$oobleck" sweep grid.toml --out slurm-out --submit --quiet >submit.txt
@@ -35,8 +46,18 @@ until [ -f slurm-out/$run/run.h5 ] &&
   sleep 0.5
   t=$((t + 1))
 done
-scancel --batch --signal=TERM "${job}_0"
-wait_for_job "$job" 200
+if [ "$mode" = scancel ]; then
+  scancel --batch --signal=TERM "${job}_0"
+else
+  t=0  # until the time limit's signal has made the task requeue itself; then time enough to finish
+  until grep -q "requeueing" slurm-out/slurm/${job}_0.out 2>/dev/null; do
+    [ $t -ge 240 ] && fail "no signal before the time limit in 120 s"
+    sleep 0.5
+    t=$((t + 1))
+  done
+  scontrol update JobId="${job}_0" TimeLimit=10
+fi
+wait_for_job "$job" 240
 wait "$reference"
 out=slurm-out/slurm/${job}_0.out
 cat "$out"
