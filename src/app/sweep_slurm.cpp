@@ -209,12 +209,18 @@ std::string slurm_script(const Grid& grid, const SlurmSettings& s, const fs::pat
   t += "trap 'kill -TERM \"$task\" 2>/dev/null' TERM INT\n";
   t += "while kill -0 \"$task\" 2>/dev/null; do wait \"$task\"; done  # a trapped signal ends a wait early\n";
   t += "wait \"$task\"\ncode=$?\n";
+  t += "# SLURM_JOB_ID of the last element is the whole array's id: name the element.\n";
+  t += "element=\"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n";
   t += fmt::format(
       "if [ \"$code\" -eq 130 ] && [ \"${{SLURM_RESTART_COUNT:-0}}\" -lt {} ]; then\n"
-      "  # Interrupted with a checkpoint: back in the queue, where the task resumes the run.\n"
-      "  # (SLURM_JOB_ID of the last element is the whole array's id: name the element.)\n"
-      "  echo \"oobleck: interrupted; requeueing ${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}\" >&2\n"
-      "  scontrol requeue \"${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}\" && exit 0\n"
+      "  # Interrupted with a checkpoint: back in the queue, where the task resumes the run. Not after\n"
+      "  # an scancel (the job is COMPLETING then, RUNNING at a --signal), nor while Slurm requeues it.\n"
+      "  state=$(squeue -h -j \"$element\" -o %T 2>/dev/null)\n"
+      "  if [ \"$state\" = RUNNING ]; then\n"
+      "    echo \"oobleck: interrupted; requeueing $element\" >&2\n"
+      "    scontrol requeue \"$element\" && exit 0\n"
+      "  fi\n"
+      "  echo \"oobleck: interrupted; not requeued (job state '$state')\" >&2\n"
       "fi\n",
       s.max_requeues);
   t += "exit \"$code\"\n";

@@ -105,7 +105,8 @@ TEST(SlurmScript, asks_for_one_array_task_per_pending_run_a_signal_and_requeue) 
   for (const char* line :
        {"#SBATCH --array=0-1%3\n", "#SBATCH --time=30\n", "#SBATCH --mem=800M\n", "#SBATCH --partition=p1\n",
         "#SBATCH --cpus-per-task=1\n", "#SBATCH --signal=B:TERM@300\n", "#SBATCH --requeue\n",
-        "--task \"$SLURM_ARRAY_TASK_ID\"", "scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\""})
+        "--task \"$SLURM_ARRAY_TASK_ID\"", "element=\"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"",
+        "scontrol requeue \"$element\""})
     EXPECT_NE(script.find(line), std::string::npos) << line << " not in\n" << script;
 
   // With the first point finished, a new script asks for the second only.
@@ -150,17 +151,21 @@ TEST(SweepTask, runs_one_point_under_a_per_run_lock_and_the_last_task_writes_the
   EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("--task 2: the grid"), std::string::npos);
 }
 
-TEST(SlurmScript, forwards_the_signal_to_the_task_and_requeues_its_array_element_at_exit_130) {
-  const fs::path dir = oobleck::testing::temp_dir("slurm_script_signal");
-  const fs::path grid = write_grid(dir, "", "2000");  // long enough to be signalled mid-run
+namespace {
+
+// Runs the sweep's sbatch script with bash as Slurm would for array element 77_1, with stand-ins
+// for squeue (reporting `job_state`) and scontrol (recording its arguments), and sends the batch
+// shell SIGTERM once the run has written its file. The shell's exit status; scontrol's arguments.
+std::pair<int, std::string> signalled_script(const fs::path& dir, const std::string& job_state) {
   const fs::path root = dir / "out";
-  SweepCommand c = sweep_of(grid, root);
+  SweepCommand c = sweep_of(write_grid(dir, "", "2000"), root);  // long enough to be signalled mid-run
   c.slurm = true;
-  ASSERT_EQ(command_sweep(c), 0);
-  // A stand-in scontrol that records its arguments.
+  if (command_sweep(c) != 0) return {-1, ""};
   fs::create_directories(dir / "bin");
   std::ofstream(dir / "bin" / "scontrol") << "#!/bin/sh\necho \"$@\" >> " << (dir / "scontrol.txt").string() << "\n";
+  std::ofstream(dir / "bin" / "squeue") << "#!/bin/sh\necho " << job_state << "\n";
   fs::permissions(dir / "bin" / "scontrol", fs::perms::owner_all);
+  fs::permissions(dir / "bin" / "squeue", fs::perms::owner_all);
   const std::string path = (dir / "bin").string() + ":" + std::getenv("PATH");
   const std::string script = (root / "slurm" / "grid.sbatch").string();
   const pid_t bash = ::fork();
@@ -171,20 +176,36 @@ TEST(SlurmScript, forwards_the_signal_to_the_task_and_requeues_its_array_element
     ::execl("/bin/bash", "bash", script.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  ASSERT_GT(bash, 0);
   const fs::path run = root / "shear_rate1" / "run.h5";
   for (int k = 0; k < 600 && !fs::exists(run); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(run)) << "the task wrote no run file in 30 s";
   ::kill(bash, SIGTERM);  // what Slurm's --signal=B:TERM@... does: the batch shell only
   int status = 0;
-  ASSERT_EQ(::waitpid(bash, &status, 0), bash);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0);  // requeued
-  EXPECT_EQ(oobleck::testing::read_text(dir / "scontrol.txt"), "requeue 77_1\n");
+  ::waitpid(bash, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, oobleck::testing::read_text(dir / "scontrol.txt")};
+}
+
+}  // namespace
+
+TEST(SlurmScript, forwards_the_signal_to_the_task_and_requeues_its_array_element_at_exit_130) {
+  const fs::path dir = oobleck::testing::temp_dir("slurm_script_signal");
+  const auto [code, scontrol] = signalled_script(dir, "RUNNING");
+  EXPECT_EQ(code, 0);  // requeued
+  EXPECT_EQ(scontrol, "requeue 77_1\n");
+  const fs::path run = dir / "out" / "shear_rate1" / "run.h5";
+  ASSERT_TRUE(fs::exists(run)) << "the task wrote no run file in 30 s";
   const RunRecord r = read_run_file(run);
   EXPECT_EQ(r.status, "interrupted");
   ASSERT_TRUE(r.checkpoint.has_value());
   EXPECT_NE(oobleck::testing::read_text(run.parent_path() / "log.txt").find("end: interrupted"), std::string::npos);
+}
+
+TEST(SlurmScript, an_scancel_is_not_undone_by_a_requeue) {
+  // scancel sends SIGTERM too, with the job COMPLETING: the task checkpoints and stays cancelled.
+  const fs::path dir = oobleck::testing::temp_dir("slurm_script_cancel");
+  const auto [code, scontrol] = signalled_script(dir, "COMPLETING");
+  EXPECT_EQ(code, 130);
+  EXPECT_EQ(scontrol, "");
+  EXPECT_EQ(read_run_file(dir / "out" / "shear_rate1" / "run.h5").status, "interrupted");
 }
 
 TEST(Sweep, a_worker_refusing_its_input_leaves_a_missing_row_with_the_reason) {
