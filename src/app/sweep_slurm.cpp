@@ -1,15 +1,15 @@
 // Sweeps as Slurm job arrays: the [slurm] keys, the sbatch script of `sweep --slurm`, its
 // submission, and `sweep --task I`, what one array task runs.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iostream>
-#include <regex>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/sweep.hpp"
@@ -80,9 +80,9 @@ long time_limit_seconds(const std::string& text) {
     parts.resize(3, 0);
     return days * 86400 + parts[0] * 3600 + parts[1] * 60 + parts[2];
   }
-  if (parts.size() == 1) return parts[0] * 60;                 // M
-  if (parts.size() == 2) return parts[0] * 60 + parts[1];      // M:S
-  return parts[0] * 3600 + parts[1] * 60 + parts[2];           // H:M:S
+  if (parts.size() == 1) return parts[0] * 60;             // M
+  if (parts.size() == 2) return parts[0] * 60 + parts[1];  // M:S
+  return parts[0] * 3600 + parts[1] * 60 + parts[2];       // H:M:S
 }
 
 std::string shell_quoted(const std::string& s) {
@@ -117,9 +117,10 @@ SlurmSettings merged_settings(const SweepCommand& c, const Grid& grid) {
   SlurmSettings s = grid.slurm;
   for (const auto& [key, text] : c.slurm_settings) apply_slurm_setting(s, key, text, {}, 0);
   if (!s.time.empty() && s.signal_seconds >= time_limit_seconds(s.time))
-    throw InputError(fmt::format("slurm signal_seconds = {} is not shorter than time = \"{}\" ({} s): the run would be "
-                                 "signalled before it starts (accepted: signal_seconds below the time limit)",
-                                 s.signal_seconds, s.time, time_limit_seconds(s.time)));
+    throw InputError(
+        fmt::format("slurm signal_seconds = {} is not shorter than time = \"{}\" ({} s): the run would be "
+                    "signalled before it starts (accepted: signal_seconds below the time limit)",
+                    s.signal_seconds, s.time, time_limit_seconds(s.time)));
   return s;
 }
 
@@ -134,9 +135,10 @@ std::string submit(const fs::path& script) {
   const int status = ::pclose(pipe);
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   if (status != 0 || out.empty())
-    throw InputError(fmt::format("`{}` failed (status {}{}): is Slurm installed here, and SLURM_CONF set if it needs "
-                                 "it? The script is written: submit it with sbatch yourself",
-                                 command, status, out.empty() ? "" : ", output " + out));
+    throw InputError(
+        fmt::format("`{}` failed (status {}{}): is Slurm installed here, and SLURM_CONF set if it needs "
+                    "it? The script is written: submit it with sbatch yourself",
+                    command, status, out.empty() ? "" : ", output " + out));
   return out.substr(0, out.find(';'));  // "jobid;cluster" on a federation
 }
 
@@ -149,12 +151,14 @@ void apply_slurm_setting(SlurmSettings& s, const std::string& key, const std::st
     if (ch == '-') ch = '_';
   std::string shown = file.empty() ? "--" : "[slurm] ";  // as the option or key was typed
   shown += key;
-  const auto it = std::find_if(slurm_keys().begin(), slurm_keys().end(), [&](const SlurmKey& k) { return name == k.name; });
+  const auto it =
+      std::find_if(slurm_keys().begin(), slurm_keys().end(), [&](const SlurmKey& k) { return name == k.name; });
   if (it == slurm_keys().end())
     throw InputError(file, line, fmt::format("{}: unknown Slurm key (accepted: {})", shown, key_names()));
   bool ok = std::regex_match(text, std::regex(it->pattern));
   if (ok && it->min < it->max) ok = std::stol(text) >= it->min && std::stol(text) <= it->max;
-  if (!ok) throw InputError(file, line, fmt::format("{} = \"{}\" is out of range (accepted: {})", shown, text, it->accepted));
+  if (!ok)
+    throw InputError(file, line, fmt::format("{} = \"{}\" is out of range (accepted: {})", shown, text, it->accepted));
   it->store(s, text);
 }
 
@@ -196,8 +200,9 @@ std::string slurm_script(const Grid& grid, const SlurmSettings& s, const fs::pat
   t += "#SBATCH --requeue\n";
   t += "set -u\n";
   t += "export OOBLECK_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
-  std::string command = fmt::format("{} sweep {} --out {} --task \"$SLURM_ARRAY_TASK_ID\"", shell_quoted(executable.string()),
-                                    shell_quoted(grid.file.string()), shell_quoted(out.string()));
+  std::string command =
+      fmt::format("{} sweep {} --out {} --task \"$SLURM_ARRAY_TASK_ID\"", shell_quoted(executable.string()),
+                  shell_quoted(grid.file.string()), shell_quoted(out.string()));
   for (const auto& o : task_options) {
     command += ' ';
     command += shell_quoted(o);
@@ -227,7 +232,8 @@ std::string slurm_script(const Grid& grid, const SlurmSettings& s, const fs::pat
   return t;
 }
 
-int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points, const fs::path& root) {
+int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points,
+                        const fs::path& root) {
   const SlurmSettings settings = merged_settings(c, grid);
   const std::vector<PlannedRun> plan = plan_batch(grid.base_case, points, root, batch_options(c));
   std::vector<std::size_t> pending;
@@ -260,17 +266,20 @@ int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vect
   info << fmt::format("submitted: Slurm job {} ({} array tasks); watch with squeue -j {}; task output in {}\n", job,
                       pending.size(), job, (root / "slurm").string());
   if (c.json)
-    std::cout << nlohmann::json{{"job", job}, {"script", fs::absolute(script).string()}, {"tasks", pending.size()}}.dump(2)
-              << std::endl;
+    std::cout
+        << nlohmann::json{{"job", job}, {"script", fs::absolute(script).string()}, {"tasks", pending.size()}}.dump(2)
+        << std::endl;
   return 0;
 }
 
-int command_sweep_task(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points, const fs::path& root) {
+int command_sweep_task(const SweepCommand& c, const Grid& grid, const std::vector<RunPoint>& points,
+                       const fs::path& root) {
   const std::size_t index = *c.task;
   if (index >= points.size())
-    throw InputError(fmt::format("--task {}: the grid {} has {} points (accepted: 0 to {}); was the grid file edited "
-                                 "after the script was written? Write it again with --slurm",
-                                 index, grid.file.string(), points.size(), points.size() - 1));
+    throw InputError(
+        fmt::format("--task {}: the grid {} has {} points (accepted: 0 to {}); was the grid file edited "
+                    "after the script was written? Write it again with --slurm",
+                    index, grid.file.string(), points.size(), points.size() - 1));
   const RunPoint& point = points[index];
   const fs::path dir = fs::absolute(root / point.name).lexically_normal();
   fs::create_directories(dir);
@@ -285,7 +294,8 @@ int command_sweep_task(const SweepCommand& c, const Grid& grid, const std::vecto
       std::fprintf(stderr, "oobleck task %zu: nothing to do (%s)\n", index, plan.front().reason.c_str());
     } else {
       const BatchResult result = run_batch(plan, root, o);
-      code = result.exit_codes.front() < 0 ? 130 : result.exit_codes.front();  // < 0: an interrupt came before the start
+      code =
+          result.exit_codes.front() < 0 ? 130 : result.exit_codes.front();  // < 0: an interrupt came before the start
     }
   }
   if (code == 130 || interrupt_requested()) return 130;

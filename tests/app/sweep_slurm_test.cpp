@@ -53,8 +53,9 @@ std::string input_error_of(const std::function<void()>& f) {
 
 TEST(SlurmSettings, grid_table_sets_resources_and_bad_values_name_file_line_key_and_range) {
   const fs::path dir = oobleck::testing::temp_dir("slurm_settings");
-  const fs::path grid = write_grid(dir, "[slurm]\npartition = \"short\"\ntime = \"1-02:00\"\nmem = \"2G\"\n"
-                                        "cpus_per_task = 2\nthrottle = 8\nsignal_seconds = 120\n");
+  const fs::path grid = write_grid(dir,
+                                   "[slurm]\npartition = \"short\"\ntime = \"1-02:00\"\nmem = \"2G\"\n"
+                                   "cpus_per_task = 2\nthrottle = 8\nsignal_seconds = 120\n");
   const Grid g = load_grid(grid);
   EXPECT_EQ(g.slurm.partition, "short");
   EXPECT_EQ(g.slurm.time, "1-02:00");
@@ -70,7 +71,8 @@ TEST(SlurmSettings, grid_table_sets_resources_and_bad_values_name_file_line_key_
     return input_error_of([&] { load_grid(plain.parent_path() / "bad.toml"); });
   };
   const std::string throttle = error("throttle = 0\n");
-  EXPECT_NE(throttle.find("bad.toml:8: [slurm] throttle = \"0\" is out of range (accepted: a whole number 1 to"), std::string::npos)
+  EXPECT_NE(throttle.find("bad.toml:8: [slurm] throttle = \"0\" is out of range (accepted: a whole number 1 to"),
+            std::string::npos)
       << throttle;
   EXPECT_NE(error("time = \"two hours\"\n").find("[slurm] time"), std::string::npos);
   EXPECT_NE(error("mem = \"2 GB\"\n").find("accepted: an sbatch memory"), std::string::npos);
@@ -83,7 +85,8 @@ TEST(SlurmSettings, grid_table_sets_resources_and_bad_values_name_file_line_key_
   SweepCommand c = sweep_of(grid, dir / "out");
   c.slurm = true;
   c.slurm_settings = {{"cpus-per-task", "0"}};
-  EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("--cpus-per-task = \"0\" is out of range"), std::string::npos);
+  EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("--cpus-per-task = \"0\" is out of range"),
+            std::string::npos);
   c.slurm_settings = {{"time", "5"}, {"signal-seconds", "300"}};
   EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("signal_seconds = 300 is not shorter than time"),
             std::string::npos);
@@ -102,11 +105,10 @@ TEST(SlurmScript, asks_for_one_array_task_per_pending_run_a_signal_and_requeue) 
   c.slurm_settings = {{"mem", "800M"}};
   ASSERT_EQ(command_sweep(c), 0);
   const std::string script = oobleck::testing::read_text(dir / "out" / "slurm" / "grid.sbatch");
-  for (const char* line :
-       {"#SBATCH --array=0-1%3\n", "#SBATCH --time=30\n", "#SBATCH --mem=800M\n", "#SBATCH --partition=p1\n",
-        "#SBATCH --cpus-per-task=1\n", "#SBATCH --signal=B:TERM@300\n", "#SBATCH --requeue\n",
-        "--task \"$SLURM_ARRAY_TASK_ID\"", "element=\"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"",
-        "scontrol requeue \"$element\""})
+  for (const char* line : {"#SBATCH --array=0-1%3\n", "#SBATCH --time=30\n", "#SBATCH --mem=800M\n",
+                           "#SBATCH --partition=p1\n", "#SBATCH --cpus-per-task=1\n", "#SBATCH --signal=B:TERM@300\n",
+                           "#SBATCH --requeue\n", "--task \"$SLURM_ARRAY_TASK_ID\"",
+                           "element=\"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"", "scontrol requeue \"$element\""})
     EXPECT_NE(script.find(line), std::string::npos) << line << " not in\n" << script;
 
   // With the first point finished, a new script asks for the second only.
@@ -116,7 +118,8 @@ TEST(SlurmScript, asks_for_one_array_task_per_pending_run_a_signal_and_requeue) 
   c.task.reset();
   c.slurm = true;
   ASSERT_EQ(command_sweep(c), 0);
-  EXPECT_NE(oobleck::testing::read_text(dir / "out" / "slurm" / "grid.sbatch").find("--array=1%3\n"), std::string::npos);
+  EXPECT_NE(oobleck::testing::read_text(dir / "out" / "slurm" / "grid.sbatch").find("--array=1%3\n"),
+            std::string::npos);
 }
 
 TEST(SweepTask, runs_one_point_under_a_per_run_lock_and_the_last_task_writes_the_table) {
@@ -134,7 +137,8 @@ TEST(SweepTask, runs_one_point_under_a_per_run_lock_and_the_last_task_writes_the
     fs::create_directories(root / "shear_rate0.5");
     const ExclusiveLock other(run_folder_lock_file(root / "shear_rate0.5"), "test");
     c.task = 0;
-    EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("is in use by another oobleck process"), std::string::npos);
+    EXPECT_NE(input_error_of([&] { command_sweep(c); }).find("is in use by another oobleck process"),
+              std::string::npos);
     // A local sweep of the root is refused while array tasks share it, and the other way round.
     const SharedLock tasks(root / ".oobleck-batch.lock", "test");
     SweepCommand local = sweep_of(grid, root);
