@@ -19,7 +19,7 @@ if [ "$mode" = scancel ]; then
   strain=0.6 limit='time = "10"'   # ~10 s of CPU here: signalled midway by the test
 else
   strain=3 limit='time = "1"
-signal_seconds = 40'              # ~35-90 s: Slurm signals it 20-50 s after the start
+signal_seconds = 40'              # 30-200 s here; Slurm signals 0-20 s after the start (up to 60 s early)
 fi
 write_case mid.toml 64 0.5 $strain
 cat >grid.toml <<GRID
@@ -64,6 +64,9 @@ cat "$out"
 grep -q "requeueing ${job}_0" "$out" || fail "the task did not requeue itself"
 grep -q "resume" slurm-out/$run/log.txt || fail "the requeued task did not resume the run"
 checkpoint=$(sed -n 's/.*checkpointed at strain \([0-9.eE+-]*\).*/\1/p' slurm-out/$run/log.txt | head -n 1)
+# Slurm may send the time limit's signal up to a minute early: before the run's first checkpoint
+# (the task then starts it again from the beginning, which must repeat the same rows too).
+if [ -z "$checkpoint" ] && grep -q "no checkpoint written" slurm-out/$run/log.txt; then checkpoint=0; fi
 [ -n "$checkpoint" ] || fail "no 'checkpointed at strain' in the run's log"
 /usr/bin/python3 "$here/compare_series.py" slurm-out/$run/run.h5 ref-out/$run/run.h5 "$checkpoint" 0.1 "$analysis"
 [ -f slurm-out/sweep.csv ] || fail "the resumed task, the last, wrote no sweep.csv"
