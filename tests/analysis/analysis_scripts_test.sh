@@ -196,7 +196,7 @@ assert any("hollow: flagged" in t for t in legend_texts(ax_stress)), legend_text
 # Phase diagram: the flagged run is a hollow ring, the legend says so.
 fig, ax = oa.plt.subplots()
 norm = mcolors.LogNorm(1, 1000)
-phase_diagram.plot_panel(ax, rows, [], "rate", False, norm)
+phase_diagram.plot_panel(ax, rows, [], "rate", norm)
 fig.canvas.draw()  # (colour-mapped face colours exist only once drawn)
 hollow = [c for c in ax.collections if c.get_gid() == "flagged" and len(c.get_facecolors()) == 0]
 assert len(hollow) == 1 and len(hollow[0].get_offsets()) == 1, [c.get_facecolors() for c in ax.collections]
