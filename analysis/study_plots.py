@@ -18,6 +18,8 @@ How to read the figures:
                methods (slope 1 is an error proportional to the tolerance). Which methods
                are adaptive, their orders and colours come from study.json's "integrators"
                (the table `oobleck methods --json` prints): no method is named here.
+               Hollow rings: runs left out of the order fit (reference floor, outside the
+               asymptotic range; study.csv's excluded_because says why).
                (c), (d) work-precision: error against
                wall seconds and against RHS evaluations, one curve per method; lower left
                is better; dotted lines mark the target errors of the cost table.
@@ -100,7 +102,7 @@ def convergence(folder, rows, result):
     (a, b), (c, d) = axes
     table = integrator_rows(result)
     orders = result.get("orders", {})
-    methods = [m for m in dict.fromkeys(r["method"] for r in rows) if m != "reference"]
+    methods = [m for m in dict.fromkeys(r["method"] for r in rows) if m not in ("reference", "reference-check")]
     targets = [t["target_error"] for m in result.get("cost_at_error", {}).values() for t in m]
     targets = sorted(set(targets))
     fixed_x, fixed_y, adapt_x, adapt_y = [], [], [], []
@@ -119,6 +121,11 @@ def convergence(folder, rows, result):
         ax.loglog(xe, ye, "o-", color=colour, label=label)
         xp, yp = positive(x, p)
         ax.loglog(xp, yp, "s--", color=colour, ms=3, lw=0.8, alpha=0.7)
+        # Points the study left out of the order fit (study.csv says why): hollow rings.
+        out = [k for k, r in enumerate(pts) if r.get("in_fit") == 0]
+        xo, yo = positive([x[k] for k in out], [e[k] for k in out])
+        if xo:
+            ax.loglog(xo, yo, "o", mfc="none", mec=colour, ms=10, mew=1.2, label=f"{m}: left out of the fit")
         if ax is a:
             fixed_x += xe
             fixed_y += ye

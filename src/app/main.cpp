@@ -156,8 +156,8 @@ void add_convergence_study(CLI::App* study_cmd, CommandLine& cli, const std::str
       ->add_option("--methods", convergence.methods, "comma-separated (default: every one, " + every_method + ")")
       ->delimiter(',');
   convergence_cmd->add_option("--rtol", convergence.rtol, "adaptive tolerances: a:b every decade from a to b, or a list (default 1e-3:1e-8)");
-  convergence_cmd->add_option("--dt", convergence.dt, "fixed steps: a:b halving from a to b, or a list (default 4e-4:2.5e-5)");
-  convergence_cmd->add_option("--reference-rtol", convergence.reference_rtol, "reference BDF rtol (default: smallest rtol / 100)");
+  convergence_cmd->add_option("--dt", convergence.dt, "fixed steps: a:b halving from a to b, or a list, snapped to divide the row spacing (default: the row spacing and 4 halvings)");
+  convergence_cmd->add_option("--reference-rtol", convergence.reference_rtol, "reference BDF rtol (default: smallest rtol / 100, at most 1e-12 with fixed-step methods)");
   convergence_cmd->add_option("--atol-ratio", convergence.atol_ratio, "atol = ratio x rtol (default: the case's atol/rtol)");
   convergence_cmd->add_option("--rows", convergence.rows, "rows of the eta_r series over the window (default 20)");
   convergence_cmd->add_option("--target-errors", convergence.target_errors, "eta_r errors for the cost table (default 0.01,0.001)")

@@ -26,11 +26,11 @@ int nominal_order(const std::string& m) { return integrator_named(m, "--methods"
 ConvergencePoint point(const std::string& method, const std::string& kind, double parameter,
                        const std::vector<std::string>& window_keys, const std::vector<std::string>& keys) {
   ConvergencePoint p;
-  p.method = kind == "reference" ? "reference" : method;
+  const bool reference = kind == "reference" || kind == "reference-check";
+  p.method = reference ? kind : method;
   p.kind = kind;
   p.parameter = parameter;
-  p.run.name = kind == "reference" ? fmt::format("reference-bdf-rtol{:g}", parameter)
-                                   : fmt::format("{}-{}{:g}", method, kind, parameter);
+  p.run.name = reference ? fmt::format("{}-bdf-rtol{:g}", kind, parameter) : fmt::format("{}-{}{:g}", method, kind, parameter);
   p.run.overrides = window_keys;
   p.run.overrides.push_back("integrator.method=" + method);
   p.run.overrides.insert(p.run.overrides.end(), keys.begin(), keys.end());
@@ -82,30 +82,92 @@ std::vector<std::size_t> points_of(const ConvergencePlan& plan, const std::strin
   return out;
 }
 
-// The fit uses the asymptotic range only: a run whose η_r series is off by more than
-// kAsymptoticError (an unstable explicit step, a tolerance too loose to follow the contacts)
-// would fit the stability cliff, not the order. Also sets the local orders of the points.
+// Local order between two points of one method.
+double local_order_between(const ConvergencePlan& plan, const ConvergenceAnalysis& a, std::size_t k0, std::size_t k1) {
+  return log_log_slope({plan.points[k0].parameter, plan.points[k1].parameter},
+                       {a.points[k0].eta_error, a.points[k1].eta_error});
+}
+
+// Why a point with an error cannot enter the fit on its own ("" if it can): off the asymptotic
+// range at the coarse end (> kAsymptoticError) or at the reference floor at the fine end.
+std::string pointwise_exclusion(const ConvergenceMeasurement& t, const ConvergenceAnalysis& a) {
+  if (t.eta_error > kAsymptoticError)
+    return fmt::format("η_r error {:.3g} above {:g} % (unstable or far from asymptotic)", t.eta_error,
+                       100 * kAsymptoticError);
+  if (t.eta_error < a.eta_floor())
+    return fmt::format("reference floor: η_r error {:.3g} within {:g}x the reference's own error {:.3g}",
+                       t.eta_error, kFloorFactor, a.reference_eta_error);
+  if (t.position_rms < a.position_floor())
+    return fmt::format("reference floor: position error {:.3g} within {:g}x the reference's own error {:.3g}",
+                       t.position_rms, kFloorFactor, a.reference_position_error);
+  return "";
+}
+
+// Trims the ends of a fixed-step method's range (coarse to fine) while a local order differs
+// from the nominal one by more than kOrderMargin, the worse end first, keeping two points.
+void trim_to_asymptotic_range(const ConvergencePlan& plan, int nominal, std::vector<std::size_t>& kept,
+                              ConvergenceAnalysis& a) {
+  const auto drift = [&](std::size_t i, std::size_t j) {
+    return std::abs(local_order_between(plan, a, kept[i], kept[j]) - nominal);
+  };
+  while (kept.size() > 2) {
+    const double coarse = drift(0, 1), fine = drift(kept.size() - 2, kept.size() - 1);
+    if (!(std::max(coarse, fine) > kOrderMargin)) break;
+    const bool at_coarse = coarse >= fine;
+    const std::size_t k = at_coarse ? kept.front() : kept.back();
+    const double q = at_coarse ? local_order_between(plan, a, kept[0], kept[1])
+                               : local_order_between(plan, a, kept[kept.size() - 2], kept.back());
+    a.points[k].excluded_because = fmt::format(
+        "outside the asymptotic range: local order {:.3f} to its {} neighbour, nominal {} (margin {:g})", q,
+        at_coarse ? "finer" : "coarser", nominal, kOrderMargin);
+    if (at_coarse)
+      kept.erase(kept.begin());
+    else
+      kept.pop_back();
+  }
+}
+
+// The fit uses the asymptotic range only: points above kAsymptoticError or at the reference
+// floor are left out, then (fixed step) the ends whose local order drifts from the nominal
+// one. Every point left out says why. Also sets the local orders of the points (plan order).
 ObservedOrder observed_order(const ConvergencePlan& plan, const std::string& m, ConvergenceAnalysis& a) {
-  constexpr double kAsymptoticError = 0.1;
   ObservedOrder order;
   order.method = m;
   order.adaptive = is_adaptive(m);
-  const std::vector<std::size_t> pts = points_of(plan, m);
-  std::vector<double> x, e, p;
+  std::vector<std::size_t> pts = points_of(plan, m);
+  for (std::size_t k = 1; k < pts.size(); ++k) a.points[pts[k]].local_order = local_order_between(plan, a, pts[k - 1], pts[k]);
+  std::vector<std::size_t> kept;
   for (std::size_t k : pts) {
-    const ConvergenceMeasurement& t = a.points[k];
-    if (!(t.eta_error <= kAsymptoticError)) {
-      order.excluded += std::isfinite(t.eta_error) ? 1 : 0;
-      continue;
-    }
-    x.push_back(plan.points[k].parameter), e.push_back(t.eta_error), p.push_back(t.position_rms);
+    ConvergenceMeasurement& t = a.points[k];
+    if (!(t.eta_error > 0)) continue;  // unfinished, or no error measured
+    t.excluded_because = pointwise_exclusion(t, a);
+    if (t.excluded_because.empty()) kept.push_back(k);
   }
+  std::sort(kept.begin(), kept.end(),
+            [&](std::size_t x, std::size_t y) { return plan.points[x].parameter > plan.points[y].parameter; });
+  if (!order.adaptive) trim_to_asymptotic_range(plan, nominal_order(m), kept, a);
+  std::vector<double> x, e, p;
+  for (std::size_t k : kept) {
+    a.points[k].in_fit = true;
+    x.push_back(plan.points[k].parameter), e.push_back(a.points[k].eta_error), p.push_back(a.points[k].position_rms);
+  }
+  for (std::size_t k : pts) order.excluded += !a.points[k].excluded_because.empty();
+  order.fitted = static_cast<int>(kept.size());
   order.eta = log_log_slope(x, e);
   order.position = log_log_slope(x, p);
-  for (std::size_t k = 1; k < pts.size(); ++k)
-    a.points[pts[k]].local_order = log_log_slope({plan.points[pts[k - 1]].parameter, plan.points[pts[k]].parameter},
-                                                 {a.points[pts[k - 1]].eta_error, a.points[pts[k]].eta_error});
+  order.asymptotic = !order.adaptive && kept.size() >= 2;
+  for (std::size_t k = 1; order.asymptotic && k < kept.size(); ++k)
+    order.asymptotic = std::abs(local_order_between(plan, a, kept[k - 1], kept[k]) - nominal_order(m)) <= kOrderMargin;
   return order;
+}
+
+// The reference's own error from the check run (BDF at kReferenceCheckFactor × its rtol).
+void estimate_reference_error(const ConvergencePlan& plan, ConvergenceAnalysis& a) {
+  for (std::size_t k = 1; k < plan.points.size(); ++k)
+    if (plan.points[k].kind == "reference-check" && a.points[k].eta_error > 0) {
+      a.reference_eta_error = a.points[k].eta_error / kReferenceCheckFactor;
+      a.reference_position_error = a.points[k].position_rms / kReferenceCheckFactor;
+    }
 }
 
 // RMS distance to the reference of the Richardson extrapolant of the final positions.
@@ -177,43 +239,68 @@ void measure_against_reference(const std::vector<StudyRun>& runs, ConvergenceAna
 
 }  // namespace
 
+std::vector<double> fixed_steps(const std::string& text, double row_spacing, std::vector<std::string>& notes) {
+  constexpr int kHalvings = 4;
+  std::vector<double> steps;
+  if (text.empty()) {
+    for (int k = 0; k <= kHalvings; ++k) steps.push_back(std::ldexp(row_spacing, -k));
+    return steps;
+  }
+  for (double dt : parse_halvings(text, "--dt")) {
+    const double per_row = row_spacing / dt;
+    const double whole = std::round(per_row);
+    double step = dt;
+    if (!(whole >= 1 && std::abs(per_row - whole) <= 1e-9 * per_row)) {
+      step = row_spacing / std::ceil(per_row * (1 - 1e-9));
+      notes.push_back(fmt::format("--dt {:g} does not divide the row spacing {:g} (each row would cut a step): {:g} used",
+                                  dt, row_spacing, step));
+    }
+    if (std::none_of(steps.begin(), steps.end(), [&](double s) { return std::abs(s - step) <= 1e-9 * step; }))
+      steps.push_back(step);
+  }
+  return steps;
+}
+
 void check_convergence_study(const ConvergenceStudy& s) {
   if (s.methods.empty()) throw InputError("--methods: no method given");
   for (const auto& m : s.methods) integrator_named(m, "--methods");  // a row, or InputError listing the rows
   parse_decades(s.rtol, "--rtol");
-  parse_halvings(s.dt, "--dt");
+  if (!s.dt.empty()) parse_halvings(s.dt, "--dt");
   if (s.rows < 1) throw InputError("--rows must be >= 1");
 }
 
 ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& c) {
   check_convergence_study(s);
-  const std::vector<double> rtols = parse_decades(s.rtol, "--rtol");
-  const std::vector<double> dts = parse_halvings(s.dt, "--dt");
   ConvergencePlan plan;
   plan.window = c.strain;
+  plan.row_spacing = c.strain / s.rows;
   plan.methods = s.methods;
   plan.target_errors = s.target_errors;
-  const double window = c.strain;
-  const double largest_dt = *std::max_element(dts.begin(), dts.end());
-  if (largest_dt > window / s.rows * (1 + 1e-9))
-    std::fprintf(stderr,
-                 "convergence study: dt %g exceeds the row spacing %g (strain %g / %d rows): fixed-step runs land on "
-                 "every row, so larger steps are cut to it (use fewer --rows)\n",
-                 largest_dt, window / s.rows, window, s.rows);
+  const std::vector<double> rtols = parse_decades(s.rtol, "--rtol");
+  const std::vector<double> dts = fixed_steps(s.dt, plan.row_spacing, plan.notes);
+  for (const std::string& note : plan.notes) std::fprintf(stderr, "convergence study: %s\n", note.c_str());
   const double ratio = plan.atol_ratio =
       s.atol_ratio.value_or(c.parameters.integrator.atol / c.parameters.integrator.rtol);
+  // Fixed-step errors fall to ~1e-11 within the step range (n = 200 LF_DEM case, predictor-corrector):
+  // a reference at rtol/100 of the adaptive runs would floor them.
+  const bool any_fixed = std::any_of(s.methods.begin(), s.methods.end(), [](const auto& m) { return !is_adaptive(m); });
+  const double smallest_rtol = *std::min_element(rtols.begin(), rtols.end());
   const double reference_rtol = plan.reference_rtol =
-      s.reference_rtol.value_or(*std::min_element(rtols.begin(), rtols.end()) / 100);
+      s.reference_rtol.value_or(any_fixed ? std::min(smallest_rtol / 100, 1e-12) : smallest_rtol / 100);
   if (!(reference_rtol > 1e-14))
     throw InputError(fmt::format("the reference rtol {} is below CVODE's floor 1e-14", reference_rtol));
-  const std::vector<std::string> window_keys = {fmt::format("run.strain={}", toml_value_text(window)),
-                                                fmt::format("run.output_interval={}", toml_value_text(window / s.rows)),
-                                                fmt::format("run.snapshot_interval={}", toml_value_text(window)),
-                                                fmt::format("run.checkpoint_interval={}", toml_value_text(window))};
-  plan.points.push_back(
-      point("bdf", "reference", reference_rtol, window_keys,
-            {"integrator.rtol=" + toml_value_text(reference_rtol),
-             "integrator.atol=" + toml_value_text(reference_rtol * ratio), "integrator.rhs_tolerance=0"}));
+  const std::vector<std::string> window_keys = {
+      fmt::format("run.strain={}", toml_value_text(plan.window)),
+      fmt::format("run.output_interval={}", toml_value_text(plan.row_spacing)),
+      fmt::format("run.snapshot_interval={}", toml_value_text(plan.window)),
+      fmt::format("run.checkpoint_interval={}", toml_value_text(plan.window))};
+  // Exact force-balance solves (rhs_tolerance = 0: factor every RHS) in the reference, its check
+  // and the fixed-step runs: the PCG residual (1e-8 by default) floored their errors at ~3e-10.
+  const std::string exact_solves = "integrator.rhs_tolerance=0";
+  for (const double r : {reference_rtol, kReferenceCheckFactor * reference_rtol})
+    plan.points.push_back(point("bdf", plan.points.empty() ? "reference" : "reference-check", r, window_keys,
+                                {"integrator.rtol=" + toml_value_text(r),
+                                 "integrator.atol=" + toml_value_text(r * ratio), exact_solves}));
   for (const auto& m : s.methods) {
     if (is_adaptive(m))
       for (double r : rtols)
@@ -222,7 +309,7 @@ ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& 
                   {"integrator.rtol=" + toml_value_text(r), "integrator.atol=" + toml_value_text(r * ratio)}));
     else
       for (double dt : dts)
-        plan.points.push_back(point(m, "dt", dt, window_keys, {"integrator.dt=" + toml_value_text(dt)}));
+        plan.points.push_back(point(m, "dt", dt, window_keys, {"integrator.dt=" + toml_value_text(dt), exact_solves}));
   }
   return plan;
 }
@@ -270,6 +357,7 @@ ConvergenceAnalysis analyse_convergence(const ConvergencePlan& plan, const std::
   a.phi = ref.record ? ref.record->initial.volume_fraction() : nan;
   a.have_reference = ref.record && a.points[0].status == "finished" && final_snapshot(*ref.record);
   if (a.have_reference) measure_against_reference(runs, a);
+  estimate_reference_error(plan, a);
   for (const auto& m : plan.methods) {
     a.orders.push_back(observed_order(plan, m, a));
     if (is_adaptive(m) || !a.have_reference) continue;
@@ -288,7 +376,7 @@ ConvergenceAnalysis analyse_convergence(const ConvergencePlan& plan, const std::
     for (double target : plan.target_errors) per.push_back(cost_at_error(pts, target, plan.window));
     a.costs.push_back(per);
   }
-  for (std::size_t k = 1; k < a.points.size(); ++k) a.failed += a.points[k].status != "finished";
+  for (std::size_t k = 1; k < a.points.size(); ++k) a.failed += a.points[k].status != "finished";  // check included
   return a;
 }
 

@@ -30,6 +30,8 @@ CsvTable convergence_table(const ConvergencePlan& plan, const ConvergenceAnalysi
     csv.set("position_error_rms", t.position_rms);
     csv.set("position_error_max", t.position_max);
     csv.set("local_order", t.local_order);
+    csv.set("in_fit", t.in_fit ? 1.0 : 0.0);
+    csv.set("excluded_because", t.excluded_because);
     csv.set("wall_seconds", t.wall);
     csv.set("wall_seconds_per_strain", t.wall / plan.window);
     csv.set("rhs_evals", t.rhs);
@@ -67,7 +69,14 @@ nlohmann::json cost_json(const CostAtError& c) {
 void add_measurements(const ConvergencePlan& plan, const ConvergenceAnalysis& a, nlohmann::json& result) {
   nlohmann::json orders = nlohmann::json::object(), position_orders = nlohmann::json::object();
   nlohmann::json costs = nlohmann::json::object(), richardson = nlohmann::json::array(), wp = nlohmann::json::array();
+  nlohmann::json fits = nlohmann::json::object();
   for (std::size_t m = 0; m < plan.methods.size(); ++m) {
+    const ObservedOrder& o = a.orders[m];
+    fits[plan.methods[m]] = {{"eta_order", json_number(o.eta)},
+                             {"position_order", json_number(o.position)},
+                             {"points_fitted", o.fitted},
+                             {"points_excluded", o.excluded},
+                             {"asymptotic", o.adaptive ? nlohmann::json(nullptr) : nlohmann::json(o.asymptotic)}};
     orders[plan.methods[m]] = json_number(a.orders[m].eta);
     position_orders[plan.methods[m]] = json_number(a.orders[m].position);
     nlohmann::json per = nlohmann::json::array();
@@ -77,14 +86,22 @@ void add_measurements(const ConvergencePlan& plan, const ConvergenceAnalysis& a,
   for (const RichardsonCheck& r : a.richardson) richardson.push_back(richardson_json(r));
   for (std::size_t k = 1; k < plan.points.size(); ++k) {
     const ConvergenceMeasurement& t = a.points[k];
+    if (plan.points[k].kind == "reference-check") continue;  // in "reference"
     wp.push_back({{"method", plan.points[k].method},
                   {"tolerance_or_dt", plan.points[k].parameter},
                   {"error", json_number(t.eta_error)},
                   {"position_error", json_number(t.position_rms)},
                   {"wall_seconds", json_number(t.wall)},
                   {"rhs_evals", json_number(t.rhs)},
+                  {"in_fit", t.in_fit},
+                  {"excluded_because", t.excluded_because},
                   {"status", t.status}});
   }
+  result["fits"] = fits;
+  result["fit_rules"] = {{"asymptotic_error", kAsymptoticError},
+                         {"floor_factor", kFloorFactor},
+                         {"order_margin", kOrderMargin},
+                         {"reference_check_factor", kReferenceCheckFactor}};
   result["orders"] = orders;
   result["position_orders"] = position_orders;
   result["work_precision"] = wp;
@@ -102,9 +119,26 @@ nlohmann::json convergence_json(const ConvergencePlan& plan, const ConvergenceAn
   result["phi"] = a.phi;
   result["strain_window"] = plan.window;
   result["atol_ratio"] = plan.atol_ratio;
-  result["reference"] = {
-      {"method", "bdf"},      {"rtol", plan.reference_rtol}, {"atol", plan.reference_rtol * plan.atol_ratio},
-      {"status", ref.status}, {"wall_seconds", ref.wall},    {"rhs_evals", ref.rhs}};
+  result["row_spacing"] = plan.row_spacing;
+  result["plan_notes"] = plan.notes;
+  result["reference"] = {{"method", "bdf"},
+                         {"rtol", plan.reference_rtol},
+                         {"atol", plan.reference_rtol * plan.atol_ratio},
+                         {"rhs_tolerance", 0},
+                         {"status", ref.status},
+                         {"wall_seconds", ref.wall},
+                         {"rhs_evals", ref.rhs},
+                         {"eta_error_estimate", json_number(a.reference_eta_error)},
+                         {"position_error_estimate", json_number(a.reference_position_error)},
+                         {"eta_floor", json_number(a.eta_floor())},
+                         {"position_floor", json_number(a.position_floor())}};
+  for (std::size_t k = 1; k < plan.points.size(); ++k)
+    if (plan.points[k].kind == "reference-check")
+      result["reference"]["check"] = {{"rtol", plan.points[k].parameter},
+                                      {"status", a.points[k].status},
+                                      {"eta_error", json_number(a.points[k].eta_error)},
+                                      {"position_error", json_number(a.points[k].position_rms)},
+                                      {"wall_seconds", json_number(a.points[k].wall)}};
   add_measurements(plan, a, result);
   return result;
 }
@@ -131,6 +165,28 @@ std::string cost_sentence(const ConvergencePlan& plan, const ConvergenceAnalysis
   return fmt::format("Wall seconds per unit strain {}.", fmt::join(cost_text, "; "));
 }
 
+// The reference's own error, from its check run, and the floor it sets.
+std::string reference_error_sentence(const ConvergenceAnalysis& a) {
+  if (!std::isfinite(a.reference_eta_error)) return "The reference's own error is unknown (its check did not finish). ";
+  return fmt::format(
+      "The reference's own error (BDF at {:g}x its rtol, over {:g}) is {} in η_r and {} a1 in positions: "
+      "errors below {}x that are at the reference floor. ",
+      kReferenceCheckFactor, kReferenceCheckFactor, number(a.reference_eta_error, 2),
+      number(a.reference_position_error, 2), kFloorFactor);
+}
+
+// "Left out of the fit: euler dt 2.5e-4 (why); ...", or nothing.
+std::string excluded_sentence(const ConvergencePlan& plan, const ConvergenceAnalysis& a) {
+  std::vector<std::string> out;
+  for (std::size_t k = 1; k < plan.points.size(); ++k)
+    if (!a.points[k].excluded_because.empty())
+      out.push_back(fmt::format("{} {} {:g} ({})", plan.points[k].method, plan.points[k].kind, plan.points[k].parameter,
+                                a.points[k].excluded_because));
+  std::string text = out.empty() ? std::string() : fmt::format("Left out of the fits: {}. ", fmt::join(out, "; "));
+  for (const std::string& note : plan.notes) text += fmt::format("Plan: {}. ", note);
+  return text;
+}
+
 std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAnalysis& a,
                                 const std::string& case_name) {
   const ConvergenceMeasurement& ref = a.points.front();
@@ -152,14 +208,16 @@ std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAn
         "the reference is {}. ",
         a.best_method, a.reference_confirmed ? "much closer to" : "no closer to", number(a.best_ratio, 2),
         a.reference_confirmed ? "confirmed" : "NOT confirmed (tighten --reference-rtol)");
+  text += reference_error_sentence(a);
   std::vector<std::string> order_text;
   for (const ObservedOrder& o : a.orders)
-    order_text.push_back(
-        fmt::format("{} {}{}{}", o.method, number(o.eta, 3), o.adaptive ? " (error ∝ rtol^slope)" : "",
-                    o.excluded ? fmt::format(" ({} run(s) with η_r error > 10 % left out of the fit)", o.excluded)
-                               : std::string()));
+    order_text.push_back(fmt::format("{} {} (positions {}; {} of {} runs fitted{}){}", o.method, number(o.eta, 3),
+                                     number(o.position, 3), o.fitted, o.fitted + o.excluded,
+                                     o.adaptive ? ", error ∝ rtol^slope" : "",
+                                     o.adaptive || o.asymptotic ? "" : " NOT in the asymptotic range"));
   text += fmt::format("Observed orders (slope of log η_r-series error against log dt or log rtol): {}. ",
                       fmt::join(order_text, ", "));
+  text += excluded_sentence(plan, a);
   text += cost_sentence(plan, a);
   if (a.failed)
     text += fmt::format(" {} of {} runs did not finish (unstable or too loose: see study.csv).", a.failed,

@@ -63,7 +63,100 @@ StudyRun euler_run(double dt) {
   return study_run("euler", r);
 }
 
+// A fixed-step run at dt with these η_r and position errors against the reference of
+// exact_first_order_errors_give_order_one (η_r = 2, one sphere at (1, 1, 1)).
+StudyRun run_with_errors(const std::string& method, double dt, double eta_error, double position_error) {
+  RunRecord r = record({0, 0.5, 1}, {{"viscosity", std::vector<double>(3, 2 * (1 + eta_error))}});
+  r.snapshots = {snapshot(1, {Vec3(1 + position_error, 1, 1)})};
+  r.initial = r.snapshots.front().configuration;
+  r.stats.wall_seconds = 1e-5 / dt;
+  r.stats.rhs_evals = static_cast<long>(std::lround(1 / dt));
+  return study_run(method, r);
+}
+
+RunRecord exact_reference() {
+  RunRecord reference = record({0, 0.5, 1}, {{"viscosity", {2, 2, 2}}});
+  reference.snapshots = {snapshot(1, {Vec3(1, 1, 1)})};
+  reference.initial = reference.snapshots.front().configuration;
+  return reference;
+}
+
 }  // namespace
+
+TEST(ConvergencePlan, default_steps_divide_the_row_spacing_and_user_steps_are_snapped_to_divide_it) {
+  std::vector<std::string> notes;
+  const double rows = 2.5e-4;  // the n = 200 case: strain 0.005 over 20 rows
+  const std::vector<double> steps = fixed_steps("", rows, notes);
+  EXPECT_EQ(steps, (std::vector<double>{2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5, 1.5625e-5}));
+  for (double dt : steps) EXPECT_NEAR(rows / dt, std::round(rows / dt), 1e-9) << dt;
+  EXPECT_TRUE(notes.empty());
+  // The old default 4e-4:2.5e-5: 4e-4 and 2e-4 and 1e-4 would be cut at every row (steps of mixed sizes).
+  const std::vector<double> snapped = fixed_steps("4e-4:2.5e-5", rows, notes);
+  ASSERT_EQ(snapped.size(), 5u);
+  EXPECT_DOUBLE_EQ(snapped[0], 2.5e-4);
+  EXPECT_DOUBLE_EQ(snapped[1], 1.25e-4);
+  EXPECT_DOUBLE_EQ(snapped[2], 2.5e-4 / 3);
+  EXPECT_DOUBLE_EQ(snapped[3], 5e-5);
+  EXPECT_DOUBLE_EQ(snapped[4], 2.5e-5);
+  EXPECT_EQ(notes.size(), 3u) << "4e-4, 2e-4 and 1e-4 are snapped, 5e-5 and 2.5e-5 divide the rows";
+  notes.clear();
+  EXPECT_EQ(fixed_steps("5e-4,2.5e-4", rows, notes), (std::vector<double>{2.5e-4})) << "a step snapped onto another is run once";
+}
+
+TEST(ConvergenceAnalysis, points_at_the_reference_floor_are_left_out_of_the_fit_and_say_why) {
+  ConvergencePlan plan;
+  plan.window = 1;
+  plan.methods = {"euler"};
+  plan.points = {convergence_point("reference", "reference", 1e-12),
+                 convergence_point("reference-check", "reference-check", 1e-11)};
+  std::vector<StudyRun> runs = {study_run("reference", exact_reference()),
+                                run_with_errors("reference-check", 1, 2e-3, 1e-6)};
+  // Exact first-order errors 0.1 dt; the check's 2e-3 puts the reference's own error at 2e-4 and the floor at 2e-3.
+  for (double dt : {0.1, 0.05, 0.025, 0.0125, 0.00625}) {
+    plan.points.push_back(convergence_point("euler", "dt", dt));
+    runs.push_back(run_with_errors("euler", dt, 0.1 * dt, dt));
+  }
+  const ConvergenceAnalysis a = analyse_convergence(plan, runs);
+  EXPECT_NEAR(a.reference_eta_error, 2e-4, 1e-12);
+  EXPECT_NEAR(a.eta_floor(), 2e-3, 1e-12);
+  for (std::size_t k = 2; k < 5; ++k) EXPECT_TRUE(a.points[k].in_fit) << k << a.points[k].excluded_because;
+  for (std::size_t k = 5; k < 7; ++k) {
+    EXPECT_FALSE(a.points[k].in_fit) << k;
+    EXPECT_EQ(a.points[k].excluded_because.rfind("reference floor", 0), 0u) << a.points[k].excluded_because;
+  }
+  EXPECT_EQ(a.orders[0].fitted, 3);
+  EXPECT_EQ(a.orders[0].excluded, 2);
+  EXPECT_NEAR(a.orders[0].eta, 1.0, 1e-9);
+  EXPECT_TRUE(a.orders[0].asymptotic);
+}
+
+TEST(ConvergenceAnalysis, ends_whose_local_order_drifts_from_the_nominal_one_are_trimmed) {
+  ConvergencePlan plan;
+  plan.window = 1;
+  plan.methods = {"predictor-corrector"};
+  plan.points = {convergence_point("reference", "reference", 1e-12)};
+  std::vector<StudyRun> runs = {study_run("reference", exact_reference())};
+  // Second order 0.1 dt² except a pre-asymptotic coarse point (local order 0.5 to the next)
+  // and a fine point flattened by something the check did not see (local order 0.2).
+  const std::vector<std::pair<double, double>> errors = {
+      {0.16, 0.1 * 0.08 * 0.08 * std::sqrt(2.0)}, {0.08, 0.1 * 0.08 * 0.08}, {0.04, 0.1 * 0.04 * 0.04},
+      {0.02, 0.1 * 0.02 * 0.02},                  {0.01, 0.1 * 0.01 * 0.01}, {0.005, 0.1 * 0.01 * 0.01 / std::pow(2.0, 0.2)}};
+  for (const auto& [dt, e] : errors) {
+    plan.points.push_back(convergence_point("predictor-corrector", "dt", dt));
+    runs.push_back(run_with_errors("predictor-corrector", dt, e, 10 * e));
+  }
+  const ConvergenceAnalysis a = analyse_convergence(plan, runs);
+  EXPECT_FALSE(a.points[1].in_fit);
+  EXPECT_NE(a.points[1].excluded_because.find("outside the asymptotic range"), std::string::npos);
+  EXPECT_FALSE(a.points[6].in_fit);
+  EXPECT_NE(a.points[6].excluded_because.find("outside the asymptotic range"), std::string::npos);
+  for (std::size_t k = 2; k < 6; ++k) EXPECT_TRUE(a.points[k].in_fit) << k << a.points[k].excluded_because;
+  EXPECT_NEAR(a.orders[0].eta, 2.0, 1e-9);
+  EXPECT_NEAR(a.orders[0].position, 2.0, 1e-9);
+  EXPECT_TRUE(a.orders[0].asymptotic);
+  // Without the check run the floor is unknown, and no point is left out for it.
+  EXPECT_TRUE(std::isnan(a.eta_floor()));
+}
 
 TEST(ConvergenceAnalysis, exact_first_order_errors_give_order_one_and_a_confirmed_reference) {
   ConvergencePlan plan;

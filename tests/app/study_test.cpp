@@ -99,6 +99,44 @@ TEST(ConvergenceStudy, measures_the_orders_of_every_method_on_a_smooth_case) {
   EXPECT_EQ(again["orders"], j["orders"]);
 }
 
+// The default plan: steps from the row spacing down by halving (none cut at a row) and exact
+// force-balance solves give the nominal orders at every point; a loose reference floors the
+// finest predictor-corrector runs, which the study leaves out of the fit and says so.
+TEST(ConvergenceStudy, default_steps_give_orders_one_and_two_and_floor_points_are_left_out) {
+  const fs::path dir = oobleck::testing::temp_dir("study_convergence_default_steps");
+  ConvergenceStudy s;
+  s.options = options(oobleck::testing::write_smooth_case(dir), dir / "out");
+  s.methods = {"euler", "predictor-corrector"};
+  s.rows = 10;  // row spacing 0.01
+  const nlohmann::json j = run_convergence_study(s);
+  EXPECT_EQ(j.at("exit_code"), 0) << j.dump(2);
+  EXPECT_NEAR(at(j["orders"], "euler"), 1.0, 0.05);
+  EXPECT_NEAR(at(j["orders"], "predictor-corrector"), 2.0, 0.05);
+  ASSERT_EQ(j.at("work_precision").size(), 10u);
+  for (const auto& p : j["work_precision"]) {
+    const double steps_per_row = 0.01 / p.at("tolerance_or_dt").get<double>();
+    EXPECT_NEAR(steps_per_row, std::round(steps_per_row), 1e-9);
+    EXPECT_TRUE(p.at("in_fit").get<bool>()) << p.dump();
+  }
+  EXPECT_TRUE(j["fits"]["predictor-corrector"].at("asymptotic").get<bool>());
+  EXPECT_EQ(j["reference"].at("rhs_tolerance"), 0);
+  EXPECT_GT(at(j["reference"], "eta_error_estimate"), 0);
+
+  ConvergenceStudy loose = s;
+  loose.options.out_dir = dir / "loose";
+  loose.reference_rtol = 1e-6;
+  const nlohmann::json l = run_convergence_study(loose);
+  int floored = 0;
+  for (const auto& p : l["work_precision"])
+    floored += p.at("excluded_because").get<std::string>().rfind("reference floor", 0) == 0;
+  EXPECT_GT(floored, 0) << l["work_precision"].dump(2);
+  EXPECT_NE(l.at("summary").get<std::string>().find("reference floor"), std::string::npos) << l["summary"];
+  std::ifstream csv(dir / "loose" / "study.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("excluded_because"), std::string::npos);
+  EXPECT_NE(text.find("reference floor"), std::string::npos);
+}
+
 TEST(StiffnessStudy, contact_overlaps_fall_as_one_over_kn_and_the_hard_sphere_viscosity_stays) {
   const fs::path dir = oobleck::testing::temp_dir("study_stiffness");
   StiffnessStudy s;

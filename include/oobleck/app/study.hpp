@@ -42,8 +42,8 @@ struct ConvergenceStudy {
   StudyOptions options;
   std::vector<std::string> methods = every_integrator_name();  // adaptive rows by rtol, fixed-step rows by dt
   std::string rtol = "1e-3:1e-8";                              // a:b = every decade from a to b; or a list "1e-3,1e-5"
-  std::string dt = "4e-4:2.5e-5";                              // a:b = halving from a down to b; or a list
-  std::optional<double> reference_rtol;                        // default: the smallest rtol / 100
+  std::string dt;  // empty: the row spacing halved 4 times; a:b = halving from a to b; or a list (snapped to divide the rows)
+  std::optional<double> reference_rtol;  // default: the smallest rtol / 100, at most 1e-12 with fixed-step methods
   std::optional<double> atol_ratio;                            // atol = ratio × rtol (default: the case's atol/rtol)
   int rows = 20;                                               // time-series rows over the window (the η_r series)
   std::vector<double> target_errors = {1e-2, 1e-3};            // cost per unit strain at these η_r errors
