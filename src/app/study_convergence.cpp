@@ -297,7 +297,8 @@ ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& 
   // Exact force-balance solves (rhs_tolerance = 0: factor every RHS) in the reference, its check
   // and the fixed-step runs: the PCG residual (1e-8 by default) floored their errors at ~3e-10.
   const std::string exact_solves = "integrator.rhs_tolerance=0";
-  for (const double r : {reference_rtol, kReferenceCheckFactor * reference_rtol})
+  const double check_rtol = std::stod(fmt::format("{:.12g}", kReferenceCheckFactor * reference_rtol));
+  for (const double r : {reference_rtol, check_rtol})
     plan.points.push_back(point("bdf", plan.points.empty() ? "reference" : "reference-check", r, window_keys,
                                 {"integrator.rtol=" + toml_value_text(r),
                                  "integrator.atol=" + toml_value_text(r * ratio), exact_solves}));

@@ -169,8 +169,8 @@ std::string cost_sentence(const ConvergencePlan& plan, const ConvergenceAnalysis
 std::string reference_error_sentence(const ConvergenceAnalysis& a) {
   if (!std::isfinite(a.reference_eta_error)) return "The reference's own error is unknown (its check did not finish). ";
   return fmt::format(
-      "The reference's own error (BDF at {:g}x its rtol, over {:g}) is {} in η_r and {} a1 in positions: "
-      "errors below {}x that are at the reference floor. ",
+      "The reference's own error (that of BDF at {:g}x its rtol, over {:g}) is {} in η_r and {} a1 in "
+      "positions: errors below {}x that are at the reference floor. ",
       kReferenceCheckFactor, kReferenceCheckFactor, number(a.reference_eta_error, 2),
       number(a.reference_position_error, 2), kFloorFactor);
 }
@@ -214,7 +214,9 @@ std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAn
     order_text.push_back(fmt::format("{} {} (positions {}; {} of {} runs fitted{}){}", o.method, number(o.eta, 3),
                                      number(o.position, 3), o.fitted, o.fitted + o.excluded,
                                      o.adaptive ? ", error ∝ rtol^slope" : "",
-                                     o.adaptive || o.asymptotic ? "" : " NOT in the asymptotic range"));
+                                     o.fitted < 2   ? " (fewer than two runs to fit: tighten --reference-rtol)"
+                                     : o.adaptive || o.asymptotic ? ""
+                                                                  : " NOT in the asymptotic range"));
   text += fmt::format("Observed orders (slope of log η_r-series error against log dt or log rtol): {}. ",
                       fmt::join(order_text, ", "));
   text += excluded_sentence(plan, a);
