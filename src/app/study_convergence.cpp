@@ -30,7 +30,8 @@ ConvergencePoint point(const std::string& method, const std::string& kind, doubl
   p.method = reference ? kind : method;
   p.kind = kind;
   p.parameter = parameter;
-  p.run.name = reference ? fmt::format("{}-bdf-rtol{:g}", kind, parameter) : fmt::format("{}-{}{:g}", method, kind, parameter);
+  p.run.name =
+      reference ? fmt::format("{}-bdf-rtol{:g}", kind, parameter) : fmt::format("{}-{}{:g}", method, kind, parameter);
   p.run.overrides = window_keys;
   p.run.overrides.push_back("integrator.method=" + method);
   p.run.overrides.insert(p.run.overrides.end(), keys.begin(), keys.end());
@@ -95,8 +96,8 @@ std::string pointwise_exclusion(const ConvergenceMeasurement& t, const Convergen
     return fmt::format("η_r error {:.3g} above {:g} % (unstable or far from asymptotic)", t.eta_error,
                        100 * kAsymptoticError);
   if (t.eta_error < a.eta_floor())
-    return fmt::format("reference floor: η_r error {:.3g} within {:g}x the reference's own error {:.3g}",
-                       t.eta_error, kFloorFactor, a.reference_eta_error);
+    return fmt::format("reference floor: η_r error {:.3g} within {:g}x the reference's own error {:.3g}", t.eta_error,
+                       kFloorFactor, a.reference_eta_error);
   if (t.position_rms < a.position_floor())
     return fmt::format("reference floor: position error {:.3g} within {:g}x the reference's own error {:.3g}",
                        t.position_rms, kFloorFactor, a.reference_position_error);
@@ -117,9 +118,9 @@ void trim_to_asymptotic_range(const ConvergencePlan& plan, int nominal, std::vec
     const std::size_t k = at_coarse ? kept.front() : kept.back();
     const double q = at_coarse ? local_order_between(plan, a, kept[0], kept[1])
                                : local_order_between(plan, a, kept[kept.size() - 2], kept.back());
-    a.points[k].excluded_because = fmt::format(
-        "outside the asymptotic range: local order {:.3f} to its {} neighbour, nominal {} (margin {:g})", q,
-        at_coarse ? "finer" : "coarser", nominal, kOrderMargin);
+    a.points[k].excluded_because =
+        fmt::format("outside the asymptotic range: local order {:.3f} to its {} neighbour, nominal {} (margin {:g})", q,
+                    at_coarse ? "finer" : "coarser", nominal, kOrderMargin);
     if (at_coarse)
       kept.erase(kept.begin());
     else
@@ -135,7 +136,8 @@ ObservedOrder observed_order(const ConvergencePlan& plan, const std::string& m, 
   order.method = m;
   order.adaptive = is_adaptive(m);
   std::vector<std::size_t> pts = points_of(plan, m);
-  for (std::size_t k = 1; k < pts.size(); ++k) a.points[pts[k]].local_order = local_order_between(plan, a, pts[k - 1], pts[k]);
+  for (std::size_t k = 1; k < pts.size(); ++k)
+    a.points[pts[k]].local_order = local_order_between(plan, a, pts[k - 1], pts[k]);
   std::vector<std::size_t> kept;
   for (std::size_t k : pts) {
     ConvergenceMeasurement& t = a.points[k];
@@ -252,8 +254,9 @@ std::vector<double> fixed_steps(const std::string& text, double row_spacing, std
     double step = dt;
     if (!(whole >= 1 && std::abs(per_row - whole) <= 1e-9 * per_row)) {
       step = row_spacing / std::ceil(per_row * (1 - 1e-9));
-      notes.push_back(fmt::format("--dt {:g} does not divide the row spacing {:g} (each row would cut a step): {:g} used",
-                                  dt, row_spacing, step));
+      notes.push_back(
+          fmt::format("--dt {:g} does not divide the row spacing {:g} (each row would cut a step): {:g} used", dt,
+                      row_spacing, step));
     }
     if (std::none_of(steps.begin(), steps.end(), [&](double s) { return std::abs(s - step) <= 1e-9 * step; }))
       steps.push_back(step);
@@ -299,9 +302,9 @@ ConvergencePlan plan_convergence(const ConvergenceStudy& s, const StudyContext& 
   const std::string exact_solves = "integrator.rhs_tolerance=0";
   const double check_rtol = std::stod(fmt::format("{:.12g}", kReferenceCheckFactor * reference_rtol));
   for (const double r : {reference_rtol, check_rtol})
-    plan.points.push_back(point("bdf", plan.points.empty() ? "reference" : "reference-check", r, window_keys,
-                                {"integrator.rtol=" + toml_value_text(r),
-                                 "integrator.atol=" + toml_value_text(r * ratio), exact_solves}));
+    plan.points.push_back(point(
+        "bdf", plan.points.empty() ? "reference" : "reference-check", r, window_keys,
+        {"integrator.rtol=" + toml_value_text(r), "integrator.atol=" + toml_value_text(r * ratio), exact_solves}));
   for (const auto& m : s.methods) {
     if (is_adaptive(m))
       for (double r : rtols)

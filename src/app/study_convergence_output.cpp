@@ -214,7 +214,7 @@ std::string convergence_summary(const ConvergencePlan& plan, const ConvergenceAn
     order_text.push_back(fmt::format("{} {} (positions {}; {} of {} runs fitted{}){}", o.method, number(o.eta, 3),
                                      number(o.position, 3), o.fitted, o.fitted + o.excluded,
                                      o.adaptive ? ", error ∝ rtol^slope" : "",
-                                     o.fitted < 2   ? " (fewer than two runs to fit: tighten --reference-rtol)"
+                                     o.fitted < 2 ? " (fewer than two runs to fit: tighten --reference-rtol)"
                                      : o.adaptive || o.asymptotic ? ""
                                                                   : " NOT in the asymptotic range"));
   text += fmt::format("Observed orders (slope of log η_r-series error against log dt or log rtol): {}. ",

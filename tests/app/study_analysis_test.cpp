@@ -1,6 +1,7 @@
 // The studies' analysis steps on hand-made run records, no simulation: errors with a known
 // order give that order, the Richardson extrapolant of exact first-order data lands on the
-// reference, the cost at an error is interpolated on a known work-precision line, an exponential
+// reference, points at the reference floor or off the nominal order are left out of the fit (and
+// say why), the cost at an error is interpolated on a known work-precision line, an exponential
 // divergence gives its rate, a shifted steady mean is a disagreement, a √k_n viscosity a
 // stiffness-dependent branch.
 #include <gtest/gtest.h>
@@ -100,7 +101,8 @@ TEST(ConvergencePlan, default_steps_divide_the_row_spacing_and_user_steps_are_sn
   EXPECT_DOUBLE_EQ(snapped[4], 2.5e-5);
   EXPECT_EQ(notes.size(), 3u) << "4e-4, 2e-4 and 1e-4 are snapped, 5e-5 and 2.5e-5 divide the rows";
   notes.clear();
-  EXPECT_EQ(fixed_steps("5e-4,2.5e-4", rows, notes), (std::vector<double>{2.5e-4})) << "a step snapped onto another is run once";
+  EXPECT_EQ(fixed_steps("5e-4,2.5e-4", rows, notes), (std::vector<double>{2.5e-4}))
+      << "a step snapped onto another is run once";
 }
 
 TEST(ConvergenceAnalysis, points_at_the_reference_floor_are_left_out_of_the_fit_and_say_why) {
@@ -138,9 +140,12 @@ TEST(ConvergenceAnalysis, ends_whose_local_order_drifts_from_the_nominal_one_are
   std::vector<StudyRun> runs = {study_run("reference", exact_reference())};
   // Second order 0.1 dt² except a pre-asymptotic coarse point (local order 0.5 to the next)
   // and a fine point flattened by something the check did not see (local order 0.2).
-  const std::vector<std::pair<double, double>> errors = {
-      {0.16, 0.1 * 0.08 * 0.08 * std::sqrt(2.0)}, {0.08, 0.1 * 0.08 * 0.08}, {0.04, 0.1 * 0.04 * 0.04},
-      {0.02, 0.1 * 0.02 * 0.02},                  {0.01, 0.1 * 0.01 * 0.01}, {0.005, 0.1 * 0.01 * 0.01 / std::pow(2.0, 0.2)}};
+  const std::vector<std::pair<double, double>> errors = {{0.16, 0.1 * 0.08 * 0.08 * std::sqrt(2.0)},
+                                                         {0.08, 0.1 * 0.08 * 0.08},
+                                                         {0.04, 0.1 * 0.04 * 0.04},
+                                                         {0.02, 0.1 * 0.02 * 0.02},
+                                                         {0.01, 0.1 * 0.01 * 0.01},
+                                                         {0.005, 0.1 * 0.01 * 0.01 / std::pow(2.0, 0.2)}};
   for (const auto& [dt, e] : errors) {
     plan.points.push_back(convergence_point("predictor-corrector", "dt", dt));
     runs.push_back(run_with_errors("predictor-corrector", dt, e, 10 * e));

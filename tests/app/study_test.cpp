@@ -1,5 +1,6 @@
 // The studies on tiny systems: measured orders (Euler 1, predictor-corrector 2, backward
-// Euler 1, BDF error shrinking with rtol) on a smooth case, contact overlaps ∝ 1/k_n on a
+// Euler 1, BDF error shrinking with rtol; with the default steps 1 and 2 within 0.05, a loose
+// reference's floor points left out) on a smooth case, contact overlaps ∝ 1/k_n on a
 // pair pushed into contact, agreement of two integrators, and the files and JSON they write.
 #include <gtest/gtest.h>
 

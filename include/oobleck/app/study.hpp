@@ -42,11 +42,12 @@ struct ConvergenceStudy {
   StudyOptions options;
   std::vector<std::string> methods = every_integrator_name();  // adaptive rows by rtol, fixed-step rows by dt
   std::string rtol = "1e-3:1e-8";                              // a:b = every decade from a to b; or a list "1e-3,1e-5"
-  std::string dt;  // empty: the row spacing halved 4 times; a:b = halving from a to b; or a list (snapped to divide the rows)
-  std::optional<double> reference_rtol;  // default: the smallest rtol / 100, at most 1e-12 with fixed-step methods
-  std::optional<double> atol_ratio;                            // atol = ratio × rtol (default: the case's atol/rtol)
-  int rows = 20;                                               // time-series rows over the window (the η_r series)
-  std::vector<double> target_errors = {1e-2, 1e-3};            // cost per unit strain at these η_r errors
+  std::string dt;                                              // a:b halving, or a list; empty: the row spacing
+                                                               // and 4 halvings (steps snapped to divide the rows)
+  std::optional<double> reference_rtol;              // default: smallest rtol / 100, ≤ 1e-12 with fixed steps
+  std::optional<double> atol_ratio;                  // atol = ratio × rtol (default: the case's atol/rtol)
+  int rows = 20;                                     // time-series rows over the window (the η_r series)
+  std::vector<double> target_errors = {1e-2, 1e-3};  // cost per unit strain at these η_r errors
 };
 
 // The steady state against k_n (k_t scaled with it): η_r, overlaps, contacts, friction.

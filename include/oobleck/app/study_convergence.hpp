@@ -74,8 +74,8 @@ struct ObservedOrder {
   std::string method;
   bool adaptive = false;
   double eta = ConvergenceMeasurement::unknown, position = ConvergenceMeasurement::unknown;
-  int excluded = 0;  // runs with an error left out of the fit (each point says why)
-  int fitted = 0;    // runs in the fit
+  int excluded = 0;         // runs with an error left out of the fit (each point says why)
+  int fitted = 0;           // runs in the fit
   bool asymptotic = false;  // fixed step: every local order in the fit within kOrderMargin of nominal
 };
 
@@ -101,10 +101,11 @@ struct CostAtError {
 struct ConvergenceAnalysis {
   std::size_t n = 0;  // particles and volume fraction of the reference run
   double phi = ConvergenceMeasurement::unknown;
-  bool have_reference = false;                  // the reference finished with a final snapshot
+  bool have_reference = false;  // the reference finished with a final snapshot
   // The reference's own error (the check's error / kReferenceCheckFactor; NaN without a check)
   // and the floor below which a point's error is not trusted (kFloorFactor times it).
-  double reference_eta_error = ConvergenceMeasurement::unknown, reference_position_error = ConvergenceMeasurement::unknown;
+  double reference_eta_error = ConvergenceMeasurement::unknown,
+         reference_position_error = ConvergenceMeasurement::unknown;
   double eta_floor() const { return kFloorFactor * reference_eta_error; }
   double position_floor() const { return kFloorFactor * reference_position_error; }
   std::vector<ConvergenceMeasurement> points;   // as plan.points
