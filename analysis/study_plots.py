@@ -18,8 +18,8 @@ How to read the figures:
                methods (slope 1 is an error proportional to the tolerance). Which methods
                are adaptive, their orders and colours come from study.json's "integrators"
                (the table `oobleck methods --json` prints): no method is named here.
-               Hollow rings: runs left out of the order fit (reference floor, outside the
-               asymptotic range; study.csv's excluded_because says why).
+               Hollow rings: runs left out of the order fit (reference floor, dash-dotted;
+               outside the asymptotic range; study.csv's excluded_because says why).
                (c), (d) work-precision: error against
                wall seconds and against RHS evaluations, one curve per method; lower left
                is better; dotted lines mark the target errors of the cost table.
@@ -140,6 +140,10 @@ def convergence(folder, rows, result):
     for order in sorted({table[m]["order"] for m in methods if m in table and not table[m]["adaptive"]} or {1, 2}):
         guide(a, fixed_x, fixed_y, order, f"slope {order}")
     guide(b, adapt_x, adapt_y, 1, "slope 1")
+    floor = result.get("reference", {}).get("eta_floor")
+    for ax in (a, b):
+        if isinstance(floor, (int, float)) and floor > 0 and ax.lines:
+            ax.axhline(floor, ls="-.", color="0.5", lw=0.8, label="reference floor (η_r)")
     a.set_xlabel("fixed strain step dt")
     b.set_xlabel("relative tolerance rtol")
     for ax in (a, b):
