@@ -14,7 +14,7 @@
 # Usage: bench/convergence_dst.sh [BUILD_DIR] [extra `oobleck study convergence` options]
 #   BUILD_DIR defaults to build/. Environment: STRAIN (default 0.02), OUT (default
 #   out/bench-convergence-dst), JOBS (default 1: timings are fair only with one run per core),
-#   RTOL (default 1e-2:1e-8), DT (default 4e-3:3.125e-5), REFERENCE_RTOL (default 1e-10),
+#   RTOL (default 1e-2:1e-8), DT (default 1e-3:3.125e-5, halvings of the row spacing), REFERENCE_RTOL (default 1e-10),
 #   INITIAL (a run.h5 to start from, e.g. a thickened state from integrators_bench's
 #   pre-shear; default: the LF_DEM configuration itself).
 #   Finished runs are reused: delete OUT (or pass --rerun) to measure again.
@@ -53,4 +53,4 @@ initial=()
 [ -n "${INITIAL:-}" ] && initial=(--initial "$INITIAL")
 exec "$oobleck" study convergence "$case_file" --out "$out" --jobs "${JOBS:-1}" --strain "$strain" \
   --methods bdf,bdf-dae,predictor-corrector,euler,backward-euler "${initial[@]}" \
-  --rtol "${RTOL:-1e-2:1e-8}" --dt "${DT:-4e-3:3.125e-5}" --reference-rtol "${REFERENCE_RTOL:-1e-10}" --rows 5 "$@"
+  --rtol "${RTOL:-1e-2:1e-8}" --dt "${DT:-1e-3:3.125e-5}" --reference-rtol "${REFERENCE_RTOL:-1e-10}" --rows 5 "$@"
