@@ -65,6 +65,20 @@ target_link_libraries(oobleck_core
   PRIVATE oobleck_warnings)
 target_include_directories(oobleck_core SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 
+# Provenance (src/util/build_info.cpp): the commit, build type and compiler are written at
+# every build into one small generated header that only build_info.cpp includes, rewritten only
+# when they change, so a commit recompiles that one file and leaves every other cached.
+set(OOBLECK_BUILD_INFO_HEADER ${CMAKE_BINARY_DIR}/generated/oobleck_build_commit.hpp)
+add_custom_target(oobleck_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${OOBLECK_BUILD_INFO_HEADER}
+          -DBUILD_TYPE=$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},$<CONFIG>>
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${OOBLECK_BUILD_INFO_HEADER}
+  COMMENT "Describing the source commit")
+add_dependencies(oobleck_core oobleck_build_commit)
+set_source_files_properties(src/util/build_info.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
+
 add_executable(oobleck src/app/main.cpp)
 target_link_libraries(oobleck PRIVATE oobleck_core oobleck_warnings)
 install(TARGETS oobleck RUNTIME DESTINATION bin)

@@ -185,6 +185,7 @@ int command_info(const InfoCommand& c) {
   nlohmann::json j = run_summary(r);
   const RunStatistics steady = run_statistics(r);
   j["checks"] = steady_checks(steady);
+  j["provenance"] = provenance_json(r.provenance);
   if (c.json) {
     std::cout << j.dump(2) << std::endl;
     return 0;
@@ -192,6 +193,7 @@ int command_info(const InfoCommand& c) {
   std::cout << fmt::format("{}: {} ({}), n = {}, phi = {:.4f}\n", c.run_file.string(), r.parameters.name.empty() ? "run" : r.parameters.name,
                            r.status, r.initial.size(), r.initial.volume_fraction());
   if (!r.diagnosis.empty()) std::cout << "  " << r.diagnosis << "\n";
+  std::cout << provenance_text(r.provenance);
   if (r.series.rows() == 0) return 0;
   std::cout << fmt::format("  strain {:.4g} of {:.4g}, {} rows, {} snapshots, checkpoint at {:.4g}\n",
                            r.series.column("strain").back() - r.start_strain, r.end_strain - r.start_strain,

@@ -10,6 +10,7 @@
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/io/provenance.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
@@ -262,6 +263,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   cap_solver_threads(solver_threads());
+  set_command_line(argc, argv);  // what every run file's provenance records
   install_interrupt_handlers();
   try {
     return run_parsed_command(cli);

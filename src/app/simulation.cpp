@@ -17,6 +17,7 @@
 #include "oobleck/stress/contact_network.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
+#include "oobleck/util/build_info.hpp"
 #include "oobleck/util/timer.hpp"
 #include "oobleck/app/case_settings.hpp"
 
@@ -95,6 +96,7 @@ Simulation::Simulation(const CaseParameters& p, const SimulationOptions& o) : op
   record_.end_strain = record_.start_strain + p.run.strain;
   problem_ = std::make_unique<Suspension>(record_.initial, settings_from_case(p));
   integrator_ = integrator_at_start(p.integrator, *problem_, record_.start_strain);
+  record_.provenance = Provenance{build_info(), {}};
   setup_series();
 }
 
@@ -138,6 +140,8 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   s->next_checkpoint_ = c.next_checkpoint;
   s->record_.status = "running";
   s->record_.diagnosis.clear();
+  // A file from before provenance: its history starts with this segment.
+  if (!s->record_.provenance) s->record_.provenance = Provenance{build_info(), {}};
   s->setup_series();
   return s;
 }
@@ -193,6 +197,14 @@ void Simulation::record_snapshot(double t) {
 void Simulation::record_checkpoint(double t, long next_output, long next_snapshot, long next_checkpoint) {
   // Re-initialize here in this run too, so a resumed run repeats it exactly.
   integrator_->restart();
+  Checkpoint c = checkpoint_here(t);
+  c.next_output = next_output;
+  c.next_snapshot = next_snapshot;
+  c.next_checkpoint = next_checkpoint;
+  record_.checkpoint = c;
+}
+
+Checkpoint Simulation::checkpoint_here(double t) const {
   const std::vector<double>& y = integrator_->state();
   Checkpoint c;
   c.strain = t;
@@ -203,10 +215,55 @@ void Simulation::record_checkpoint(double t, long next_output, long next_snapsho
   c.stats = current_stats();
   c.rows = record_.series.rows();
   c.snapshots = record_.snapshots.size();
-  c.next_output = next_output;
-  c.next_snapshot = next_snapshot;
-  c.next_checkpoint = next_checkpoint;
-  record_.checkpoint = c;
+  c.next_output = next_output_;
+  c.next_snapshot = next_snapshot_;
+  c.next_checkpoint = next_checkpoint_;
+  return c;
+}
+
+bool Simulation::checkpoint_at_step_allowed(double t) const {
+  const RunParameters& rp = record_.parameters.run;
+  const double t0 = record_.start_strain, tol = 1e-9 * std::max(rp.output_interval, 1e-6);
+  const double next_event = std::min({event_strain(t0, rp.output_interval, next_output_),
+                                      event_strain(t0, rp.snapshot_interval, next_snapshot_),
+                                      event_strain(t0, rp.checkpoint_interval, next_checkpoint_), record_.end_strain});
+  // Within the loop's tolerance of an event the resumed run would take that event as reached.
+  const bool past_saved = !record_.checkpoint || t > record_.checkpoint->strain + tol;
+  return past_saved && t < next_event - tol;
+}
+
+double Simulation::wall_seconds() const { return options_.wall_clock ? options_.wall_clock() : now_seconds(); }
+
+bool Simulation::wall_checkpoint_due() const {
+  const std::optional<double>& every = record_.parameters.run.checkpoint_wall;
+  return every && wall_seconds() - last_checkpoint_wall_ >= *every;
+}
+
+// The state reached between two events is checkpointed without re-initializing the integrator
+// (CheckpointDue leaves it as it was), so the run's own series does not depend on wall time.
+void Simulation::advance_between_events(double target) {
+  for (;;) {
+    try {
+      integrator_->advance(target);
+      return;
+    } catch (const CheckpointDue&) {
+      last_checkpoint_wall_ = wall_seconds();
+      const double t = integrator_->time();
+      if (!checkpoint_at_step_allowed(t)) continue;
+      record_.checkpoint = checkpoint_here(t);
+      save();
+    }
+  }
+}
+
+void Simulation::note_segment_progress() {
+  if (!record_.provenance || record_.provenance->segments.empty()) return;
+  record_.provenance->build = build_info();
+  RunSegment& s = record_.provenance->segments.back();
+  s.end_strain = std::max(s.start_strain, integrator_->time() - record_.start_strain);
+  s.wall_seconds = now_seconds() - wall_start_;
+  s.status = record_.status;
+  s.ended = record_.status == "running" ? std::string() : utc_timestamp();
 }
 
 IntegratorStats Simulation::current_stats() const {
@@ -218,6 +275,7 @@ IntegratorStats Simulation::current_stats() const {
 
 void Simulation::save() {
   record_.stats = current_stats();
+  note_segment_progress();
   if (!options_.write_file) return;
   write_run_file(options_.run_file, record_);
   saved_checkpoint_ = record_.checkpoint ? std::optional<double>(record_.checkpoint->strain) : std::nullopt;
@@ -269,6 +327,16 @@ double remaining_wall_seconds(double segment_start, double strain, double end_st
 int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
   segment_start_strain_ = integrator_->time();
+  last_checkpoint_wall_ = wall_seconds();
+  if (record_.provenance) record_.provenance->segments.push_back(begin_segment(segment_start_strain_ - record_.start_strain));
+  // Between steps: the tests' hook, then whether a wall-clock checkpoint is due (removed on the way out).
+  set_step_poll([this] {
+    if (options_.between_steps) options_.between_steps();
+    return wall_checkpoint_due();
+  });
+  struct PollRemover {
+    ~PollRemover() { set_step_poll({}); }
+  } remove_poll_on_exit;
   const RunParameters& rp = record_.parameters.run;
   const double t0 = record_.start_strain, t_end = record_.end_strain;
   const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);
@@ -296,7 +364,7 @@ int Simulation::advance_to_end() {
       const double ts = event_strain(t0, rp.snapshot_interval, next_snapshot_);
       const double tc = event_strain(t0, rp.checkpoint_interval, next_checkpoint_);
       double target = std::min({to, ts, tc, t_end});
-      integrator_->advance(target);
+      advance_between_events(target);
       const double now = integrator_->time();
       const bool at_end = std::abs(now - t_end) <= tol;
       if (std::abs(now - to) <= tol || at_end) {
@@ -311,6 +379,7 @@ int Simulation::advance_to_end() {
         while (event_strain(t0, rp.checkpoint_interval, next_checkpoint_) <= now + tol) ++next_checkpoint_;
         record_checkpoint(now, next_output_, next_snapshot_, next_checkpoint_);
         save();
+        last_checkpoint_wall_ = wall_seconds();
       }
       progress(now, false);
     }
@@ -320,6 +389,8 @@ int Simulation::advance_to_end() {
     return 0;
   } catch (const Interrupted&) {
     record_.status = "interrupted";
+    // The last complete step (the integrator's state between two steps), unless an event is there.
+    if (checkpoint_at_step_allowed(integrator_->time())) record_.checkpoint = checkpoint_here(integrator_->time());
     record_.diagnosis = fmt::format("interrupted at strain {:.6g}; restart resumes from the checkpoint at strain {:.6g}",
                                     integrator_->time(), record_.checkpoint ? record_.checkpoint->strain : t0);
     save();

@@ -298,6 +298,8 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const fs::path& root, 
     t.set("samples", static_cast<double>(s.means.count(eta) ? s.means.at(eta).samples : 0));
     for (const IntegratorCounter& counter : kIntegratorCounters)
       if (counter.in_sweep) t.set(std::string(counter.name), counter.value(s.stats));
+    t.set("commit", r.provenance ? r.provenance->build.commit : std::string("not recorded"));
+    t.set("host", r.provenance ? r.provenance->last().host : std::string("not recorded"));
     t.set("diagnosis", s.diagnosis);
   }
   return t;

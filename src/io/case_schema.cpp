@@ -311,6 +311,12 @@ const std::vector<KeySpec>& specs() {
     t.push_back(real(
         "run", "checkpoint_interval", above(0), "strain between exact-restart checkpoints",
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
+    KeySpec checkpoint_wall = real(
+        "run", "checkpoint_wall", above(0),
+        "wall seconds between extra checkpoints at the step reached; absent: none",
+        [](auto& p) -> auto& { return p.run.checkpoint_wall; });
+    checkpoint_wall.given = [](const CaseParameters& p) { return p.run.checkpoint_wall.has_value(); };
+    t.push_back(checkpoint_wall);
     KeySpec dir = key(
         "output", "dir", Kind::path, {}, {}, "absent: out/<name>", [](auto& p) -> auto& { return p.output.dir; });
     dir.given = [](const CaseParameters& p) { return !p.output.dir.empty(); };

@@ -382,6 +382,10 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
     }
     hdf5::Group st = f.group("stats");
     write_stats(st, r.stats);
+    if (r.provenance) {
+      hdf5::Group pg = f.group("provenance");
+      write_provenance(pg, *r.provenance);
+    }
     f.save_atomically();
   }
 }
@@ -409,6 +413,7 @@ RunRecord read_run_file(const fs::path& file) {
     r.snapshots = read_snapshots(f.open_group("snapshots"), r.initial.size());
     if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r);
     r.stats = read_stats(f.open_group("stats"));
+    if (f.exists("provenance")) r.provenance = read_provenance(f.open_group("provenance"));
   } catch (const hdf5::Error& e) {
     const std::string where = e.object().empty() || e.object() == "/" ? "" : fmt::format("'{}': ", e.object());
     throw InputError(file, 0, fmt::format("unreadable run file: {}{}", where, e.description()));

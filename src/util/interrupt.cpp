@@ -1,13 +1,17 @@
 #include "oobleck/util/interrupt.hpp"
 
-#include <atomic>
 #include <csignal>
+#include <utility>
 
 namespace oobleck {
 
 namespace {
 volatile std::sig_atomic_t stop_flag = 0;
 extern "C" void on_signal(int) { stop_flag = 1; }
+std::function<bool()>& step_poll() {
+  static std::function<bool()> poll;
+  return poll;
+}
 }  // namespace
 
 void install_interrupt_handlers() {
@@ -17,5 +21,11 @@ void install_interrupt_handlers() {
 bool interrupt_requested() { return stop_flag != 0; }
 void request_interrupt() { stop_flag = 1; }
 void clear_interrupt() { stop_flag = 0; }
+
+void set_step_poll(std::function<bool()> poll) { step_poll() = std::move(poll); }
+bool poll_between_steps() {
+  const std::function<bool()>& poll = step_poll();
+  return poll && poll();
+}
 
 }  // namespace oobleck

@@ -78,6 +78,13 @@ inline std::string fingerprint(const RunRecord& r) {
     for (double v : c.history.values) s += fmt::format(" {}", v);
     for (auto id : c.history.ids) s += fmt::format(" {}", id);
   }
+  if (r.provenance) {
+    const BuildInfo& b = r.provenance->build;
+    s += " " + b.commit + b.build_type + b.compiler + b.sundials + b.suitesparse + b.hdf5 + b.eigen;
+    for (const RunSegment& g : r.provenance->segments)
+      s += fmt::format(" {}|{}|{}|{}|{}|{}|{}|{}|{}", g.command, g.host, g.commit, g.start_strain, g.end_strain,
+                       g.started, g.ended, g.wall_seconds, g.status);
+  }
   return s;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -21,6 +22,10 @@ struct SimulationOptions {
   bool progress = true;            // progress line on stderr
   bool write_file = true;
   double overlap_limit = 0.5;      // max_overlap (h/ā) beyond this is a solver failure
+  // Seconds on a monotonic clock, for run.checkpoint_wall; tests inject their own (empty: steady clock).
+  std::function<double()> wall_clock;
+  // Called between two integrator steps; tests raise the interrupt from it after K steps.
+  std::function<void()> between_steps;
 };
 
 // The progress line's ETA: the strain left at the pace of this segment (a run, or one restart
@@ -40,6 +45,9 @@ class Simulation {
                                             SimulationOptions o, const std::vector<std::string>& overrides = {});
 
   // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
+  // On a signal the run file gets a checkpoint at the last complete step (a restart goes on
+  // from there, to ~rtol of the uninterrupted series); run.checkpoint_wall adds one such
+  // checkpoint every that many wall seconds without changing the run's own series.
   // A run file that cannot be written (disk full) throws std::runtime_error saying which
   // checkpoint the file on disk still holds (the command line: exit 3).
   int run();
@@ -55,6 +63,12 @@ class Simulation {
   void record_row(double t);
   void record_snapshot(double t);
   void record_checkpoint(double t, long next_output, long next_snapshot, long next_checkpoint);
+  Checkpoint checkpoint_here(double t) const;  // the state reached, with the event counters as they are
+  bool checkpoint_at_step_allowed(double t) const;  // not at or just before the next event (the events checkpoint there)
+  void advance_between_events(double target);  // integrator_->advance, writing the wall-clock checkpoints due
+  bool wall_checkpoint_due() const;
+  double wall_seconds() const;
+  void note_segment_progress();  // this segment's end strain, wall time and status in the provenance
   int advance_to_end();  // run() without the handling of a failed save
   void save();
   IntegratorStats current_stats() const;
@@ -66,6 +80,7 @@ class Simulation {
   std::unique_ptr<Integrator> integrator_;
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
+  double last_checkpoint_wall_ = 0;  // wall_seconds() at the last checkpoint written (run.checkpoint_wall)
   double segment_start_strain_ = 0;  // where this run or restart began stepping (the ETA's origin)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
   std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk

@@ -58,6 +58,7 @@ struct RunParameters {
   double output_interval = 0.01;    // time-series rows, > 0
   double snapshot_interval = 0.5;   // configuration snapshots, > 0
   double checkpoint_interval = 0.1; // exact-restart checkpoints, > 0
+  std::optional<double> checkpoint_wall;  // also a checkpoint every this many wall seconds, > 0; absent: none
 };
 
 struct OutputParameters {

@@ -16,6 +16,7 @@
 #include "oobleck/geometry/pair_list.hpp"
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/io/provenance.hpp"
 #include "oobleck/state/contact_history.hpp"
 
 namespace oobleck {
@@ -88,6 +89,7 @@ struct RunRecord {
   std::string status = "running";  // running | finished | interrupted | failed
   std::string diagnosis;           // what failed, where
   std::string version = OOBLECK_VERSION;
+  std::optional<Provenance> provenance;  // /provenance; absent in files of older versions
 };
 
 void write_run_file(const std::filesystem::path& file, const RunRecord& record);
