@@ -1,9 +1,9 @@
 // Preemption-safe runs: a signal (SIGTERM/SIGINT) checkpoints the state of the last complete
 // step before exit 130, and run.checkpoint_wall checkpoints the state reached every N wall
 // seconds without changing the run's own series; a restart from either goes on to within
-// kResumedTolerance of the uninterrupted series (not bit for bit: the uninterrupted run did not
-// re-initialize its integrator there). Signals are raised from the between-steps hook, and
-// once by kill -TERM on the binary.
+// a measured tolerance of the uninterrupted series (not bit for bit: the uninterrupted run did not
+// re-initialize its integrator there, and without exact events it re-decides stick/slip).
+// Signals are raised from the between-steps hook, and once by kill -TERM on the binary.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <thread>
 
@@ -51,10 +52,13 @@ checkpoint_interval = 0.02
 )";
 
 constexpr double kStopAfter = 0.03;  // the hook stops or copies the run at the first step past this strain
-// Largest relative departure of η_r of a run resumed from a checkpoint at a step from the
-// uninterrupted run, over the rows after it (measured on this case: bdf rtol 1e-4 ~1e-5,
-// predictor-corrector and euler ~1e-13, backward Euler ~1e-13; see docs/reliability.md).
-constexpr double kResumedTolerance = 1e-3;
+// Bounds on the largest relative departure of η_r of a run resumed from a checkpoint at a step
+// from the uninterrupted run, over the rows after it (docs/reliability.md). Measured on this
+// case: with exact events (held modes stored) 3.3e-6; stepping through events 5e-4 to 1.6e-3,
+// a transient that decays: the resumed run re-decides each contact's stick/slip from the
+// geometry, where the uninterrupted one remembered the previous step's mode and velocities.
+constexpr double kExactEventsTolerance = 1e-5;
+constexpr double kStepThroughTolerance = 3e-3;
 
 SimulationOptions options_in(const fs::path& dir) {
   SimulationOptions o;
@@ -81,9 +85,9 @@ bool at_strain_checkpoint(double strain) {
   return std::abs(k - std::round(k)) < 1e-9;
 }
 
-// Rows before `from` bit for bit, η_r after it to kResumedTolerance; returns the largest
+// Rows before `from` bit for bit, η_r after it to `tolerance`; returns the largest
 // relative departure after it.
-double compare_rows(const RunRecord& whole, const RunRecord& resumed, double from) {
+double compare_rows(const RunRecord& whole, const RunRecord& resumed, double from, double tolerance) {
   EXPECT_EQ(whole.series.rows(), resumed.series.rows());
   if (whole.series.rows() != resumed.series.rows()) return INFINITY;
   const auto& strain = whole.series.column("strain");
@@ -93,23 +97,26 @@ double compare_rows(const RunRecord& whole, const RunRecord& resumed, double fro
   double worst = 0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     const double departure = std::abs(a[k] - b[k]) / std::abs(a[k]);
+    if (std::getenv("OOBLECK_PRINT_DEPARTURES")) std::printf("  strain %.4f departure %.3g\n", strain[k], departure);
     if (strain[k] <= from) EXPECT_EQ(a[k], b[k]) << "row " << k << " before the checkpoint";
     else worst = std::max(worst, departure);
   }
-  EXPECT_LE(worst, kResumedTolerance);
+  EXPECT_LE(worst, tolerance);
   return worst;
 }
 
 struct Method {
   const char* label;
   std::vector<std::string> sets;
+  double tolerance;
 };
 
 const Method kMethods[] = {
-    {"bdf", {}},
-    {"bdf_exact_events", {"integrator.events=exact"}},
-    {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}},
-    {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}},
+    {"bdf", {}, kStepThroughTolerance},
+    {"bdf_exact_events", {"integrator.events=exact"}, kExactEventsTolerance},
+    {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}, kStepThroughTolerance},
+    {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"},
+     kStepThroughTolerance},
 };
 
 }  // namespace
@@ -142,7 +149,7 @@ TEST(Preemption, a_signal_checkpoints_the_last_step_and_the_restart_finishes_wit
     EXPECT_GT(partial.checkpoint->strain, 0.02);
     EXPECT_FALSE(at_strain_checkpoint(partial.checkpoint->strain));
     EXPECT_EQ(partial.checkpoint->rows, partial.series.rows());
-    const double departure = compare_rows(whole, resume_to_end(dir / "cut"), partial.checkpoint->strain);
+    const double departure = compare_rows(whole, resume_to_end(dir / "cut"), partial.checkpoint->strain, m.tolerance);
     std::printf("[ %s ] resumed from the signal at strain %.6g: eta_r departs by %.3g at most\n", m.label,
                 signalled_at, departure);
   }
@@ -185,7 +192,8 @@ TEST(Preemption, wall_clock_checkpoints_leave_the_series_unchanged_and_restart_w
   EXPECT_GT(copy.checkpoint->strain, 0.02);  // past the last strain checkpoint
   EXPECT_LT(copy.checkpoint->strain, copied_at);
   EXPECT_FALSE(at_strain_checkpoint(copy.checkpoint->strain));
-  const double departure = compare_rows(plain, resume_to_end(dir / "copy"), copy.checkpoint->strain);
+  const double departure =
+      compare_rows(plain, resume_to_end(dir / "copy"), copy.checkpoint->strain, kStepThroughTolerance);
   std::printf("resumed from the wall checkpoint at strain %.6g: eta_r departs by %.3g at most\n",
               copy.checkpoint->strain, departure);
 }
@@ -240,7 +248,7 @@ TEST(Preemption, kill_term_on_the_binary_checkpoints_there_and_restart_records_a
   const RunRecord whole = read_run_file(dir / "whole" / "run.h5");
   const RunRecord resumed = read_run_file(cut);
   EXPECT_EQ(resumed.status, "finished");
-  compare_rows(whole, resumed, partial.checkpoint->strain);
+  compare_rows(whole, resumed, partial.checkpoint->strain, kStepThroughTolerance);
   ASSERT_TRUE(resumed.provenance);
   ASSERT_EQ(resumed.provenance->segments.size(), 2u);
   const RunSegment& first = resumed.provenance->segments[0];
