@@ -38,6 +38,9 @@ std::string shell_quoted(const std::string& word) {
 
 std::string text_attribute(const hdf5::Group& g, const std::string& name) {
   if (!g.has_attribute(name)) corrupt(g, fmt::format("attribute '{}' is missing", name));
+  // Provenance came after fixed-length strings: a variable-length one was never written.
+  if (!g.has_fixed_length_string_attribute(name))
+    corrupt(g, fmt::format("attribute '{}' is not a fixed-length string, as provenance is always written", name));
   std::string v = g.read_attribute_string(name);
   if (v.size() > kMaxText)
     corrupt(g, fmt::format("attribute '{}' holds {} characters, more than the {} it can", name, v.size(), kMaxText));

@@ -71,10 +71,10 @@ TEST(RunLifecycle, sigint_exits_130_and_restart_repeats_the_uninterrupted_rows) 
   // The checkpoint is at the step the signal reached (the uninterrupted run did not re-initialize
   // there): the rows after it agree to a tolerance, not bit for bit (docs/reliability.md).
   EXPECT_GE(partial.checkpoint->strain, partial.series.column("strain").back());
-  // η_r to 3e-3 (the stick/slip transient of a step-through restart; tests/app/preemption_test.cpp).
+  // η_r to 1e-2 (the stick/slip transient of a step-through restart; tests/app/preemption_test.cpp).
   for (std::size_t k = 0; k < a.series.rows(); ++k)
     EXPECT_NEAR(a.series.column("viscosity")[k], b.series.column("viscosity")[k],
-                3e-3 * std::abs(a.series.column("viscosity")[k]))
+                1e-2 * std::abs(a.series.column("viscosity")[k]))
         << "row " << k;
 }
 

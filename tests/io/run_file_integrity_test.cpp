@@ -56,6 +56,9 @@ void make_strings_variable_length(const fs::path& file) {
     H5Oclose(o);
     return 0;
   };
+  // Files of that age had no /provenance (it came after fixed-length strings, and is refused
+  // with variable-length ones).
+  if (H5Lexists(f, "provenance", H5P_DEFAULT) > 0) H5Ldelete(f, "provenance", H5P_DEFAULT);
   ASSERT_GE(H5Ovisit(f, H5_INDEX_NAME, H5_ITER_INC, convert_object, nullptr), 0);
   H5Fclose(f);
 }
@@ -65,10 +68,13 @@ class RunFileIntegrity : public ::testing::Test {
   void SetUp() override {
     dir_ = oobleck::testing::temp_dir("run_file_integrity");
     file_ = oobleck::testing::write_tiny_run(dir_);
-    expected_ = oobleck::testing::fingerprint(oobleck::read_run_file(file_));
+    oobleck::RunRecord r = oobleck::read_run_file(file_);
+    expected_ = oobleck::testing::fingerprint(r);
+    r.provenance.reset();
+    expected_older_ = oobleck::testing::fingerprint(r);
   }
   fs::path dir_, file_;
-  std::string expected_;
+  std::string expected_, expected_older_;  // the file's content, and without the provenance older files lack
 };
 
 TEST_F(RunFileIntegrity, strings_are_written_fixed_length) {
@@ -83,7 +89,7 @@ TEST_F(RunFileIntegrity, strings_are_written_fixed_length) {
 TEST_F(RunFileIntegrity, older_files_with_variable_length_strings_still_read) {
   make_strings_variable_length(file_);
   EXPECT_FALSE(oobleck::hdf5::File::open_read_only(file_).has_fixed_length_string_attribute("format"));
-  EXPECT_EQ(oobleck::testing::read_in_child(file_, expected_), ReadOutcome::same);
+  EXPECT_EQ(oobleck::testing::read_in_child(file_, expected_older_), ReadOutcome::same);
   EXPECT_EQ(oobleck::testing::run_binary({"info", file_.string()}), 0);
 }
 
@@ -155,7 +161,7 @@ TEST_F(RunFileIntegrity, every_zeroed_block_is_an_error_or_harmless_never_a_hang
                 damaged.begin() + static_cast<std::ptrdiff_t>(std::min(bytes.size(), at + 4096)), '\0');
       const fs::path file = dir_ / "zeroed.h5";
       oobleck::testing::write_bytes(file, damaged);
-      const ReadOutcome o = oobleck::testing::read_in_child(file, expected_, 10);
+      const ReadOutcome o = oobleck::testing::read_in_child(file, older ? expected_older_ : expected_, 10);
       EXPECT_TRUE(o == ReadOutcome::input_error || o == ReadOutcome::same)
           << (older ? "older file" : "file") << ", block at " << at << ": " << outcome_name(o);
       refused += o == ReadOutcome::input_error;
