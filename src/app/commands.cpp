@@ -68,14 +68,14 @@ int command_restart(const RestartCommand& c) {
   if (!fs::exists(c.run_file)) throw InputError(c.run_file, 0, "run file not found");
   const ExclusiveLock lock(run_lock_file(c.run_file), c.run_file.string());
   remove_stale_temporaries_of(c.run_file);
-  if (!c.strain) {  // a finished run continued to its own end would only rewrite its file
+  if (!c.strain && !c.time) {  // a finished (or jammed) run continued to its own end would only rewrite its file
     const RunRecord r = read_run_file(c.run_file);
-    if (r.status == "finished") {
+    if (r.status == "finished" || r.status == "jammed") {
       const double done = r.series.rows() ? r.series.column("strain").back() - r.start_strain : 0.0;
       const std::string note = fmt::format(
-          "finished at strain {:.6g}: nothing to do; `oobleck restart {} --strain S` runs "
-          "it further",
-          done, c.run_file.string());
+          "{} at strain {:.6g}: nothing to do; `oobleck restart {} --strain S` runs "
+          "it further (or --time T)",
+          r.status, done, c.run_file.string());
       std::fprintf(stderr, "%s\n", note.c_str());
       if (c.json) {
         nlohmann::json j = run_summary(r);
@@ -85,7 +85,7 @@ int command_restart(const RestartCommand& c) {
       return 0;
     }
   }
-  auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides);
+  auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides, c.time);
   const int code = sim->run();
   if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;
   return code;

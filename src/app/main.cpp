@@ -85,6 +85,7 @@ void add_restart_command(CLI::App& app, CommandLine& cli) {
   auto* restart_cmd = cli.restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
   restart_cmd->add_option("run", restart.run_file, "run.h5")->required();
   restart_cmd->add_option("--strain", restart.strain, "new total strain of the run");
+  restart_cmd->add_option("--time", restart.time, "new total time of the run (run.time, units 1/rate)");
   restart_cmd->add_option("--set", restart.overrides, "change a case key for the continuation (not bit-identical then)");
   restart_cmd->add_flag("--json", restart.json, "print a JSON summary at the end");
   restart_cmd->add_flag("--quiet", cli.quiet, "no progress line");

@@ -53,6 +53,55 @@ double now_seconds() {
 // Strain of the k-th event of period Δ after t0 (integer k: no drift).
 double event_strain(double t0, double interval, long k) { return t0 + static_cast<double>(k) * interval; }
 
+// Where the run's independent variable started: its strain (rate control), time 0 (stress control).
+double start_variable(const RunRecord& r) {
+  return r.parameters.flow.control == FlowControl::stress ? 0.0 : r.start_strain;
+}
+
+// Where the independent variable ends: run.strain or run.time, the first reached (rate control,
+// where t is the strain); run.time under stress control (run.strain is checked at the rows).
+double end_variable(const RunRecord& r) {
+  const double t0 = start_variable(r), time = r.parameters.run.time;
+  if (r.parameters.flow.control == FlowControl::stress) return t0 + time;
+  return std::isfinite(time) ? std::min(r.end_strain, t0 + time) : r.end_strain;
+}
+
+// Stress control: jammed if the strain moved less than jam_rate × the window over the last
+// jam_window of time (docs/numerics.md), judged on the rows; the reason, or empty.
+std::string jammed_reason(const RunRecord& r, double now) {
+  const RunParameters& run = r.parameters.run;
+  const TimeSeries& ts = r.series;
+  if (r.parameters.flow.control != FlowControl::stress || !(run.jam_rate > 0) || ts.rows() < 2) return {};
+  const std::vector<double>& time = ts.column("time");
+  const std::vector<double>& strain = ts.column("strain");
+  const double to_t = r.parameters.flow.reference_rate();  // the column is t / σ̃
+  const double tol = 1e-9 * run.jam_window;
+  for (std::size_t k = ts.rows() - 1; k-- > 0;) {
+    const double window = now - time[k] * to_t;
+    if (window < run.jam_window - tol) continue;
+    const double moved = std::abs(strain.back() - strain[k]);
+    if (moved >= run.jam_rate * window) return {};
+    return fmt::format("jammed: the strain moved {:.3g} over the last {:.4g} of time (criterion: below run.jam_rate "
+                       "{:.3g} x the window); shear rate {:.3g}", moved, window, run.jam_rate,
+                       ts.column("shear_rate").back());
+  }
+  return {};
+}
+
+// Stress control ends at the first row past run.strain ("strain") or jammed (why), else "".
+std::string stress_stop_reason(const RunRecord& r, double now) {
+  const double done = r.series.column("strain").back() - r.start_strain;
+  if (done >= r.parameters.run.strain * (1 - 1e-12)) return "strain";
+  return jammed_reason(r, now);
+}
+
+// Where the run is, for diagnoses: its strain (and time, under stress control).
+std::string run_point(const Suspension& problem, const Integrator& integrator, bool stress) {
+  const double t = integrator.time();
+  return stress ? fmt::format("time {:.6g}, strain {:.6g}", t, problem.strain_of(t, integrator.state().data()))
+                : fmt::format("strain {:.6g}", t);
+}
+
 // The integrator at the run's first state: a recoverable failure there (the DAE's consistent
 // velocities, non-finite at shear_rate 5e-324) has no smaller step to cure it.
 std::unique_ptr<Integrator> integrator_at_start(const IntegratorParameters& p, OdeProblem& problem, double t0) {
@@ -94,12 +143,13 @@ Simulation::Simulation(const CaseParameters& p, const SimulationOptions& o) : op
   record_.start_strain = record_.initial.strain;
   record_.end_strain = record_.start_strain + p.run.strain;
   problem_ = std::make_unique<Suspension>(record_.initial, settings_from_case(p));
-  integrator_ = integrator_at_start(p.integrator, *problem_, record_.start_strain);
+  integrator_ = integrator_at_start(p.integrator, *problem_, problem_->initial_variable());
   setup_series();
 }
 
 std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::optional<double> strain,
-                                               SimulationOptions o, const std::vector<std::string>& overrides) {
+                                               SimulationOptions o, const std::vector<std::string>& overrides,
+                                               std::optional<double> time) {
   std::unique_ptr<Simulation> s(new Simulation());
   s->options_ = o;
   s->options_.run_file = run_file;
@@ -121,6 +171,14 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
     r.parameters.run.strain = *strain;
     r.end_strain = r.start_strain + *strain;
   }
+  if (time) {
+    const double done = r.checkpoint->time - start_variable(r);
+    if (!(*time > done) || !std::isfinite(*time))
+      throw InputError(fmt::format("--time {} must be finite and exceed the time already done ({}, units 1/rate)",
+                                   *time, done));
+    r.parameters.run.time = *time;
+    r.case_toml = to_toml(r.parameters);
+  }
   check_checkpoint_events(run_file, r, r.parameters.run);
   const Checkpoint& c = *r.checkpoint;
   check_configuration_fits(r.parameters, c.configuration, "the checkpoint's configuration");
@@ -130,7 +188,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   // Held event modes come from an exact-events checkpoint; a step-through checkpoint has
   // none, and the modes then stay as the geometry says (touching pairs stay in contact).
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
-  s->integrator_ = integrator_at_start(r.parameters.integrator, *s->problem_, c.strain);
+  s->integrator_ = integrator_at_start(r.parameters.integrator, *s->problem_, s->problem_->initial_variable());
   s->base_stats_ = c.stats;
   s->saved_checkpoint_ = c.strain;  // what the file on disk holds until the first save
   s->next_output_ = c.next_output;
@@ -158,15 +216,19 @@ void Simulation::record_row(double t) {
   if (o.counts.max_overlap > options_.overlap_limit)
     throw SolverError(fmt::format("overlap {:.3g} of the mean radius exceeds the limit {} (k_n too small for this rate?)",
                                   o.counts.max_overlap, options_.overlap_limit));
-  if (!std::isfinite(o.rheology.viscosity)) throw SolverError("the viscosity is not finite");
+  // Under stress control γ̇ may be 0 (η_r infinite: a jammed instant) or negative (a recoil,
+  // η_r < 0): the stress, not η_r, is then the observable, and it must be finite.
+  const bool rate_free = problem_->settings().control == FlowControl::stress && !(o.shear_rate > 0);
+  if (rate_free ? !std::isfinite(o.rheology.viscosity * o.shear_rate) : !std::isfinite(o.rheology.viscosity))
+    throw SolverError("the viscosity is not finite");
   // The solvent alone dissipates η_r = 1 and every particle term adds to it (model.md): below 1
   // the step injected energy, the signature of an unstable explicit step.
-  if (o.rheology.viscosity < 1) {
+  if (!rate_free && o.rheology.viscosity < 1) {
     const ContactRelaxation stiffest = problem_->stiffest_contact();
     throw SolverError(fmt::format(
         "unstable at strain {:.9g}: the viscosity {:.4g} is below the solvent's 1 (negative dissipation); the last "
         "step {:.3g} against the stiffest contact's relaxation time {:.3g} ({}): explicit steps are stable below 2x it",
-        t, o.rheology.viscosity, integrator_->last_step(), stiffest.time,
+        o.strain, o.rheology.viscosity, integrator_->last_step(), stiffest.time,
         stiffest.contact.empty() ? "none touching" : stiffest.contact));
   }
   record_.series.append(row);
@@ -176,7 +238,7 @@ void Simulation::record_snapshot(double t) {
   const std::vector<double>& y = integrator_->state();
   problem_->observe(t, y.data());
   Snapshot s;
-  s.strain = t;
+  s.strain = problem_->strain_of(t, y.data());
   s.time = problem_->elapsed_time(t, y.data());
   s.configuration = problem_->configuration(t, y.data());
   const double to_case_force = problem_->settings().reference_rate;  // F_h = Γ̇_ref F_R*
@@ -195,8 +257,8 @@ void Simulation::record_checkpoint(double t, long next_output, long next_snapsho
   integrator_->restart();
   const std::vector<double>& y = integrator_->state();
   Checkpoint c;
-  c.strain = t;
-  c.time = problem_->internal_time(t, y.data());  // exact: the state's own value
+  c.strain = problem_->strain_of(t, y.data());
+  c.time = problem_->internal_time(t, y.data());  // exact: the independent variable (resumes start there)
   c.configuration = problem_->configuration(t, y.data());
   c.history = problem_->contact_history(y.data());
   c.modes = problem_->modes_by_id();
@@ -229,15 +291,25 @@ void Simulation::progress(double t, bool final) {
   const bool tty = isatty(STDERR_FILENO);
   if (!final && now - last_progress_ < (tty ? 0.2 : 5.0)) return;
   last_progress_ = now;
-  const double done = t - record_.start_strain, total = record_.end_strain - record_.start_strain;
   const double elapsed = now - wall_start_;
-  const double fraction = total > 0 ? done / total : 1;
-  const double eta_seconds = remaining_wall_seconds(segment_start_strain_, t, record_.end_strain, elapsed);
   const auto& ts = record_.series;
   const double eta_r = ts.rows() ? ts.column("viscosity").back() : std::nan("");
   const double z = ts.rows() ? ts.column("contacts_per_particle").back() : std::nan("");
-  const std::string line = fmt::format("strain {:.4f}/{:.4f} ({:5.1f}%)  eta_r {:.4g}  Z {:.2f}  step {:.2e}  elapsed {:.0f}s  ETA {:.0f}s",
-                                       done, total, 100 * fraction, eta_r, z, integrator_->last_step(), elapsed, eta_seconds);
+  std::string head;
+  double eta_seconds = 0;
+  if (record_.parameters.flow.control == FlowControl::stress) {  // t is time; the strain is the state's
+    const double t_end = end_variable(record_), strain = problem_->strain_of(t, integrator_->state().data());
+    eta_seconds = remaining_wall_seconds(segment_start_strain_, t, t_end, elapsed);
+    head = fmt::format("time {:.4g}/{:.4g}  strain {:.4f}/{:.4f}  rate {:.3g}", t, t_end, strain - record_.start_strain,
+                       record_.end_strain - record_.start_strain, problem_->last_shear_rate());
+  } else {
+    const double done = t - record_.start_strain, total = record_.end_strain - record_.start_strain;
+    const double fraction = total > 0 ? done / total : 1;
+    eta_seconds = remaining_wall_seconds(segment_start_strain_, t, record_.end_strain, elapsed);
+    head = fmt::format("strain {:.4f}/{:.4f} ({:5.1f}%)", done, total, 100 * fraction);
+  }
+  const std::string line = fmt::format("{}  eta_r {:.4g}  Z {:.2f}  step {:.2e}  elapsed {:.0f}s  ETA {:.0f}s", head,
+                                       eta_r, z, integrator_->last_step(), elapsed, eta_seconds);
   if (tty)
     std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final ? "\n" : "");
   else
@@ -270,13 +342,18 @@ int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
   segment_start_strain_ = integrator_->time();
   const RunParameters& rp = record_.parameters.run;
-  const double t0 = record_.start_strain, t_end = record_.end_strain;
+  // t: the strain (rate control) or the time in units 1/σ̃ (stress control, rows every
+  // output_interval of time: γ̇ may vanish).
+  const double t0 = start_variable(record_), t_end = end_variable(record_);
+  const bool stress = record_.parameters.flow.control == FlowControl::stress;
   const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);
+  const auto where = [&] { return run_point(*problem_, *integrator_, stress); };
+  std::string stop;  // stress control: "strain" (run.strain reached) or why it is jammed
   const auto record_failure = [&](const char* what) {
     const IntegratorStats st = integrator_->stats();
     record_.status = "failed";
-    record_.diagnosis = fmt::format("{} (strain {:.6g}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", what,
-                                    integrator_->time(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
+    record_.diagnosis = fmt::format("{} ({}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", what,
+                                    where(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
     save();
     if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
     return 3;
@@ -291,17 +368,19 @@ int Simulation::advance_to_end() {
     }
     for (;;) {
       const double t = integrator_->time();
-      if (t >= t_end - tol) break;
+      if (t >= t_end - tol || !stop.empty()) break;
       const double to = event_strain(t0, rp.output_interval, next_output_);
       const double ts = event_strain(t0, rp.snapshot_interval, next_snapshot_);
       const double tc = event_strain(t0, rp.checkpoint_interval, next_checkpoint_);
       double target = std::min({to, ts, tc, t_end});
       integrator_->advance(target);
       const double now = integrator_->time();
-      const bool at_end = std::abs(now - t_end) <= tol;
+      bool at_end = std::abs(now - t_end) <= tol;
       if (std::abs(now - to) <= tol || at_end) {
         record_row(now);
         while (event_strain(t0, rp.output_interval, next_output_) <= now + tol) ++next_output_;
+        if (stress) stop = stress_stop_reason(record_, now);
+        at_end = at_end || !stop.empty();
       }
       if (std::abs(now - ts) <= tol || at_end) {
         record_snapshot(now);
@@ -314,14 +393,15 @@ int Simulation::advance_to_end() {
       }
       progress(now, false);
     }
-    record_.status = "finished";
+    record_.status = stop.empty() || stop == "strain" ? "finished" : "jammed";
+    if (record_.status == "jammed") record_.diagnosis = stop;
     save();
     progress(integrator_->time(), true);
     return 0;
   } catch (const Interrupted&) {
     record_.status = "interrupted";
-    record_.diagnosis = fmt::format("interrupted at strain {:.6g}; restart resumes from the checkpoint at strain {:.6g}",
-                                    integrator_->time(), record_.checkpoint ? record_.checkpoint->strain : t0);
+    record_.diagnosis = fmt::format("interrupted at {}; restart resumes from the checkpoint at strain {:.6g}", where(),
+                                    record_.checkpoint ? record_.checkpoint->strain : record_.start_strain);
     save();
     if (options_.progress) std::fprintf(stderr, "\n%s\n", record_.diagnosis.c_str());
     return 130;

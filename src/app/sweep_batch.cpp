@@ -158,11 +158,11 @@ std::vector<PlannedRun> plan_batch(const fs::path& base_case, const std::vector<
             p.reason = "run.h5 was made with other parameters: " + changed +
                        " (delete the folder, or pass --rerun-changed)";
           }
-        } else if (r.status == "finished") {
-          if (p.strain > done * (1 + 1e-9) + 1e-12) restart(RunAction::extend, fmt::format("extend from strain {} to {}", done, p.strain), p.strain);
+        } else if (r.status == "finished" || r.status == "jammed") {  // jammed (stress control): a result too
+          if (r.status == "finished" && p.strain > done * (1 + 1e-9) + 1e-12) restart(RunAction::extend, fmt::format("extend from strain {} to {}", done, p.strain), p.strain);
           else {
             p.action = RunAction::skip_finished;
-            p.reason = "finished";
+            p.reason = r.status;
           }
         } else if (r.status == "failed") {
           if (o.retry_failed) start("failed before: starting again");
@@ -194,6 +194,7 @@ std::string run_end_text(const fs::path& dir, int exit_code) {
   const double reached =
       r && r->series.rows() && r->series.has("strain") ? r->series.column("strain").back() - r->start_strain : 0.0;
   if (exit_code == 0 && r && r->status == "finished") return fmt::format("finished at strain {:.6g}", reached);
+  if (exit_code == 0 && r && r->status == "jammed") return fmt::format("jammed at strain {:.6g}", reached);
   if (exit_code == 130) {
     if (!r || !r->checkpoint) return fmt::format("interrupted at strain {:.6g}; no checkpoint written", reached);
     return fmt::format(

@@ -301,16 +301,30 @@ const std::vector<KeySpec>& specs() {
              "false: LF_DEM's plain stepping"),
         [](auto& p) -> auto& { return p.integrator.stability_cap; }));
     t.push_back(real(
-        "run", "strain", above(0), "total strain", [](auto& p) -> auto& { return p.run.strain; }));
+        "run", "strain", above(0), "total strain (the first of strain and time reached ends the run)",
+        [](auto& p) -> auto& { return p.run.strain; }));
+    t.push_back(only_if(
+        real("run", "time", above(0),
+             "total time in units 1/rate (stress control: eta0/sigma, sigma~ x the time column); absent: none",
+             [](auto& p) -> auto& { return p.run.time; }),
+        [](const CaseParameters& p) { return std::isfinite(p.run.time); }));
+    const std::string interval = " between {} (strain; stress control: time in units eta0/sigma)";
     t.push_back(real(
-        "run", "output_interval", above(0), "strain between time-series rows",
+        "run", "output_interval", above(0), note(fmt::format(fmt::runtime(interval), "time-series rows")),
         [](auto& p) -> auto& { return p.run.output_interval; }));
     t.push_back(real(
-        "run", "snapshot_interval", above(0), "strain between configuration snapshots",
+        "run", "snapshot_interval", above(0), note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
         [](auto& p) -> auto& { return p.run.snapshot_interval; }));
     t.push_back(real(
-        "run", "checkpoint_interval", above(0), "strain between exact-restart checkpoints",
+        "run", "checkpoint_interval", above(0), note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints")),
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
+    t.push_back(real(
+        "run", "jam_window", above(0), "stress control: the time window (units eta0/sigma) of the jammed test",
+        [](auto& p) -> auto& { return p.run.jam_window; }));
+    t.push_back(real(
+        "run", "jam_rate", at_least(0),
+        "stress control: jammed when |strain change| over jam_window < jam_rate x jam_window; 0: never",
+        [](auto& p) -> auto& { return p.run.jam_rate; }));
     KeySpec dir = key(
         "output", "dir", Kind::path, {}, {}, "absent: out/<name>", [](auto& p) -> auto& { return p.output.dir; });
     dir.given = [](const CaseParameters& p) { return !p.output.dir.empty(); };

@@ -421,7 +421,9 @@ void check_checkpoint_events(const fs::path& file, const RunRecord& r, const Run
   const Checkpoint& c = *r.checkpoint;
   auto check = [&](const char* name, long k, double interval) {
     // The first event after the checkpoint's strain (±1 for round-off at an event).
-    const double expected = std::floor((c.strain - r.start_strain) / interval + 1e-6) + 1;
+    // Stress control's events are of time (from 0), rate control's of strain.
+    const double done = r.parameters.flow.control == FlowControl::stress ? c.time : c.strain - r.start_strain;
+    const double expected = std::floor(done / interval + 1e-6) + 1;
     if (std::abs(static_cast<double>(k) - expected) > 1)
       throw InputError(file, 0, fmt::format("'/checkpoint': attribute '{}' is {}, but the checkpoint at strain {} with "
                                             "an interval of {} makes it {}", name, k, c.strain, interval, expected));

@@ -149,7 +149,7 @@ void NewtonSystem::add_slot_blocks(double gamma) {
   const SystemLinearization& lin = lin_;
   const std::size_t slots = lin.pairs->size();
   const double c = lin.rate_scale;
-  const Eigen::Matrix3d lx = position_lambda_inverse(gamma);
+  const Eigen::Matrix3d lx = position_lambda_inverse(gamma * lin.affine_rate);
   history_lambda_inverse_.resize(slots);
   Eigen::Matrix<double, 12, 12> local;
   BlockSparseMatrix::Block block;
@@ -187,13 +187,13 @@ void NewtonSystem::add_slot_blocks(double gamma) {
 
 void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
   const StateLayout& layout = *lin_.layout;
-  const Eigen::Matrix3d lx = position_lambda_inverse(gamma_);
+  const Eigen::Matrix3d lx = position_lambda_inverse(gamma_ * lin_.affine_rate);
   for (std::size_t p = 0; p < layout.particles(); ++p) {
     const std::size_t o = layout.displacement(p);
     Eigen::Map<Eigen::Vector3d>(v + o) = lx * Eigen::Map<const Eigen::Vector3d>(b + o);
   }
   visit_history_size(lin_.history_size, [&](auto h) { apply_history_lambda_inverse<decltype(h)::value>(b, v); });
-  if (layout.has_time()) v[layout.time()] = b[layout.time()];
+  if (layout.has_strain()) v[layout.strain()] = b[layout.strain()];  // dγ/dt = γ̇: ∂γ̇/∂y ignored (numerics.md)
 }
 
 template <int H>

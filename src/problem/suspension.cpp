@@ -26,11 +26,11 @@ Suspension::Suspension(const Configuration& initial, const SuspensionSettings& s
   if (history.pairs() > 0 && history.size != h)
     throw InputError(fmt::format("the contact history has {} values per pair; contact.law = {} needs {}", history.size,
                                  law_name(settings.model.law), h));
-  build(initial.strain, initial.positions, history, time);
+  initial_variable_ = settings.control == FlowControl::stress ? time : initial.strain;
+  build(initial.strain, initial.positions, history);
 }
 
-void Suspension::build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history,
-                       double time) {
+void Suspension::build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history) {
   const std::size_t n = radii_.size();
   std::vector<Vec3> wrapped(n);
   reference_positions_.resize(3 * n);
@@ -51,7 +51,7 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions, const 
     if (s < 0) continue;  // no longer a pair: the contact has ended
     std::copy(history.of(k), history.of(k) + h, state_.begin() + static_cast<std::ptrdiff_t>(layout_.history(s)));
   }
-  if (layout_.has_time()) state_[layout_.time()] = time;
+  if (layout_.has_strain()) state_[layout_.strain()] = strain;
   linearization_.assign(list.size(), PairLinearization(static_cast<int>(h)));
   linearization_valid_ = false;
   modes_.assign(list.size(), ContactMode::automatic);
@@ -72,9 +72,9 @@ Configuration Suspension::configuration(double t, const double* y) const {
   Configuration c;
   c.box = box_;
   c.radii = radii_;
-  c.strain = t;
+  c.strain = strain_of(t, y);
   c.positions = positions(y);
-  for (auto& x : c.positions) x = box_.wrap(x, t);
+  for (auto& x : c.positions) x = box_.wrap(x, c.strain);
   return c;
 }
 
@@ -90,8 +90,8 @@ ContactHistory Suspension::contact_history(const double* y) const {
 }
 
 double Suspension::elapsed_time(double t, const double* y) const {
-  // Time in units of 6πη0 a1²/F_R*: strain / Γ̇ (rate control), or the integrated time.
-  if (layout_.has_time()) return y[layout_.time()] / settings_.reference_rate;
+  // Time in units of 6πη0 a1²/F_R*: t in units 1/γ̇_ref over Γ̇_ref (rate) or σ̃ (stress).
+  (void)y;
   return t / settings_.reference_rate;
 }
 
@@ -99,7 +99,8 @@ void Suspension::assemble_only(double t, const double* y) {
   const std::size_t n3 = 3 * radii_.size();
   positions_scratch_.resize(n3);
   for (std::size_t k = 0; k < n3; ++k) positions_scratch_[k] = reference_positions_[k] + y[k];
-  balance_.assemble(positions_scratch_.data(), t, y + layout_.history_begin(), uses_modes() ? modes_.data() : nullptr);
+  balance_.assemble(positions_scratch_.data(), strain_of(t, y), y + layout_.history_begin(),
+                    uses_modes() ? modes_.data() : nullptr);
 }
 
 std::size_t Suspension::contact_signature(bool with_sliding) const {
@@ -128,7 +129,8 @@ void Suspension::evaluate(double t, const double* y) {
     shear_rate_ = 1.0;
     balance_.velocities(1.0, velocity_);
   } else {
-    // U = γ̇ U_H + U_F; the stress is affine in γ̇ too: pick γ̇ so σ_xz/η0 = 1.
+    // U = γ̇ U_H + U_F; the stress is affine in γ̇ too: pick γ̇ so σ_xz/η0 = 1. γ̇ may be zero
+    // or negative (a jammed or recoiling state): the independent variable is time.
     Eigen::VectorXd uh, uf;
     balance_.solve(balance_.strain_forcing(), uh);
     balance_.solve(balance_.conservative_force(), uf);
@@ -136,9 +138,10 @@ void Suspension::evaluate(double t, const double* y) {
     const Mat3 hydro = sh.total() - sh.contact - sh.repulsion;
     const double per_rate = hydro(0, 2) / solvent_viscosity, fixed = sf.total()(0, 2) / solvent_viscosity;
     shear_rate_ = (1.0 - fixed) / per_rate;
-    if (!(shear_rate_ > 0) || !std::isfinite(shear_rate_)) {
+    if (!std::isfinite(shear_rate_) || !(per_rate > 0)) {
       invalidate();
-      throw RecoverableFailure{fmt::format("stress control gives a non-positive shear rate {:.3g}", shear_rate_)};
+      throw RecoverableFailure{fmt::format("stress control: the hydrodynamic stress per unit rate is {:.3g} (must be "
+                                           "positive), giving the shear rate {:.3g}", per_rate, shear_rate_)};
     }
     velocity_ = shear_rate_ * uh + uf;
   }
@@ -152,20 +155,22 @@ void Suspension::evaluate(double t, const double* y) {
 }
 
 void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot) {
-  const double c = 1.0 / shear_rate;  // d/dγ = (γ̇_ref/γ̇) d/dt
+  // t is time in units 1/γ̇_ref (rate control: the strain, as γ̇/γ̇_ref = 1).
+  const double c = layout_.has_strain() ? 1.0 : 1.0 / shear_rate;
+  const double affine = layout_.has_strain() ? shear_rate : 1.0;
   const std::size_t n = radii_.size();
   double speed = 0;
   for (std::size_t p = 0; p < n; ++p) {
     const std::size_t o = layout_.displacement(p);
     const double z = reference_positions_[o + 2] + y[o + 2];
     for (int k = 0; k < 3; ++k) ydot[o + k] = c * u[6 * p + k];
-    ydot[o] += imposed_velocity_x(z, 1.0);  // the imposed flow, per unit strain
+    ydot[o] += imposed_velocity_x(z, affine);  // the imposed flow
     speed = std::max(speed, u.segment<3>(6 * p).norm());
   }
   std::visit([&](const auto& law) { speed = std::max(speed, history_rates(law, y, u, shear_rate, ydot)); },
              settings_.model.law);
-  if (layout_.has_time()) ydot[layout_.time()] = c;
-  max_speed_ = c * speed;  // per unit strain
+  if (layout_.has_strain()) ydot[layout_.strain()] = shear_rate;
+  max_speed_ = c * speed;  // per unit t
 }
 
 template <class Law>
@@ -173,7 +178,7 @@ double Suspension::history_rates(const Law& law, const double* y, const Eigen::V
                                  double* ydot) const {
   constexpr int H = Law::history_size;
   using History = HistoryT<double, H>;
-  const double c = 1.0 / shear_rate;
+  const double c = layout_.has_strain() ? 1.0 : 1.0 / shear_rate;
   const auto& terms = balance_.terms();
   const auto& pairs = balance_.pairs();
   double speed = 0;  // of the histories the law's step rule counts
@@ -205,15 +210,15 @@ void Suspension::rhs(double t, const double* y, double* ydot) {
 
 void Suspension::absolute_tolerances(double atol, double* out) const {
   // Displacements and stretches are both lengths in a1; the stretches' atol may be scaled
-  // (measured not to pay at equal η_r error: docs/numerics.md). The time row keeps atol.
+  // (measured not to pay at equal η_r error: docs/numerics.md). The strain row keeps atol.
   std::fill(out, out + layout_.history_begin(), atol);
   std::fill(out + layout_.history_begin(), out + layout_.size(), atol * settings_.stretch_atol_scale);
-  if (layout_.has_time()) out[layout_.time()] = atol;
+  if (layout_.has_strain()) out[layout_.strain()] = atol;
 }
 
 std::string Suspension::component_name(std::size_t k) const {
   static const char axis[] = {'x', 'y', 'z'};
-  if (layout_.has_time() && k == layout_.time()) return "time";
+  if (layout_.has_strain() && k == layout_.strain()) return "strain";
   if (k < layout_.history_begin()) return fmt::format("displacement {}{}", k / 3, axis[k % 3]);
   const std::size_t offset = k - layout_.history_begin(), s = offset / layout_.history_size();
   const std::size_t component = offset % layout_.history_size();
@@ -234,7 +239,7 @@ ContactRelaxation Suspension::stiffest_contact() const {
   const auto& pairs = balance_.pairs();
   ContactRelaxation stiffest;
   const auto consider = [&](double rate, std::size_t s, const char* mode) {
-    const double time = shear_rate_ / rate;  // in strain: d/dγ = (γ̇_ref/γ̇) d/dt
+    const double time = (layout_.has_strain() ? 1.0 : shear_rate_) / rate;  // in units of t
     if (!(time < stiffest.time)) return;
     stiffest.time = time;
     stiffest.contact = fmt::format("pair {}-{} (touching, {}): {}", pairs[s].i, pairs[s].j,
@@ -326,6 +331,7 @@ namespace {
 SystemLinearization make_linearization(const StateLayout& layout, const ForceBalance& balance,
                                        const std::vector<PairLinearization>& slots, double shear_rate,
                                        double relaxation_time) {
+  // t is time in units 1/γ̇_ref; under rate control γ̇/γ̇_ref = 1 and both factors are 1.
   SystemLinearization lin;
   lin.layout = &layout;
   lin.pairs = &balance.pairs();
@@ -334,7 +340,8 @@ SystemLinearization make_linearization(const StateLayout& layout, const ForceBal
   lin.history_size = static_cast<int>(layout.history_size());
   lin.active.resize(slots.size());
   for (std::size_t s = 0; s < slots.size(); ++s) lin.active[s] = balance.terms()[s].interacting ? 1 : 0;
-  lin.rate_scale = 1.0 / shear_rate;
+  lin.rate_scale = layout.has_strain() ? 1.0 : 1.0 / shear_rate;
+  lin.affine_rate = layout.has_strain() ? shear_rate : 1.0;
   lin.stretch_decay = 1.0 / relaxation_time;
   return lin;
 }
@@ -439,7 +446,7 @@ double Suspension::algebraic_scale() const {
 
 bool Suspension::needs_restart(double t, const double* y) const {
   // Relative vectors change by at most 2 max|non-affine displacement| + |Δγ| r (see docs/numerics.md).
-  const double dgamma = t - reference_strain_;
+  const double dgamma = strain_of(t, y) - reference_strain_;
   double max_na = 0;
   for (std::size_t p = 0; p < radii_.size(); ++p) {
     const std::size_t o = layout_.displacement(p);
@@ -452,23 +459,23 @@ bool Suspension::needs_restart(double t, const double* y) const {
 }
 
 void Suspension::restart(double t, const double* y) {
-  const double time = layout_.has_time() ? y[layout_.time()] : 0.0;
   // Keep the contact histories (and, with exact events, the held modes) of touching pairs
   // only: a separated pair's history is dropped.
+  const double strain = strain_of(t, y);
   ContactHistory keep;
   keep.size = layout_.history_size();
   std::vector<std::pair<PairId, ContactMode>> held;
   const auto& pairs = balance_.pairs();
   const std::vector<Vec3> x = positions(y);
   for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const Vec3 r = x[pairs[s].j] - x[pairs[s].i] + box_.image_offset(pairs[s].image, t);
+    const Vec3 r = x[pairs[s].j] - x[pairs[s].i] + box_.image_offset(pairs[s].image, strain);
     const bool touching = settings_.exact_events ? modes_[s] != ContactMode::separated
                                                  : r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j];
     if (settings_.exact_events && touching) held.emplace_back(pairs.id(s), modes_[s]);
     const double* h = y + layout_.history(s);
     if (touching && std::any_of(h, h + keep.size, [](double v) { return v != 0; })) keep.add(pairs.id(s), h);
   }
-  build(t, x, keep, time);  // the law's H is unchanged: no size check
+  build(strain, x, keep);  // the law's H is unchanged: no size check
   if (settings_.exact_events) {
     for (auto& m : modes_) m = ContactMode::separated;
     const std::size_t n = radii_.size();
@@ -483,7 +490,7 @@ void Suspension::restart(double t, const double* y) {
 Observation Suspension::observe(double t, const double* y) {
   evaluate(t, y);
   Observation o;
-  o.strain = t;
+  o.strain = strain_of(t, y);
   o.time = elapsed_time(t, y);
   o.shear_rate = shear_rate_;
   o.stress = balance_.stress(velocity_, shear_rate_);

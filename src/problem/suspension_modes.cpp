@@ -60,7 +60,7 @@ void Suspension::hold_modes(double t, const double* y) {
   std::visit(
       [&](const auto& law) {
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
-          const PairGeometry g = slot_geometry(s, x.data(), t);
+          const PairGeometry g = slot_geometry(s, x.data(), strain_of(t, y));
           ContactMode m;
           if (!g.in_contact()) {
             m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
@@ -98,7 +98,7 @@ void Suspension::roots(double t, const double* y, double* g) {
         if (need_velocities) evaluate(t, y);
         const std::vector<double> x = absolute_positions(y);
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
-          const PairGeometry geo = slot_geometry(s, x.data(), t);
+          const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
           // Hysteresis of kEventHysteresis (reduced units) on the gap root: contact starts at
           // h = −εā and ends at h = +εā. Without it, right after a switch the new mode's gap
           // root sat at round-off noise around 0 (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of
@@ -129,7 +129,7 @@ int Suspension::handle_roots(double t, double* y, const int* which) {
           const int gap_root = which[2 * s], friction_root = which[2 * s + 1];
           if (!gap_root && !friction_root) continue;
           const ContactMode before = modes_[s];
-          modes_[s] = law.after_root(slot_geometry(s, x.data(), t), y + layout_.history(s), before, gap_root,
+          modes_[s] = law.after_root(slot_geometry(s, x.data(), strain_of(t, y)), y + layout_.history(s), before, gap_root,
                                      friction_root, settings_.model.contact);
           switches += modes_[s] != before;
         }
@@ -144,7 +144,7 @@ void Suspension::project(double t, double* y) {
   std::visit(
       [&](const auto& law) {
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s)
-          law.project(slot_geometry(s, x.data(), t), y + layout_.history(s), settings_.model.contact);
+          law.project(slot_geometry(s, x.data(), strain_of(t, y)), y + layout_.history(s), settings_.model.contact);
       },
       settings_.model.law);
   invalidate();

@@ -1,5 +1,5 @@
 // Rate and stress control through whole runs. Stress control: rate control at the shear rate
-// it found gives the target σ̃ back, and predictor-corrector follows BDF's rate series. Rate
+// it found gives the target σ̃ back, and predictor-corrector follows BDF's strain series. Rate
 // control: BDF at rtol 1e-7 and predictor-corrector at a small step from the same LF_DEM
 // configuration (n = 200, φ = 0.45) give the same η_r series.
 #include <gtest/gtest.h>
@@ -52,7 +52,7 @@ output_interval = 0.0025
 // numbers: rate control at the Γ̇ it found, on its configuration and contact stretches, with
 // the same physical springs and dashpot (k_n, k_t scale with the reference rate: k·σ̃ = k'·Γ̇;
 // the dashpot ζ_n = k_n ā t_n fixes k·t), must give σ̃ back and the same velocities. Checked at
-// three strains of a BDF run, where the rate differs; both problems solve R exactly
+// three times of a BDF run, where the rate differs; both problems solve R exactly
 // (rhs_tolerance = 0), so they agree to round-off (measured: σ̃ to 6e-16, U to 4e-15).
 TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_the_same_velocities) {
   using namespace oobleck::integration_testing;
@@ -62,10 +62,11 @@ TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_t
                                                  "integrator.rhs_tolerance=0", "contact.relaxation_time=1e-3"});
   Integration run(initial_configuration(stress_case), stress_case);
   std::vector<double> rates;
-  for (double strain : {0.01, 0.02, 0.03}) {
-    SCOPED_TRACE(strain);
-    run.integrator->advance(strain);
+  for (double time : {0.2, 0.4, 0.6}) {  // units 1/σ̃ (the independent variable): strain ≈ 0.01, 0.02, 0.03
+    SCOPED_TRACE(time);
+    run.integrator->advance(time);
     const Observation held = run.observe();
+    const double strain = held.strain;
     const double found = held.shear_rate * target;  // Γ̇ = (γ̇/σ̃) σ̃
     rates.push_back(found);
     ASSERT_GT(held.counts.contacts, 0) << "no contact: the springs would not be tested";
@@ -92,27 +93,26 @@ TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_t
   EXPECT_GT(std::abs(rates.back() / rates.front() - 1), 1e-3) << "the rate should change with the microstructure";
 }
 
-// A different integrator on the same stress-controlled problem: the elapsed time ∫ dγ/Γ̇ of
+// A different integrator on the same stress-controlled problem: the strain ∫ γ̇ dt of
 // predictor-corrector follows BDF's. The rate jumps by up to 10 % when a contact forms, and a
-// fixed step meets that switch up to one step (2e-5) late, so at strain 0.007 the time may be
-// off by ~0.1 · 2e-5/0.007 ≈ 3e-4 (measured 4.7e-4 at row 7, ≤ 1.4e-4 after): tolerance 1e-3.
-TEST(StressControl, predictor_corrector_follows_the_bdf_elapsed_time) {
-  // The springs act at the actual rate, 1/η_r of the reference: k_n η_r ≈ 5e5 with k_n = 2e4,
-  // far beyond an explicit step of 5e-5 (the rate went negative). Softer springs, a shorter run.
-  const std::vector<std::string> soft = {"contact.kn=500", "run.strain=0.02", "run.output_interval=0.001"};
+// fixed step (4e-4 of time, 2e-5 of strain) meets that switch up to one step late, so the
+// strain may be off by ~0.1 · 2e-5 over the ~0.02 done: tolerance 1e-3 relative.
+TEST(StressControl, predictor_corrector_follows_the_bdf_strain) {
+  // Explicit steps of 2e-5 need soft springs (k_n = 2e4 is far beyond them). Rows every 0.02 of time (γ̇/γ̇_ref ≈ 0.05).
+  const std::vector<std::string> soft = {"contact.kn=500", "run.time=0.4", "run.output_interval=0.02"};
   auto run_with = [&](std::vector<std::string> keys) {
     keys.insert(keys.end(), soft.begin(), soft.end());
     Simulation s(parse_case(kStressControlled, "stress_control.toml", keys), in_memory());
     return run_in_memory(s).series;
   };
   const auto bdf = run_with({"integrator.method=bdf", "integrator.rtol=1e-8", "integrator.atol=1e-11"});
-  const auto pc = run_with({"integrator.method=predictor-corrector", "integrator.dt=2e-5"});
-  const auto &time_bdf = bdf.column("time"), &time_pc = pc.column("time");
-  ASSERT_EQ(time_bdf.size(), time_pc.size());
-  ASSERT_GE(time_bdf.size(), 20u);
-  for (std::size_t k = 1; k < time_bdf.size(); ++k) {
-    EXPECT_GT(pc.column("shear_rate")[k], 0) << "row " << k;
-    EXPECT_NEAR(time_pc[k], time_bdf[k], 1e-3 * time_bdf[k]) << "row " << k;
+  const auto pc = run_with({"integrator.method=predictor-corrector", "integrator.dt=4e-4"});
+  const auto &strain_bdf = bdf.column("strain"), &strain_pc = pc.column("strain");
+  ASSERT_EQ(strain_bdf.size(), strain_pc.size());
+  ASSERT_GE(strain_bdf.size(), 20u);
+  for (std::size_t k = 1; k < strain_bdf.size(); ++k) {
+    EXPECT_EQ(pc.column("time")[k], bdf.column("time")[k]) << "rows at the same times, row " << k;
+    EXPECT_NEAR(strain_pc[k], strain_bdf[k], 1e-3 * std::abs(strain_bdf[k])) << "row " << k;
   }
   const auto& rate = bdf.column("shear_rate");
   EXPECT_GT(std::abs(rate.back() / rate.front() - 1), 1e-2);  // the rate is free: it changes with the microstructure

@@ -39,14 +39,15 @@ inline Configuration pair_in_box(double a1, double a2, const Vec3& p1, const Vec
   return c;
 }
 
-// A suspension and an integrator for the case, started on `initial` at its strain.
+// A suspension and an integrator for the case, started on `initial` (at its strain; stress
+// control: at time 0, the strain a state component).
 struct Integration {
   std::unique_ptr<Suspension> problem;
   std::unique_ptr<Integrator> integrator;
 
   Integration(const Configuration& initial, const CaseParameters& c)
       : problem(std::make_unique<Suspension>(initial, settings_from_case(c))),
-        integrator(make_integrator(c.integrator, *problem, initial.strain)) {}
+        integrator(make_integrator(c.integrator, *problem, problem->initial_variable())) {}
 
   double time() const { return integrator->time(); }
   const std::vector<double>& state() const { return integrator->state(); }

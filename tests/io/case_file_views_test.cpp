@@ -90,10 +90,8 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.stall_seconds",
       "integrator.stall_strain",
       "integrator.stability_cap",
-      "run.strain",
-      "run.output_interval",
-      "run.snapshot_interval",
-      "run.checkpoint_interval",
+      "run.strain", "run.time", "run.output_interval", "run.snapshot_interval", "run.checkpoint_interval",
+      "run.jam_window", "run.jam_rate",
       "output.dir",
   };
   const auto names = [](const CaseParameters& p) {
@@ -107,13 +105,13 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       if (std::find(absent.begin(), absent.end(), k) == absent.end()) out.push_back(k);
     return out;
   };
-  // Generated, rate control, dt absent: no flow.stress, no integrator.dt.
+  // Generated, rate control, dt and run.time absent: no flow.stress, integrator.dt, run.time.
   const CaseParameters p = parse_case(kMinimal, "case.toml");
-  EXPECT_EQ(names(p), without({"flow.stress", "integrator.dt"}));
+  EXPECT_EQ(names(p), without({"flow.stress", "integrator.dt", "run.time"}));
   // Same order on another case; the values have the field's type.
   const CaseParameters q =
       parse_case("[system]\nn = 8\nphi = 0.2\n[flow]\nstress = 1\n[integrator]\ndt = 1e-3\n", "q.toml");
-  EXPECT_EQ(names(q), without({"flow.shear_rate"}));
+  EXPECT_EQ(names(q), without({"flow.shear_rate", "run.time"}));
   const auto flat = flatten(q);
   EXPECT_EQ(std::get<long>(*find(flat, "system.n")), 8);
   EXPECT_EQ(std::get<double>(*find(flat, "system.phi")), 0.2);
@@ -125,6 +123,6 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
   const fs::path dir = oobleck::testing::temp_dir("case_flatten");
   write_file(dir / "c.dat", "\n");
   const CaseParameters r = parse_case("[system]\nconfiguration = \"c.dat\"\n[flow]\nshear_rate = 1\n", dir / "r.toml");
-  EXPECT_EQ(names(r), without({"system.n", "system.phi", "flow.stress", "integrator.dt"}));
+  EXPECT_EQ(names(r), without({"system.n", "system.phi", "flow.stress", "integrator.dt", "run.time"}));
   EXPECT_EQ(std::get<std::string>(*find(flatten(r), "system.configuration")), (dir / "c.dat").string());
 }

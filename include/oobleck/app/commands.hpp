@@ -36,6 +36,7 @@ int command_init(const InitCommand& c);
 struct RestartCommand {
   std::filesystem::path run_file;
   std::optional<double> strain;
+  std::optional<double> time;  // new run.time (units 1/rate)
   std::vector<std::string> overrides;
   bool json = false, progress = true;
 };

@@ -34,12 +34,15 @@ class Simulation {
  public:
   // A new run of the case.
   Simulation(const CaseParameters& p, const SimulationOptions& o);
-  // Continue the run stored in run_file from its checkpoint; `strain` extends the total.
-  // `overrides` change case keys for the continuation (then it is no longer bit-identical).
+  // Continue the run stored in run_file from its checkpoint; `strain` extends the total, `time`
+  // sets run.time (units 1/rate). `overrides` change case keys for the continuation (then it is
+  // no longer bit-identical).
   static std::unique_ptr<Simulation> resume(const std::filesystem::path& run_file, std::optional<double> strain,
-                                            SimulationOptions o, const std::vector<std::string>& overrides = {});
+                                            SimulationOptions o, const std::vector<std::string>& overrides = {},
+                                            std::optional<double> time = std::nullopt);
 
-  // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
+  // Runs to the end (run.strain or run.time, the first reached; stress control: or jammed,
+  // status "jammed"). Returns the exit code: 0 done or jammed, 3 solver failure, 130 signal.
   // A run file that cannot be written (disk full) throws std::runtime_error saying which
   // checkpoint the file on disk still holds (the command line: exit 3).
   int run();
@@ -66,7 +69,7 @@ class Simulation {
   std::unique_ptr<Integrator> integrator_;
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
-  double segment_start_strain_ = 0;  // where this run or restart began stepping (the ETA's origin)
+  double segment_start_strain_ = 0;  // t where this run or restart began stepping (the ETA's origin)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
   std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk
 };

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -53,11 +54,17 @@ struct RepulsionCaseParameters {
   double length = 0.05;  // Debye length λ_D / a1, > 0
 };
 
+// The run ends at whichever of `strain` and `time` comes first (or when jammed). Intervals are
+// of the integrators' independent variable: strain under rate control, time in units 1/γ̇_ref
+// = η0/σ (σ̃ × the `time` column) under stress control, where γ̇ may vanish.
 struct RunParameters {
   double strain = 5.0;              // total strain of the run, > 0
+  double time = std::numeric_limits<double>::infinity();  // total time, units 1/γ̇_ref, > 0; inf: none
   double output_interval = 0.01;    // time-series rows, > 0
   double snapshot_interval = 0.5;   // configuration snapshots, > 0
   double checkpoint_interval = 0.1; // exact-restart checkpoints, > 0
+  double jam_window = 20;           // stress control: time window of the jammed test, > 0
+  double jam_rate = 1e-4;           // jammed: |Δγ| over the window < jam_rate × window; 0: never
 };
 
 struct OutputParameters {

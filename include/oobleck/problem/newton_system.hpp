@@ -25,7 +25,8 @@ struct SystemLinearization {
   const std::vector<PairLinearization>* slots = nullptr;
   int history_size = 3;      // H of the contact law: the slots' Λ blocks are H × H
   std::vector<char> active;  // slot has forces or a velocity-dependent rate
-  double rate_scale = 1;     // c = γ̇_ref/γ̇: rates are c·(kinematic rate)
+  double rate_scale = 1;     // c: rates are c·(kinematic rate) (1: the independent variable is γ̇_ref t)
+  double affine_rate = 1;    // ∂(imposed x velocity)/∂z: 1 per unit strain, γ̇/γ̇_ref per unit time
   double stretch_decay = 1e3;  // 1/t_n: the history decay of slots out of contact
 };
 

@@ -1,9 +1,11 @@
-// The suspension as an ODE/DAE problem in strain: state layout, right-hand side (force
-// balance solve per evaluation), sparse Newton solves in velocity space, contact events
-// and pair-list rebuilds, and the observables of a state. Not an integrator.
+// The suspension as an ODE/DAE problem: state layout, right-hand side (force balance solve
+// per evaluation), sparse Newton solves in velocity space, contact events and pair-list
+// rebuilds, and the observables of a state. Not an integrator.
 //
-// Independent variable: strain γ (time × reference rate). Rate control: γ̇/γ̇_ref = 1.
-// Stress control: γ̇/γ̇_ref follows from σ_xz = σ_target at every evaluation.
+// Independent variable t: time in the model's unit 1/γ̇_ref (hydrodynamic units at the
+// reference rate). Rate control: γ̇/γ̇_ref = 1, so t is the strain. Stress control: γ̇/γ̇_ref
+// follows from σ_xz = σ_target at every evaluation and may vanish or change sign; the strain
+// (the Lees-Edwards shift) is then a state component, dγ/dt = γ̇/γ̇_ref.
 #pragma once
 
 #include <cstdint>
@@ -50,9 +52,14 @@ struct Observation {
 class Suspension final : public OdeProblem {
  public:
   // `history` restores the contact law's history by pair id (restart; its size must be
-  // the law's, else InputError); `time` the elapsed time.
+  // the law's, else InputError); `time` the elapsed time in units 1/γ̇_ref (stress control:
+  // where t starts; rate control: t starts at the configuration's strain).
   Suspension(const Configuration& initial, const SuspensionSettings& settings, const ContactHistory& history = {},
              double time = 0);
+  // The independent variable at the initial state.
+  double initial_variable() const { return initial_variable_; }
+  // The strain at (t, y): t itself under rate control, the state's strain under stress control.
+  double strain_of(double t, const double* y) const { return layout_.has_strain() ? y[layout_.strain()] : t; }
 
   // OdeRhs
   std::size_t size() const override { return layout_.size(); }
@@ -86,7 +93,7 @@ class Suspension final : public OdeProblem {
   double max_relative_speed() const override { return max_speed_; }
   ContactRelaxation stiffest_contact() const override;
 
-  // Observables of the state y at strain t (one force-balance solve).
+  // Observables of the state y at t (one force-balance solve).
   Observation observe(double t, const double* y);
   // Absolute positions (unwrapped since the last rebuild) of state y.
   std::vector<Vec3> positions(const double* y) const;
@@ -94,10 +101,8 @@ class Suspension final : public OdeProblem {
   Configuration configuration(double t, const double* y) const;
   // The contact history of every slot that has one, by persistent pair id (checkpoints).
   ContactHistory contact_history(const double* y) const;
-  double elapsed_time(double t, const double* y) const;    // units 6πη0 a1²/F_R*
-  double internal_time(double t, const double* y) const {  // units 1/γ̇_ref (the state's)
-    return layout_.has_time() ? y[layout_.time()] : t;
-  }
+  double elapsed_time(double t, const double* y) const;  // units 6πη0 a1²/F_R*
+  double internal_time(double t, const double*) const { return t; }  // units 1/γ̇_ref: t itself
 
   const StateLayout& layout() const { return layout_; }
   const SuspensionSettings& settings() const { return settings_; }
@@ -116,7 +121,7 @@ class Suspension final : public OdeProblem {
   double reference_strain() const { return reference_strain_; }
 
  private:
-  void build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history, double time);
+  void build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history);
   void evaluate(double t, const double* y);   // assemble, factor, solve: velocity_ and shear_rate_
   void linearize(double t, const double* y);  // per-slot derivatives at the last evaluation
   // Re-differentiates only the slots whose discrete state changed since the last
@@ -144,6 +149,7 @@ class Suspension final : public OdeProblem {
   StateLayout layout_;
   std::vector<double> reference_positions_;  // 3n, wrapped at the last rebuild
   double reference_strain_ = 0;
+  double initial_variable_ = 0;
   std::vector<double> state_;
   std::vector<ContactMode> modes_;
   ForceBalance balance_;
