@@ -147,3 +147,20 @@ TEST(StressControlInTime, run_time_ends_a_rate_controlled_run_when_it_comes_firs
     EXPECT_NE(what.find("> 0"), std::string::npos) << what;
   }
 }
+
+// restart --time continues a stress-controlled run that ended at its run.time, to the new one.
+TEST(StressControlInTime, restart_with_a_longer_time_continues_to_it) {
+  const fs::path dir = oobleck::testing::temp_dir("stress_time_restart");
+  SimulationOptions o = in_memory();
+  o.write_file = true;
+  o.run_file = dir / "run.h5";
+  Simulation first(parse_case(plain_packing(0.05, "time = 0.5\noutput_interval = 0.1"), "t.toml"), o);
+  ASSERT_EQ(first.run(), 0) << first.record().diagnosis;
+  EXPECT_THROW(Simulation::resume(o.run_file, std::nullopt, o, {}, 0.4), InputError) << "less than the time done";
+  auto more = Simulation::resume(o.run_file, std::nullopt, o, {}, 1.0);
+  ASSERT_EQ(more->run(), 0) << more->record().diagnosis;
+  const TimeSeries& ts = more->record().series;
+  ASSERT_EQ(ts.rows(), 11u);
+  EXPECT_NEAR(ts.column("time").back() * 0.05, 1.0, 1e-9);
+  expect_every_row_on_target(ts, 0.05);
+}
