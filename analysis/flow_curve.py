@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Flow curves: relative viscosity vs shear rate and vs stress (PRL Fig. 1a and 1b).
+"""Flow curves: relative viscosity vs shear rate and vs stress (PRL Fig. 1a and 1b), and Γ̇ vs σ̃.
 
 What it shows
     Left panel, η_r against Γ̇ = 6πη0 a1² γ̇ / F_R* (Fig. 1a); right panel, η_r against
@@ -8,6 +8,9 @@ What it shows
     block averages as error bar. Runs are joined into lines by (φ, k_n, μ): the colour names
     the (φ, k_n) group, the line style the friction (μ = 1 solid, 0.1 dashed, 0 dotted,
     anything else dash-dot), as in the PRL. η_r includes the solvent 1 and the Einstein 5φ/2.
+    Third panel, the S-curve: Γ̇ against σ̃, rate-controlled runs as lines with circles,
+    stress-controlled runs (cases/prl2013/s_curve*.toml) as squares on top, with error bars
+    in Γ̇; a stress-controlled run that ended `jammed` is a cross at its last Γ̇.
 
 How to run
     /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
@@ -19,7 +22,9 @@ How to read it
     A flat line is Newtonian; a slope between 0 and 1 on the left panel is continuous shear
     thickening (CST); a jump of η_r over a small range of Γ̇ (local slope d ln η_r / d ln Γ̇ ≥ 1,
     i.e. σ̃ growing at least like Γ̇²) is discontinuous shear thickening (DST). On the right
-    panel DST appears as a near-vertical rise at a common onset stress. Γ̇ and σ̃ are in the
+    panel DST appears as a near-vertical rise at a common onset stress. On the third panel an
+    S-shaped curve (Γ̇ falling while σ̃ rises) is the unstable DST branch that only stress
+    control can hold; crosses near Γ̇ → 0 are shear-jammed states. Γ̇ and σ̃ are in the
     PRL's (and LF_DEM's) unit: compare with the PRL's figure directly (docs/model.md, Units).
 """
 
@@ -32,7 +37,7 @@ from oobleck_analysis import plt
 
 
 def plot_flow_curves(rows):
-    fig, (ax_rate, ax_stress) = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, (ax_rate, ax_stress, ax_curve) = plt.subplots(1, 3, figsize=(16, 4.5))
     # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
     keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
     groups = oa.group_rows(rows, keys)
@@ -60,15 +65,20 @@ def plot_flow_curves(rows):
                             capsize=2, label=label)
             ax_rate.set_xlabel(rate_lab)
             ax_stress.set_xlabel(stress_lab)
+            plot_s_curve(ax_curve, line, stress, stress_err, rate, rate_err, colour, style)
+            ax_curve.set_xlabel(stress_lab)
+            ax_curve.set_ylabel(rate_lab)
     for ax, title in ((ax_rate, "(a) η_r vs rate (PRL Fig. 1a)"),
-                      (ax_stress, "(b) η_r vs stress (PRL Fig. 1b)")):
+                      (ax_stress, "(b) η_r vs stress (PRL Fig. 1b)"),
+                      (ax_curve, "(c) rate vs stress: stress control (squares, x: jammed)")):
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_ylabel(r"$\eta_r$ (incl. 1 + 5φ/2)")
+        if ax is not ax_curve:
+            ax.set_ylabel(r"$\eta_r$ (incl. 1 + 5φ/2)")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     if not rows:
-        for ax in (ax_rate, ax_stress):
+        for ax in (ax_rate, ax_stress, ax_curve):
             ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center")
     else:
         ax_stress.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
@@ -77,6 +87,28 @@ def plot_flow_curves(rows):
                  "of the steady part", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def plot_s_curve(ax, line, stress, stress_err, rate, rate_err, colour, style):
+    """Γ̇ vs σ̃ of one line: rate-controlled runs joined, stress-controlled ones as squares,
+    jammed ones (rate → 0, often negative or below the log axis) as crosses at their last rate."""
+    control = np.array([r.get("control", "rate") for r in line])
+    jammed = np.array([r.get("status", "") == "jammed" for r in line])
+    by_rate = control != "stress"
+    if by_rate.any():
+        order = np.argsort(stress[by_rate])
+        ax.errorbar(stress[by_rate][order], rate[by_rate][order], yerr=rate_err[by_rate][order],
+                    color=colour, linestyle=style, marker="o", markersize=3, capsize=2)
+    flowing = ~by_rate & ~jammed & (rate > 0)
+    if flowing.any():
+        order = np.argsort(stress[flowing])
+        ax.errorbar(stress[flowing][order], rate[flowing][order], yerr=rate_err[flowing][order],
+                    color=colour, linestyle="none", marker="s", markersize=5, capsize=2)
+    stopped = ~by_rate & jammed
+    if stopped.any():
+        floor = np.nanmin(rate[rate > 0]) / 3 if (rate > 0).any() else 1e-6
+        ax.plot(stress[stopped], np.maximum(np.abs(rate[stopped]), floor), color=colour,
+                linestyle="none", marker="x", markersize=7)
 
 
 def main(argv=None):
