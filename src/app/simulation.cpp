@@ -299,7 +299,9 @@ void Simulation::progress(double t, bool final) {
   double eta_seconds = 0;
   if (record_.parameters.flow.control == FlowControl::stress) {  // t is time; the strain is the state's
     const double t_end = end_variable(record_), strain = problem_->strain_of(t, integrator_->state().data());
-    eta_seconds = remaining_wall_seconds(segment_start_strain_, t, t_end, elapsed);
+    eta_seconds = remaining_wall_seconds(segment_start_strain_, t, t_end, elapsed);  // the nearer limit
+    const double by_strain = remaining_wall_seconds(segment_start_shear_, strain, record_.end_strain, elapsed);
+    if (by_strain > 0) eta_seconds = std::min(eta_seconds, by_strain);
     head = fmt::format("time {:.4g}/{:.4g}  strain {:.4f}/{:.4f}  rate {:.3g}", t, t_end, strain - record_.start_strain,
                        record_.end_strain - record_.start_strain, problem_->last_shear_rate());
   } else {
@@ -341,6 +343,7 @@ double remaining_wall_seconds(double segment_start, double strain, double end_st
 int Simulation::advance_to_end() {
   wall_start_ = now_seconds();
   segment_start_strain_ = integrator_->time();
+  segment_start_shear_ = problem_->strain_of(integrator_->time(), integrator_->state().data());
   const RunParameters& rp = record_.parameters.run;
   // t: the strain (rate control) or the time in units 1/σ̃ (stress control, rows every
   // output_interval of time: γ̇ may vanish).

@@ -159,7 +159,8 @@ std::vector<PlannedRun> plan_batch(const fs::path& base_case, const std::vector<
                        " (delete the folder, or pass --rerun-changed)";
           }
         } else if (r.status == "finished" || r.status == "jammed") {  // jammed (stress control): a result too
-          if (r.status == "finished" && p.strain > done * (1 + 1e-9) + 1e-12) restart(RunAction::extend, fmt::format("extend from strain {} to {}", done, p.strain), p.strain);
+          if (r.status == "finished" && p.strain > done * (1 + 1e-9) + 1e-12)
+            restart(RunAction::extend, fmt::format("extend from strain {} to {}", done, p.strain), p.strain);
           else {
             p.action = RunAction::skip_finished;
             p.reason = r.status;

@@ -129,8 +129,8 @@ int Suspension::handle_roots(double t, double* y, const int* which) {
           const int gap_root = which[2 * s], friction_root = which[2 * s + 1];
           if (!gap_root && !friction_root) continue;
           const ContactMode before = modes_[s];
-          modes_[s] = law.after_root(slot_geometry(s, x.data(), strain_of(t, y)), y + layout_.history(s), before, gap_root,
-                                     friction_root, settings_.model.contact);
+          modes_[s] = law.after_root(slot_geometry(s, x.data(), strain_of(t, y)), y + layout_.history(s), before,
+                                     gap_root, friction_root, settings_.model.contact);
           switches += modes_[s] != before;
         }
       },

@@ -98,7 +98,8 @@ TEST(StressControl, rate_control_at_the_rate_found_gives_the_target_stress_and_t
 // fixed step (4e-4 of time, 2e-5 of strain) meets that switch up to one step late, so the
 // strain may be off by ~0.1 · 2e-5 over the ~0.02 done: tolerance 1e-3 relative.
 TEST(StressControl, predictor_corrector_follows_the_bdf_strain) {
-  // Explicit steps of 2e-5 need soft springs (k_n = 2e4 is far beyond them). Rows every 0.02 of time (γ̇/γ̇_ref ≈ 0.05).
+  // Explicit steps need soft springs (k_n = 2e4 is far beyond them). Rows every 0.02 of time
+  // (γ̇/γ̇_ref ≈ 0.05).
   const std::vector<std::string> soft = {"contact.kn=500", "run.time=0.4", "run.output_interval=0.02"};
   auto run_with = [&](std::vector<std::string> keys) {
     keys.insert(keys.end(), soft.begin(), soft.end());
