@@ -11,6 +11,9 @@ What it shows
     Third panel, the S-curve: Γ̇ against σ̃, rate-controlled runs as lines with circles,
     stress-controlled runs (cases/prl2013/s_curve*.toml) as squares on top, with error bars
     in Γ̇; a stress-controlled run that ended `jammed` is a cross at its last Γ̇.
+    Hollow markers are runs flagged as `oobleck info` and sweep.csv flag them: η_r drifts
+    between the halves of the averaged window by more than 3 standard errors, or the largest
+    overlap in the window exceeds 5 % of the mean radius; their means are not steady values.
 
 How to run
     /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
@@ -22,10 +25,10 @@ How to read it
     A flat line is Newtonian; a slope between 0 and 1 on the left panel is continuous shear
     thickening (CST); a jump of η_r over a small range of Γ̇ (local slope d ln η_r / d ln Γ̇ ≥ 1,
     i.e. σ̃ growing at least like Γ̇²) is discontinuous shear thickening (DST). On the right
-    panel DST appears as a near-vertical rise at a common onset stress. On the third panel an
-    S-shaped curve (Γ̇ falling while σ̃ rises) is the unstable DST branch that only stress
-    control can hold; crosses near Γ̇ → 0 are shear-jammed states. Γ̇ and σ̃ are in the
+    panel DST appears as a near-vertical rise at a common onset stress. Γ̇ and σ̃ are in the
     PRL's (and LF_DEM's) unit: compare with the PRL's figure directly (docs/model.md, Units).
+    On the third panel an S-shaped curve (Γ̇ falling while σ̃ rises) is the unstable DST branch
+    that only stress control can hold; crosses near Γ̇ → 0 are shear-jammed states.
 """
 
 import sys
@@ -36,16 +39,25 @@ import oobleck_analysis as oa
 from oobleck_analysis import plt
 
 
-def plot_flow_curves(rows):
+def draw_points(ax, x, y, flagged, colour):
+    """Filled markers for steady runs, hollow ones for runs flagged for drift or overlap."""
+    for mask, face in ((~flagged, colour), (flagged, "none")):
+        if mask.any():
+            ax.plot(x[mask], y[mask], linestyle="none", marker="o", markersize=5, color=colour,
+                    markerfacecolor=face, markeredgewidth=1.2, zorder=3)
+
+
+def plot_flow_curves(rows, skip_fraction=0.5, blocks=8):
     fig, (ax_rate, ax_stress, ax_curve) = plt.subplots(1, 3, figsize=(16, 4.5))
     # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
     keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
     groups = oa.group_rows(rows, keys)
-    colours = plt.get_cmap("viridis" if len(groups) > 10 else "tab10")
+    colours = oa.distinct_colours(len(groups))
+    any_flagged = False
     for gi, (key, members) in enumerate(groups):
         phi, kn = key[0], key[1]
         size = f", n={key[2]}" if len(key) > 2 else ""
-        colour = colours(gi / max(1, len(groups) - 1)) if len(groups) > 10 else colours(gi % 10)
+        colour = colours[gi]
         for (mu,), line in oa.group_rows(members, ("mu",)):
             line = [r for r in line if oa._finite(r["viscosity"]) and oa._finite(r["shear_rate"])]
             if not line:
@@ -58,11 +70,13 @@ def plot_flow_curves(rows):
             stress, stress_lab = oa.stress_axis([r["stress"] for r in line])
             stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line])[0])
             label = f"φ={phi:.3g}, $k_n$={kn:.3g}{size}, μ={mu:g}"
+            flagged = np.array([oa.is_flagged(r) for r in line])
+            any_flagged = any_flagged or flagged.any()
             for ax, x, xerr in ((ax_rate, rate, rate_err), (ax_stress, stress, stress_err)):
                 order = np.argsort(x)
                 ax.errorbar(x[order], eta[order], yerr=eta_err[order], xerr=xerr[order],
-                            color=colour, linestyle=style, marker="o", markersize=4,
-                            capsize=2, label=label)
+                            color=colour, linestyle=style, marker="none", capsize=2, label=label)
+                draw_points(ax, x, eta, flagged, colour)
             ax_rate.set_xlabel(rate_lab)
             ax_stress.set_xlabel(stress_lab)
             plot_s_curve(ax_curve, line, stress, stress_err, rate, rate_err, colour, style)
@@ -74,17 +88,21 @@ def plot_flow_curves(rows):
         ax.set_xscale("log")
         ax.set_yscale("log")
         if ax is not ax_curve:
-            ax.set_ylabel(r"$\eta_r$ (incl. 1 + 5φ/2)")
+            ax.set_ylabel(oa.ETA_R_LABEL + " (incl. 1 + 5φ/2)")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     if not rows:
         for ax in (ax_rate, ax_stress, ax_curve):
             ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center")
     else:
-        ax_stress.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+        handles, _ = ax_stress.get_legend_handles_labels()
+        if any_flagged:
+            handles.append(oa.flagged_legend_handle())
+        ax_stress.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                          title="colour: (φ, $k_n$); line: μ", title_fontsize=7)
-    fig.suptitle(f"Flow curves, {len(rows)} run(s); error bars: block-average standard error "
-                 "of the steady part", fontsize=9)
+    sizes = sorted({r["n"] for r in rows if r["n"]})
+    fig.suptitle(f"Flow curves, {len(rows)} run(s), n = {', '.join(str(n) for n in sizes)}; "
+                 f"{oa.averaging_window_text(skip_fraction, blocks)} (error bars)", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -121,7 +139,7 @@ def main(argv=None):
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
-    fig = plot_flow_curves(rows)
+    fig = plot_flow_curves(rows, a.skip_fraction, a.blocks)
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))
