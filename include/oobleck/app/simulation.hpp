@@ -39,12 +39,15 @@ class Simulation {
  public:
   // A new run of the case.
   Simulation(const CaseParameters& p, const SimulationOptions& o);
-  // Continue the run stored in run_file from its checkpoint; `strain` extends the total.
-  // `overrides` change case keys for the continuation (then it is no longer bit-identical).
+  // Continue the run stored in run_file from its checkpoint; `strain` extends the total, `time`
+  // sets run.time (units 1/rate). `overrides` change case keys for the continuation (then it is
+  // no longer bit-identical).
   static std::unique_ptr<Simulation> resume(const std::filesystem::path& run_file, std::optional<double> strain,
-                                            SimulationOptions o, const std::vector<std::string>& overrides = {});
+                                            SimulationOptions o, const std::vector<std::string>& overrides = {},
+                                            std::optional<double> time = std::nullopt);
 
-  // Runs to the end strain. Returns the exit code: 0 done, 3 solver failure, 130 signal.
+  // Runs to the end (run.strain or run.time, the first reached; stress control: or jammed,
+  // status "jammed"). Returns the exit code: 0 done or jammed, 3 solver failure, 130 signal.
   // On a signal the run file gets a checkpoint at the last complete step (a restart goes on
   // from there, to ~rtol of the uninterrupted series); run.checkpoint_wall adds one such
   // checkpoint every that many wall seconds without changing the run's own series.
@@ -81,7 +84,8 @@ class Simulation {
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
   double last_checkpoint_wall_ = 0;  // wall_seconds() at the last checkpoint written (run.checkpoint_wall)
-  double segment_start_strain_ = 0;  // where this run or restart began stepping (the ETA's origin)
+  double segment_start_strain_ = 0;  // t where this run or restart began stepping (the ETA's origin)
+  double segment_start_shear_ = 0;   // its strain (stress control, where t is time)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
   std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk
 };
