@@ -45,6 +45,9 @@ std::string ExplicitStepper::describe_step_limit(double dt) const {
   std::string rule;
   if (params_.dt)
     rule = "the fixed integrator.dt";
+  else if (scheme_ == Scheme::lfdem)
+    rule = fmt::format("integrator.scheme = \"lfdem\": disp_max = {:.3g} over LF_DEM's step speed {:.3g}",
+                       params_.disp_max, steps_.lfdem_step_speed());
   else if (capped_)
     rule = fmt::format("integrator.stability_cap: {} x the relaxation time {:.3g} of {}", kStabilityFraction,
                        stiffest_.time, stiffest_.contact);
@@ -52,6 +55,27 @@ std::string ExplicitStepper::describe_step_limit(double dt) const {
     rule = fmt::format("integrator.disp_max = {:.3g} over the largest relative speed {:.3g}", params_.disp_max,
                        steps_.max_relative_speed());
   return fmt::format("{}: step {:.3g}; at its start {}", rule, dt, fastest_component(ode_, f0_));
+}
+
+template <class Eval>
+double ExplicitStepper::lfdem_step(double t_out, Eval& eval) {
+  // LF_DEM re-decides contact and lubrication range at every move: nothing is held.
+  steps_.release_modes();
+  eval(t_, y_, f0_);  // U⁻ at X(t)
+  capped_ = false;
+  double dt = params_.dt ? *params_.dt : params_.disp_max / steps_.lfdem_step_speed();
+  if (t_ + dt > t_out - 1e-9 * dt) dt = t_out - t_;
+  y_before_ = y_;
+  const std::size_t n = y_.size();
+  y1_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) y1_[k] = y_[k] + dt * f0_[k];
+  steps_.lfdem_after_predictor(t_, y_before_.data(), t_ + dt, y1_.data());
+  eval(t_ + dt, y1_, f1_);  // U⁺ at X'
+  for (std::size_t k = 0; k < n; ++k) y_[k] += 0.5 * dt * (f0_[k] + f1_[k]);
+  const double t_end = (dt == t_out - t_) ? t_out : t_ + dt;
+  steps_.lfdem_after_corrector(t_, y_before_.data(), t_ + dt, y1_.data(), t_end, y_.data());
+  t_ = t_end;
+  return dt;
 }
 
 void ExplicitStepper::advance(double t_out) {
@@ -67,6 +91,13 @@ void ExplicitStepper::advance(double t_out) {
   };
   while (t_ < t_out) {
     check_interrupt();
+    if (scheme_ == Scheme::lfdem) {
+      last_step_ = lfdem_step(t_out, eval);
+      ++stats_.steps;
+      stall_guard_.after_step(t_, t_out, name(), [&] { return describe_step_limit(last_step_); });
+      if (t_ < t_out && steps_.needs_restart(t_, y_.data())) rebuild();
+      continue;
+    }
     // The same discrete pair states as the implicit methods: decided at the step start
     // (stick/slip with the slip-reversal test) and held over the step, so every method
     // integrates one model and the cross-checks compare integrators, not friction rules.

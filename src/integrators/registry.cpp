@@ -37,6 +37,8 @@ std::unique_ptr<Integrator> make_backward_euler(const IntegratorParameters& p, O
 
 template <ExplicitStepper::Scheme scheme>
 std::unique_ptr<Integrator> make_explicit(const IntegratorParameters& p, OdeProblem& problem, double t0) {
+  if (scheme == ExplicitStepper::Scheme::predictor_corrector && p.scheme == "lfdem")
+    return std::make_unique<ExplicitStepper>(problem, problem, p, t0, ExplicitStepper::Scheme::lfdem);
   return std::make_unique<ExplicitStepper>(problem, problem, p, t0, scheme);
 }
 
@@ -93,6 +95,12 @@ std::optional<IntegratorKeyConflict> integrator_key_conflict(const IntegratorPar
         fmt::format("integrator.events = \"exact\" needs a method that locates events (accepted: {}); "
                     "integrator.method = \"{}\" steps through them",
                     integrator_names_where([](const IntegratorRow& r) { return r.exact_events; }), row->name)};
+  if (p.scheme != "oobleck" && row->name != "predictor-corrector")
+    return IntegratorKeyConflict{
+        "integrator.scheme",
+        fmt::format("integrator.scheme = \"{}\" is a predictor-corrector scheme (accepted with integrator.method = "
+                    "\"predictor-corrector\"); integrator.method = \"{}\" takes only \"oobleck\"",
+                    p.scheme, row->name)};
   if (row->step_control == StepControl::dt && !p.dt)
     return IntegratorKeyConflict{
         "integrator.method",

@@ -250,6 +250,11 @@ const std::vector<KeySpec>& specs() {
     t.push_back(choice(
         "integrator", "events", {"step-through", "exact"}, note("exact: " + locating),
         [](auto& p) -> auto& { return p.integrator.events; }));
+    t.push_back(choice(
+        "integrator", "scheme", {"oobleck", "lfdem"},
+        "predictor-corrector: oobleck's (modes held over the step, stretch rates in the ODE) or LF_DEM's own "
+        "(contact update and Coulomb projection after predictor and corrector, its step rule, no stability cap)",
+        [](auto& p) -> auto& { return p.integrator.scheme; }));
     KeySpec dt = real(
         "integrator", "dt", above(0), note(fixed_step + ": strain step; absent: disp_max rule"),
         [](auto& p) -> auto& { return p.integrator.dt; });

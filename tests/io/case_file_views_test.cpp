@@ -76,6 +76,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.atol",
       "integrator.stretch_atol_scale",
       "integrator.events",
+      "integrator.scheme",
       "integrator.dt",
       "integrator.disp_max",
       "integrator.skin",

@@ -1,8 +1,9 @@
 // Fixed-step integrators on the same right-hand side: explicit Euler and LF_DEM's
 // predictor-corrector (Heun), with a fixed dt or LF_DEM's rule dt = disp_max / max speed (by
 // default capped by the stiffest contact's stability limit), the Coulomb projection after each
-// step, and a watch for the growing oscillation of an unstable step. Uses only the problem's
-// right-hand side and step hooks. Not adaptive error control.
+// step, and a watch for the growing oscillation of an unstable step; and LF_DEM's own
+// predictor-corrector (scheme lfdem: its contact update after each move, its step rule). Uses
+// only the problem's right-hand side and step hooks. Not adaptive error control.
 #pragma once
 
 #include "oobleck/integrators/integrator.hpp"
@@ -12,7 +13,8 @@ namespace oobleck {
 
 class ExplicitStepper final : public Integrator {
  public:
-  enum class Scheme { euler, predictor_corrector };
+  // lfdem: LF_DEM's predictor-corrector step for step (StepHooks::lfdem_after_predictor).
+  enum class Scheme { euler, predictor_corrector, lfdem };
   ExplicitStepper(OdeRhs& ode, StepHooks& steps, const IntegratorParameters& p, double t0, Scheme scheme);
 
   void advance(double t_out) override;
@@ -28,6 +30,9 @@ class ExplicitStepper final : public Integrator {
   double step_size(double t_out);
   std::string describe_step_limit(double dt) const;
   void rebuild();  // re-initialize after the problem's pair-list rebuild (the stall counters go on)
+  // One LF_DEM step from (t_, y_) toward t_out, evaluations by `eval`; returns its dt.
+  template <class Eval>
+  double lfdem_step(double t_out, Eval& eval);
 
   OdeRhs& ode_;
   StepHooks& steps_;

@@ -13,6 +13,8 @@ struct IntegratorParameters {
   double atol = 1e-8;              // bdf, bdf-dae: positions (a1); stretches scale with it, > 0
   double stretch_atol_scale = 1;   // bdf, bdf-dae: absolute tolerance of the stretches over atol, > 0
   std::string events = "step-through";  // step-through | exact (bdf)
+  // predictor-corrector: oobleck's (held modes, ODE stretch rates) | lfdem (LF_DEM's contact update)
+  std::string scheme = "oobleck";
   std::optional<double> dt;        // fixed-step methods: strain step, > 0
   double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0
   double skin = 0.5;               // pair-list skin, a1 units, > 0

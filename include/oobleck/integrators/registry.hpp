@@ -55,7 +55,8 @@ std::string integrator_names_where(Keep keep) {
 }
 
 // What the row of `p.method` cannot honour, as the case key to blame and a message: exact
-// events on a row that steps through them, a row that needs dt without it, the DAE form
+// events on a row that steps through them, integrator.scheme on a row other than the
+// predictor-corrector, a row that needs dt without it, the DAE form
 // under stress control. nullopt when the keys fit the row (or p.method is not a row).
 struct IntegratorKeyConflict {
   std::string key;  // dotted case key

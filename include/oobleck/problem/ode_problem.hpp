@@ -5,6 +5,7 @@
 // about particles; the problem knows nothing about integrators.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <stdexcept>
@@ -110,6 +111,23 @@ class StepHooks {
 
   // LF_DEM's adaptive step rule: largest |U − U∞| (and sliding speed) at the last RHS.
   virtual double max_relative_speed() const { return 0.0; }
+
+  // LF_DEM's own predictor-corrector (integrator.scheme = "lfdem", docs/numerics.md): the
+  // contact update LF_DEM makes after each move. After the predictor moved (t0, y0) to
+  // (t1, y1): every pair's stretch there. After the corrector moved it on to (t, y): every
+  // pair's stretch at y, from y0's and the predictor's velocities. The evaluations between
+  // read contact and lubrication range off the geometry (no held modes).
+  virtual void lfdem_after_predictor(double t0, const double* y0, double t1, double* y1) {
+    (void)t0, (void)y0, (void)t1, (void)y1;
+    throw std::logic_error("this problem has no LF_DEM contact update");
+  }
+  virtual void lfdem_after_corrector(double t0, const double* y0, double t1, const double* y1, double t, double* y) {
+    (void)t0, (void)y0, (void)t1, (void)y1, (void)t, (void)y;
+    throw std::logic_error("this problem has no LF_DEM contact update");
+  }
+  // LF_DEM's step rule speed (per unit strain): the largest |U − U∞| at the last evaluation,
+  // the largest contact slip speed of the last corrector update, and at least the shear rate.
+  virtual double lfdem_step_speed() const { return std::max(max_relative_speed(), 1.0); }
   // The contact with the shortest relaxation time at the last RHS evaluation (explicit steps
   // are stable below twice it): infinite time when there is none.
   virtual ContactRelaxation stiffest_contact() const { return {}; }

@@ -85,6 +85,10 @@ class Suspension final : public OdeProblem {
   void release_modes() override;
   double max_relative_speed() const override { return max_speed_; }
   ContactRelaxation stiffest_contact() const override;
+  // LF_DEM's own predictor-corrector (suspension_lfdem.cpp).
+  void lfdem_after_predictor(double t0, const double* y0, double t1, double* y1) override;
+  void lfdem_after_corrector(double t0, const double* y0, double t1, const double* y1, double t, double* y) override;
+  double lfdem_step_speed() const override;
 
   // Observables of the state y at strain t (one force-balance solve).
   Observation observe(double t, const double* y);
@@ -132,6 +136,7 @@ class Suspension final : public OdeProblem {
   double history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
                        double* ydot) const;
   bool uses_modes() const { return settings_.exact_events || held_; }
+  void require_lfdem_law() const;  // InputError unless the law is LF_DEM's (coulomb)
   SlotInputs slot_inputs(std::size_t s) const;
   // dy/dγ for velocities u (relative to U∞) at the last assembled geometry.
   void rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot);
@@ -158,6 +163,9 @@ class Suspension final : public OdeProblem {
   Eigen::VectorXd velocity_;
   double shear_rate_ = 1;
   double max_speed_ = 0;
+  // LF_DEM's scheme: U⁻ and its shear rate (predictor), the largest contact slip of the last update.
+  Eigen::VectorXd lfdem_predictor_velocity_;
+  double lfdem_predictor_shear_rate_ = 1, lfdem_slip_speed_ = 0;
   std::size_t last_signature_ = 0;
   long rebuilds_ = 0;
   std::vector<double> positions_scratch_;
