@@ -41,10 +41,16 @@ void Suspension::lfdem_after_predictor(double t0, const double* y0, double t1, d
   const std::vector<double> x0 = absolute_positions(y0), x1 = absolute_positions(y1);
   const double dt = t1 - t0;
   const ContactParameters& p = settings_.model.contact;
+  const double max_gap = settings_.model.lubrication.max_gap;
   double slip_speed = 0;
+  held_ = false;
   for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
     const std::size_t o = layout_.history(s);
     const PairGeometry g0 = slot_geometry(s, x0.data(), t0), g1 = slot_geometry(s, x1.data(), t1);
+    // LF_DEM looks for pairs entering the range only after the corrector: a pair out of
+    // range at X does not interact at X' (one leaving it there does stop).
+    modes_[s] = g0.reduced_gap < max_gap ? ContactMode::automatic : ContactMode::held_apart_far;
+    held_ |= modes_[s] != ContactMode::automatic;
     Vec3 stretch = Vec3::Zero();  // a contact that starts or ends here starts or ends unstretched
     if (g0.in_contact() && g1.in_contact()) {
       // ξ(t) + U⁻'s slip (plane of n(t)) dt, then onto the plane of n' and the cone there.
@@ -62,7 +68,10 @@ void Suspension::lfdem_after_predictor(double t0, const double* y0, double t1, d
 
 void Suspension::lfdem_after_corrector(double t0, const double* y0, double t1, const double* y1, double t,
                                        double* y) {
-  // velocity_ is U⁺ (the last evaluation, at the predictor's (t1, y1)).
+  // velocity_ is U⁺ (the last evaluation, at the predictor's (t1, y1)). After the corrector
+  // LF_DEM finds every pair in range: nothing stays held (the outputs read y as it is).
+  std::fill(modes_.begin(), modes_.end(), ContactMode::automatic);
+  held_ = false;
   const std::vector<double> x0 = absolute_positions(y0), x1 = absolute_positions(y1), x = absolute_positions(y);
   const double dt = t1 - t0;
   const ContactParameters& p = settings_.model.contact;
