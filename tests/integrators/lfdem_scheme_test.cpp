@@ -13,6 +13,7 @@
 
 #include "integration_fixtures.hpp"
 #include "oobleck/app/simulation.hpp"
+#include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
@@ -61,7 +62,7 @@ TEST(LfdemScheme, is_refused_with_a_method_other_than_the_predictor_corrector) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("scheme.toml:7"), std::string::npos) << what;
+    EXPECT_NE(what.find("scheme.toml:8"), std::string::npos) << what;
     EXPECT_NE(what.find("integrator.scheme"), std::string::npos) << what;
     EXPECT_NE(what.find("predictor-corrector"), std::string::npos) << what;
   }
@@ -76,9 +77,13 @@ TEST(LfdemScheme, is_refused_with_a_method_other_than_the_predictor_corrector) {
 TEST(LfdemScheme, keeps_stretches_zero_apart_and_tangent_inside_the_cone_in_contact) {
   using namespace oobleck::integration_testing;
   const CaseParameters c = case_from(
-      "[flow]\nshear_rate = 5\n[contact]\nkn = 2e4\nmu = 1\n[integrator]\nmethod = \"predictor-corrector\"\n"
+      "[flow]\nshear_rate = 10\n[contact]\nkn = 2e4\nmu = 1\n[integrator]\nmethod = \"predictor-corrector\"\n"
       "scheme = \"lfdem\"\n");
-  Integration run(oobleck::testing::random_configuration(48, 0.55, 3), c);
+  PackingOptions packing;
+  packing.n = 48;
+  packing.phi = 0.55;
+  packing.seed = 3;
+  Integration run(generate_packing(packing), c);
   const ContactParameters& p = run.problem->settings().model.contact;
   int touching = 0, on_cone = 0;
   for (int k = 1; k <= 10; ++k) {
