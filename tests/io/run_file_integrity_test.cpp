@@ -162,7 +162,11 @@ TEST_F(RunFileIntegrity, every_zeroed_block_is_an_error_or_harmless_never_a_hang
       const fs::path file = dir_ / "zeroed.h5";
       oobleck::testing::write_bytes(file, damaged);
       const ReadOutcome o = oobleck::testing::read_in_child(file, older ? expected_older_ : expected_, 10);
-      EXPECT_TRUE(o == ReadOutcome::input_error || o == ReadOutcome::same)
+      // Older files carry no checksums and keep their strings in an unchecked global heap: a
+      // zeroed block there can change what they read (never a crash or a hang). Files of this
+      // version read the same or are refused.
+      const bool misread_allowed = older && o == ReadOutcome::different;
+      EXPECT_TRUE(o == ReadOutcome::input_error || o == ReadOutcome::same || misread_allowed)
           << (older ? "older file" : "file") << ", block at " << at << ": " << outcome_name(o);
       refused += o == ReadOutcome::input_error;
     }
