@@ -24,6 +24,7 @@ import csv
 import math
 import os
 import pathlib
+import sys
 
 import numpy as np
 import h5py
@@ -166,7 +167,7 @@ class Run:
             self.snapshots = []
             if "snapshots" in f:
                 keys = sorted(f["snapshots"].keys(), key=lambda s: int(s) if s.isdigit() else 1 << 60)
-                self.snapshots = [Snapshot(f["snapshots"][k], int(k)) for k in keys if k.isdigit()]
+                self.snapshots = [s for s in (self._snapshot(f, k) for k in keys if k.isdigit()) if s]
             self.stats = {k: _native(v) for k, v in f["stats"].attrs.items()} if "stats" in f else {}
             self.n, self.phi = None, None
             if "initial" in f:
@@ -181,6 +182,16 @@ class Run:
             self.phi = self.parameters.get("system.phi")
 
     # --- conveniences -----------------------------------------------------------------------
+    def _snapshot(self, f, key):
+        """Snapshot `key`, or None with a warning when its file (run_snapshots/<k>.h5 beside
+        run.h5) is missing: a run file copied without its folder still gives its series."""
+        try:
+            return Snapshot(f["snapshots"][key], int(key))
+        except KeyError:
+            print(f"{self.path}: snapshot {key}: its file is missing (copy run.h5 with its "
+                  f"run_snapshots/ folder)", file=sys.stderr)
+            return None
+
     @property
     def name(self):
         name = self.parameters.get("name") or ""

@@ -219,7 +219,8 @@ IntegratorStats Simulation::current_stats() const {
 void Simulation::save() {
   record_.stats = current_stats();
   if (!options_.write_file) return;
-  write_run_file(options_.run_file, record_);
+  if (!writer_) writer_ = std::make_unique<RunFileWriter>(options_.run_file);
+  writer_->save(record_);
   saved_checkpoint_ = record_.checkpoint ? std::optional<double>(record_.checkpoint->strain) : std::nullopt;
 }
 

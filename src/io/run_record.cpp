@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
+#include <string_view>
 #include <sstream>
 #include <stdexcept>
 #include <variant>
@@ -20,6 +22,17 @@
 namespace oobleck {
 
 namespace fs = std::filesystem;
+
+std::uint64_t new_run_id() {
+  std::random_device device;
+  std::uint64_t id = 0;
+  while (id == 0) id = (static_cast<std::uint64_t>(device()) << 32) ^ device();
+  return id;
+}
+
+fs::path snapshot_folder(const fs::path& run_file) {
+  return run_file.parent_path() / (run_file.stem().string() + "_snapshots");
+}
 
 void TimeSeries::add_column(const std::string& name, const std::string& units, const std::string& description) {
   if (columns_.count(name)) return;
@@ -234,6 +247,60 @@ ContactHistory read_history(const hdf5::Group& g, std::size_t n) {
   return h;
 }
 
+// /snapshots/<k> of a run file: strain, time, the configuration and its contacts.
+void write_snapshot(hdf5::Group& g, const Snapshot& s) {
+  g.write_attribute("strain", s.strain);
+  g.write_attribute("time", s.time);
+  write_configuration(g, s.configuration);
+  std::vector<std::int32_t> pi, pj, sliding;
+  std::vector<double> fn;
+  std::vector<Vec3> ft, xi;
+  for (const auto& c : s.contacts) {
+    pi.push_back(c.i), pj.push_back(c.j), fn.push_back(c.normal_force), ft.push_back(c.tangential_force);
+    xi.push_back(c.stretch), sliding.push_back(c.sliding ? 1 : 0);
+  }
+  hdf5::Group cg = g.group("contacts");
+  cg.write("i", pi);
+  cg.write("j", pj);
+  cg.write("normal_force", fn).write_attribute("units", "F_R*");
+  cg.write("tangential_force", ft).write_attribute("units", "F_R*");
+  cg.write("stretch", xi).write_attribute("units", "a1");
+  cg.write("sliding", sliding);
+}
+
+// "<stem>_snapshots/<k>.h5": how run.h5 links snapshot k, relative to its own folder.
+std::string snapshot_link(const fs::path& run_file, std::size_t k) {
+  return snapshot_folder(run_file).filename().string() + "/" + std::to_string(k) + ".h5";
+}
+
+// Snapshot k in its own file, written once, all or nothing, before the run file links it.
+void write_snapshot_file(const fs::path& run_file, std::uint64_t run_id, std::size_t k, const Snapshot& s) {
+  const fs::path folder = snapshot_folder(run_file);
+  if (std::error_code ec; !fs::create_directories(folder, ec) && ec)
+    throw hdf5::Error(folder, "/", "cannot create the snapshot folder: " + ec.message());
+  hdf5::File f = hdf5::File::create_in_memory(run_file.parent_path() / snapshot_link(run_file, k));
+  f.write_attribute("format", "oobleck-snapshot-1");
+  f.write_attribute("run_id", static_cast<std::int64_t>(run_id));
+  f.write_attribute("index", static_cast<std::int64_t>(k));
+  hdf5::Group g = f.group("snapshot");
+  write_snapshot(g, s);
+  f.save_atomically();
+}
+
+// After a run's first save: files <k>.h5 with k ≥ count are no run's (an earlier run in this
+// folder, or snapshots after the checkpoint a restart resumed from), nor are <k>.h5.tmp<pid>.
+void remove_unlinked_snapshot_files(const fs::path& run_file, std::size_t count) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(snapshot_folder(run_file), ec)) {
+    const std::string name = entry.path().filename().string();
+    std::size_t k = 0;
+    const auto [end, error] = std::from_chars(name.data(), name.data() + name.size(), k);
+    const std::string_view rest(end, static_cast<std::size_t>(name.data() + name.size() - end));
+    const bool temporary = rest.size() > 7 && rest.substr(0, 7) == ".h5.tmp";
+    if (error == std::errc{} && ((rest == ".h5" && k >= count) || temporary)) fs::remove(entry.path(), ec);
+  }
+}
+
 // /snapshots/<k>: strain, time, the configuration of the run's n particles and its contacts.
 Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   Snapshot s;
@@ -265,8 +332,45 @@ Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   return s;
 }
 
-// /snapshots: groups named 0, 1, …, count − 1.
-std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n) {
+// A snapshot file's name as run.h5 links it: "<folder>/<k>.h5", one folder beside the run file
+// (no absolute path, no "..": a crafted link must not reach elsewhere).
+bool is_snapshot_link(const std::string& target, std::size_t k) {
+  const std::size_t slash = target.find('/');
+  if (slash == std::string::npos || slash == 0 || target.find('/', slash + 1) != std::string::npos) return false;
+  const std::string folder = target.substr(0, slash);
+  return folder != "." && folder != ".." && target.substr(slash + 1) == std::to_string(k) + ".h5";
+}
+
+// <folder>/<k>.h5 beside the run file: format, the run it belongs to and its index checked.
+Snapshot read_snapshot_file(const fs::path& run_file, const std::string& target, std::size_t k, std::uint64_t run_id,
+                            std::size_t n) {
+  hdf5::File f = hdf5::File::open_read_only(run_file.parent_path() / target);
+  if (!f.has_attribute("format") || f.read_attribute_string("format") != "oobleck-snapshot-1")
+    corrupt(f, "", "not an oobleck snapshot file (format attribute 'oobleck-snapshot-1' missing)");
+  f.refuse_variable_length_strings();
+  if (static_cast<std::uint64_t>(f.read_attribute_int64("run_id")) != run_id)
+    corrupt(f, "", "belongs to another run (its run_id is not the run file's)");
+  if (f.read_attribute_int64("index") != static_cast<std::int64_t>(k))
+    corrupt(f, "", fmt::format("holds snapshot {}, but the run file links it as snapshot {}",
+                               f.read_attribute_int64("index"), k));
+  return read_snapshot(f.open_group("snapshot"), n);
+}
+
+// The same, its errors naming the object as run.h5 shows it (/snapshots/<k>/...) and the file.
+Snapshot read_linked_snapshot(const hdf5::Group& snaps, const fs::path& run_file, const std::string& target,
+                              std::size_t k, std::uint64_t run_id, std::size_t n) {
+  try {
+    return read_snapshot_file(run_file, target, k, run_id, n);
+  } catch (const hdf5::Error& e) {
+    const std::string inside = e.object().rfind("/snapshot", 0) == 0 ? e.object().substr(9) : "";
+    corrupt(snaps, std::to_string(k) + inside, fmt::format("{} (in {})", e.description(), target));
+  }
+}
+
+// /snapshots: links named 0, 1, …, count − 1, each to its own file (or, in files before
+// snapshot files, a group in run.h5).
+std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n, const fs::path& run_file,
+                                     std::uint64_t run_id) {
   const auto names = snaps.child_names();
   std::vector<Snapshot> snapshots(names.size());
   std::vector<bool> seen(names.size(), false);
@@ -277,7 +381,15 @@ std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n) {
         std::to_string(k) != name)
       corrupt(snaps, name, fmt::format("is not one of the snapshots 0..{}", names.size() - 1));
     seen[k] = true;
-    snapshots[k] = read_snapshot(snaps.open_group(name), n);
+    const std::string target = snaps.external_link_file(name);
+    if (target.empty()) {
+      snapshots[k] = read_snapshot(snaps.open_group(name), n);
+      continue;
+    }
+    if (!is_snapshot_link(target, k))
+      corrupt(snaps, name, fmt::format("links to '{}', not to a snapshot file <folder>/{}.h5 beside the run file",
+                                       target, k));
+    snapshots[k] = read_linked_snapshot(snaps, run_file, target, k, run_id, n);
   }
   return snapshots;
 }
@@ -315,15 +427,14 @@ Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r) {
   return c;
 }
 
-}  // namespace
-
-void write_run_file(const fs::path& file, const RunRecord& r) {
+void write_index(const fs::path& file, const RunRecord& r) {
   {
     // Built in memory, then written all or nothing (<file>.tmp<pid>, fsync, rename): readers
     // see the old or the new file, never half, and a full disk leaves the old one intact.
     hdf5::File f = hdf5::File::create_in_memory(file);
     f.write_attribute("format", "oobleck-run-1");
     f.write_attribute("version", r.version);
+    f.write_attribute("run_id", static_cast<std::int64_t>(r.run_id));
     f.write_attribute("status", r.status);
     f.write_attribute("start_strain", r.start_strain);
     f.write_attribute("end_strain", r.end_strain);
@@ -337,29 +448,8 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
     hdf5::Group ts = f.group("timeseries");
     write_series(ts, r.series);
     hdf5::Group snaps = f.group("snapshots");
-    for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
-      const Snapshot& s = r.snapshots[k];
-      hdf5::Group g = snaps.group(std::to_string(k));
-      g.write_attribute("strain", s.strain);
-      g.write_attribute("time", s.time);
-      write_configuration(g, s.configuration);
-      g.write("positions", s.configuration.positions);
-      g.write("radii", s.configuration.radii);
-      std::vector<std::int32_t> pi, pj, sliding;
-      std::vector<double> fn;
-      std::vector<Vec3> ft, xi;
-      for (const auto& c : s.contacts) {
-        pi.push_back(c.i), pj.push_back(c.j), fn.push_back(c.normal_force), ft.push_back(c.tangential_force);
-        xi.push_back(c.stretch), sliding.push_back(c.sliding ? 1 : 0);
-      }
-      hdf5::Group cg = g.group("contacts");
-      cg.write("i", pi);
-      cg.write("j", pj);
-      cg.write("normal_force", fn).write_attribute("units", "F_R*");
-      cg.write("tangential_force", ft).write_attribute("units", "F_R*");
-      cg.write("stretch", xi).write_attribute("units", "a1");
-      cg.write("sliding", sliding);
-    }
+    for (std::size_t k = 0; k < r.snapshots.size(); ++k)
+      snaps.link_external(std::to_string(k), snapshot_link(file, k), "/snapshot");
     if (r.checkpoint) {
       const Checkpoint& c = *r.checkpoint;
       hdf5::Group g = f.group("checkpoint");
@@ -386,6 +476,20 @@ void write_run_file(const fs::path& file, const RunRecord& r) {
   }
 }
 
+}  // namespace
+
+void RunFileWriter::save(const RunRecord& r) {
+  snapshots_on_disk_ = std::min(snapshots_on_disk_, r.snapshots.size());
+  for (; snapshots_on_disk_ < r.snapshots.size(); ++snapshots_on_disk_)
+    write_snapshot_file(file_, r.run_id, snapshots_on_disk_, r.snapshots[snapshots_on_disk_]);
+  write_index(file_, r);
+  if (!swept_) remove_unlinked_snapshot_files(file_, r.snapshots.size());
+  swept_ = true;
+}
+
+void write_run_file(const fs::path& file, const RunRecord& r) { RunFileWriter(file).save(r); }
+
+
 RunRecord read_run_file(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(file, 0, "run file not found");
   RunRecord r;
@@ -406,7 +510,8 @@ RunRecord read_run_file(const fs::path& file) {
     r.case_toml = params.read_attribute_string("case_toml");
     r.initial = read_configuration(f.open_group("initial"));
     r.series = read_series(f.open_group("timeseries"));
-    r.snapshots = read_snapshots(f.open_group("snapshots"), r.initial.size());
+    if (f.has_attribute("run_id")) r.run_id = static_cast<std::uint64_t>(f.read_attribute_int64("run_id"));
+    r.snapshots = read_snapshots(f.open_group("snapshots"), r.initial.size(), file, r.run_id);
     if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r);
     r.stats = read_stats(f.open_group("stats"));
   } catch (const hdf5::Error& e) {

@@ -210,7 +210,7 @@ TEST(OutputSafety, run_and_restart_remove_the_temporaries_a_killed_writer_left_a
   said = testing::internal::GetCapturedStderr();
   EXPECT_FALSE(fs::exists(before_restart));
   EXPECT_NE(said.find("removed " + before_restart.string()), std::string::npos) << said;
-  EXPECT_EQ(entries_in(out), 2u);  // run.h5 and .run.h5.lock
+  EXPECT_EQ(entries_in(out), 3u);  // run.h5, run_snapshots/ and .run.h5.lock
 }
 
 TEST(OutputSafety, a_full_disk_is_exit_3_keeping_the_last_whole_run_file_and_restart_finishes_it) {
@@ -218,17 +218,19 @@ TEST(OutputSafety, a_full_disk_is_exit_3_keeping_the_last_whole_run_file_and_res
   // A snapshot and a checkpoint every row: the file grows at every save.
   const fs::path case_file =
       oobleck::testing::write_smooth_case(dir, "snapshot_interval = 0.01\ncheckpoint_interval = 0.01\n");
-  ASSERT_EQ(run_binary({"run", case_file.string(), "--out", (dir / "whole").string(), "--quiet"}), 0);
-  ASSERT_EQ(
-      run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--out", (dir / "short").string(), "--quiet"}),
-      0);
+  // Rows every 0.0005: run.h5 grows by its series (the snapshots go to their own files).
+  const std::string rows = "run.output_interval=0.0005";
+  ASSERT_EQ(run_binary({"run", case_file.string(), "--set", rows, "--out", (dir / "whole").string(), "--quiet"}), 0);
+  ASSERT_EQ(run_binary({"run", case_file.string(), "--set", "run.strain=0.01", "--set", rows, "--out",
+                        (dir / "short").string(), "--quiet"}),
+            0);
   const auto whole = fs::file_size(dir / "whole" / "run.h5"), short_run = fs::file_size(dir / "short" / "run.h5");
   ASSERT_GT(whole, short_run + 4096);
   const rlim_t limit = (whole + short_run) / 2;  // the first saves fit, the last ones do not
 
   const fs::path cut = dir / "cut" / "run.h5";
   EXPECT_EQ(run_binary_with_file_size_limit(
-                limit, {"run", case_file.string(), "--out", cut.parent_path().string(), "--quiet"}),
+                limit, {"run", case_file.string(), "--set", rows, "--out", cut.parent_path().string(), "--quiet"}),
             3)
       << "-1: killed by a signal (before the fix: SIGSEGV in HDF5's atexit after the error)";
   const oobleck::RunRecord kept = oobleck::read_run_file(cut);
@@ -237,7 +239,10 @@ TEST(OutputSafety, a_full_disk_is_exit_3_keeping_the_last_whole_run_file_and_res
   const oobleck::RunRecord reference = oobleck::read_run_file(dir / "whole" / "run.h5");
   EXPECT_LT(kept.series.rows(), reference.series.rows());
   EXPECT_LE(fs::file_size(cut), limit);
-  EXPECT_EQ(entries_in(cut.parent_path()), 2u);  // run.h5 and .run.h5.lock: no run.h5.tmp<pid> left
+  // run.h5, run_snapshots/ and .run.h5.lock: no run.h5.tmp<pid> left, nor a snapshot's.
+  EXPECT_EQ(entries_in(cut.parent_path()), 3u);
+  for (const auto& entry : fs::directory_iterator(cut.parent_path() / "run_snapshots"))
+    EXPECT_EQ(entry.path().extension(), ".h5") << entry.path();
 
   EXPECT_EQ(run_binary({"restart", cut.string(), "--quiet"}), 0);
   const oobleck::RunRecord finished = oobleck::read_run_file(cut);

@@ -2,6 +2,7 @@
 // on a corrupted variable-length one), Fletcher32 checksums on every dataset, checksummed
 // metadata; older files with variable-length strings still read. Every zeroed 4 KiB block
 // of a real run file is an input error or leaves the content intact, within seconds.
+#include <array>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -117,12 +118,18 @@ TEST_F(RunFileIntegrity, a_variable_length_string_in_a_new_file_is_corruption) {
 }
 
 TEST_F(RunFileIntegrity, a_flipped_bit_in_a_dataset_fails_its_checksum) {
-  for (const char* dataset : {"/checkpoint/positions", "/checkpoint/history", "/timeseries/viscosity",
-                              "/snapshots/2/contacts/normal_force"}) {
+  // Each dataset by its path in run.h5, and the file holding it (a snapshot's is its own file).
+  const fs::path snapshot = file_.parent_path() / "run_snapshots" / "2.h5";
+  const std::vector<std::array<std::string, 3>> cases{
+      {"/checkpoint/positions", file_.string(), "/checkpoint/positions"},
+      {"/checkpoint/history", file_.string(), "/checkpoint/history"},
+      {"/timeseries/viscosity", file_.string(), "/timeseries/viscosity"},
+      {"/snapshots/2/contacts/normal_force", snapshot.string(), "/snapshot/contacts/normal_force"}};
+  for (const auto& [dataset, holder, inside] : cases) {
     haddr_t address = HADDR_UNDEF;
     {
-      const hid_t f = H5Fopen(file_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-      const hid_t d = H5Dopen2(f, dataset, H5P_DEFAULT);
+      const hid_t f = H5Fopen(holder.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      const hid_t d = H5Dopen2(f, inside.c_str(), H5P_DEFAULT);
       const hid_t space = H5Dget_space(d);
       hsize_t offset[2] = {0, 0}, size = 0;
       unsigned filter_mask = 0;
@@ -130,12 +137,13 @@ TEST_F(RunFileIntegrity, a_flipped_bit_in_a_dataset_fails_its_checksum) {
           << dataset << " is not chunked";
       H5Sclose(space), H5Dclose(d), H5Fclose(f);
     }
-    const fs::path flipped = dir_ / "flipped.h5";
-    std::string bytes = oobleck::testing::file_bytes(file_);
+    const std::string pristine = oobleck::testing::file_bytes(holder);
+    std::string bytes = pristine;
     bytes[address + 3] ^= 0x10;
-    oobleck::testing::write_bytes(flipped, bytes);
-    oobleck::testing::expect_unreadable(flipped, {dataset, "checksum"});
-    EXPECT_EQ(oobleck::testing::run_binary({"info", flipped.string()}), 2) << dataset;
+    oobleck::testing::write_bytes(holder, bytes);
+    oobleck::testing::expect_unreadable(file_, {dataset, "checksum"});
+    EXPECT_EQ(oobleck::testing::run_binary({"info", file_.string()}), 2) << dataset;
+    oobleck::testing::write_bytes(holder, pristine);
   }
 }
 
@@ -143,7 +151,7 @@ TEST_F(RunFileIntegrity, every_zeroed_block_is_an_error_or_harmless_never_a_hang
   for (const bool older : {false, true}) {
     fs::path source = file_;
     if (older) {
-      source = dir_ / "older.h5";
+      source = file_.parent_path() / "older.h5";
       fs::copy_file(file_, source, fs::copy_options::overwrite_existing);
       make_strings_variable_length(source);
     }
@@ -153,7 +161,7 @@ TEST_F(RunFileIntegrity, every_zeroed_block_is_an_error_or_harmless_never_a_hang
       std::string damaged = bytes;
       std::fill(damaged.begin() + static_cast<std::ptrdiff_t>(at),
                 damaged.begin() + static_cast<std::ptrdiff_t>(std::min(bytes.size(), at + 4096)), '\0');
-      const fs::path file = dir_ / "zeroed.h5";
+      const fs::path file = file_.parent_path() / "zeroed.h5";
       oobleck::testing::write_bytes(file, damaged);
       const ReadOutcome o = oobleck::testing::read_in_child(file, expected_, 10);
       EXPECT_TRUE(o == ReadOutcome::input_error || o == ReadOutcome::same)

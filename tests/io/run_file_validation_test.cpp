@@ -35,6 +35,15 @@ class RunFileValidation : public ::testing::Test {
     EXPECT_EQ(oobleck::testing::run_binary({"restart", file_.string(), "--strain", "0.03"}), 2);
   }
   std::size_t n() const { return original_.initial.size(); }
+  // The run folder as written (run.h5 and its snapshot files), to edit one thing at a time.
+  fs::path keep_pristine() const {
+    const fs::path copy = dir_ / "pristine";
+    fs::copy(file_.parent_path(), copy, fs::copy_options::recursive);
+    return copy;
+  }
+  void restore_pristine(const fs::path& copy) const {
+    fs::copy(copy, file_.parent_path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
 
   fs::path dir_, file_;
   oobleck::RunRecord original_;
@@ -128,9 +137,8 @@ TEST_F(RunFileValidation, checkpoint_rows_beyond_the_series_are_refused) {
 
 TEST_F(RunFileValidation, non_finite_values_where_finite_ones_are_required_are_refused) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const fs::path pristine = dir_ / "pristine.h5";
-  fs::copy_file(file_, pristine);
-  auto restore = [&] { fs::copy_file(pristine, file_, fs::copy_options::overwrite_existing); };
+  const fs::path pristine = keep_pristine();
+  auto restore = [&] { restore_pristine(pristine); };
 
   edit().open_group("checkpoint").write_attribute("strain", nan);
   expect_unreadable(file_, {"/checkpoint", "'strain'", "finite"});
@@ -164,8 +172,7 @@ TEST_F(RunFileValidation, non_finite_values_where_finite_ones_are_required_are_r
 }
 
 TEST_F(RunFileValidation, sizes_that_disagree_with_n_are_refused) {
-  const fs::path pristine = dir_ / "pristine.h5";
-  fs::copy_file(file_, pristine);
+  const fs::path pristine = keep_pristine();
   {
     auto g = edit().open_group("checkpoint");
     std::vector<Vec3> x = g.read_vec3s("positions");
@@ -176,7 +183,7 @@ TEST_F(RunFileValidation, sizes_that_disagree_with_n_are_refused) {
   }
   expect_unreadable(file_, {"/checkpoint/positions", "particles"});
   expect_every_command_refuses();
-  fs::copy_file(pristine, file_, fs::copy_options::overwrite_existing);
+  restore_pristine(pristine);
   {
     auto ts = edit().open_group("timeseries");
     std::vector<double> v = ts.read_doubles("viscosity");

@@ -69,6 +69,7 @@ class Simulation {
   double segment_start_strain_ = 0;  // where this run or restart began stepping (the ETA's origin)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;
   std::optional<double> saved_checkpoint_;  // strain of the checkpoint in the run file on disk
+  std::unique_ptr<RunFileWriter> writer_;   // knows which snapshot files are on disk
 };
 
 // The summary quantities of kOutputQuantities (η_r and its components, N1, N2, Π, contacts,

@@ -147,6 +147,11 @@ class Group : public Object {
   Group open_group(const std::string& path) const;  // must exist
   bool exists(const std::string& path) const;       // a link at this (relative or absolute) path
   std::vector<std::string> child_names() const;     // links directly in this group, in name order
+  // An external link `name` to `object` in `file` (relative to this file's folder): h5py and
+  // h5dump follow it; oobleck's own reader opens the target itself, with its checks.
+  void link_external(const std::string& name, const std::string& file, const std::string& object);
+  // The target file of the external link `name` as stored; empty for any other kind of link.
+  std::string external_link_file(const std::string& name) const;
 
   Dataset write(const std::string& name, const std::vector<double>& values);
   Dataset write(const std::string& name, const std::vector<Vec3>& rows);  // n × 3

@@ -1,9 +1,10 @@
 // Everything a run produces, in memory, and its self-describing HDF5 file (run.h5):
-// parameters, time series with units and descriptions, snapshots, the exact-restart
-// checkpoint, counters.
-// The file is always replaced atomically (temporary + rename). Not the simulation loop.
+// parameters, time series with units and descriptions, the exact-restart checkpoint,
+// counters, and links to its snapshots, each in its own file (run_snapshots/<k>.h5).
+// Every file is replaced atomically (temporary + rename). Not the simulation loop.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -76,6 +77,9 @@ struct Checkpoint {
   long next_output = 0, next_snapshot = 0, next_checkpoint = 0;  // indices k of t0 + kΔ
 };
 
+// A random nonzero 64-bit id for a new run.
+std::uint64_t new_run_id();
+
 struct RunRecord {
   CaseParameters parameters;
   std::string case_toml;  // the resolved case, re-read on restart
@@ -88,8 +92,28 @@ struct RunRecord {
   std::string status = "running";  // running | finished | interrupted | failed
   std::string diagnosis;           // what failed, where
   std::string version = OOBLECK_VERSION;
+  std::uint64_t run_id = new_run_id();  // ties the snapshot files to their run file
 };
 
+// The folder beside a run file that holds its snapshot files (run.h5 → run_snapshots/).
+std::filesystem::path snapshot_folder(const std::filesystem::path& run_file);
+
+// Saves a run as it grows. Each snapshot is written once to its own file (all or nothing,
+// before the run file links it); every save rewrites only run.h5 (parameters, series,
+// checkpoint, links), so a save needs free space for that and its new snapshots, not for the
+// whole run. The first save also removes snapshot files no run file links any more.
+class RunFileWriter {
+ public:
+  explicit RunFileWriter(std::filesystem::path file) : file_(std::move(file)) {}
+  void save(const RunRecord& record);
+
+ private:
+  std::filesystem::path file_;
+  std::size_t snapshots_on_disk_ = 0;  // snapshots 0..k−1 written by this writer
+  bool swept_ = false;
+};
+
+// All of a record at once (a RunFileWriter's first save).
 void write_run_file(const std::filesystem::path& file, const RunRecord& record);
 // Throws InputError naming the dataset when the file disagrees with itself (a length, range,
 // cross-reference or non-finite value); older files (variable-length strings, no checksums) read.
