@@ -533,28 +533,24 @@ void require_folder(const fs::path& path) {
 }  // namespace
 
 namespace {
-// A new file in the created-file format, on disk or (core driver, 1 MiB steps, no backing
-// store: only save_atomically() writes it) in memory.
-hid_t create_file(const fs::path& path, bool in_memory) {
+// A new file in the created-file format, in memory (core driver, 1 MiB steps, no backing
+// store: only save_atomically() writes it).
+hid_t create_file(const fs::path& path) {
   silence_hdf5_error_printing();
   require_folder(path);
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose), fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   if (!fapl.valid() || !fcpl.valid()) raise(path, "/", "cannot create file properties");
-  if (in_memory && H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0)
+  if (H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0) < 0)
     raise(path, "/", "cannot select the in-memory driver");
   set_created_file_format(path, fapl.id(), fcpl.id());
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
-  if (id < 0) raise(path, "/", in_memory ? "cannot create file in memory" : "cannot create file");
+  if (id < 0) raise(path, "/", "cannot create file in memory");
   return id;
 }
 }  // namespace
 
-File File::create(const fs::path& path) {
-  return File(Handle(create_file(path, false), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
-}
-
 File File::create_in_memory(const fs::path& path) {
-  return File(Handle(create_file(path, true), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
+  return File(Handle(create_file(path), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
 
 void File::save_atomically() {

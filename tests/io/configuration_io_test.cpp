@@ -238,12 +238,13 @@ TEST(ConfigurationIo, configuration_in_a_run_file_subgroup_round_trips) {
   const fs::path dir = support::temp_dir("subgroup");
   const Configuration first = sheared_random_configuration(7), second = sheared_random_configuration(8);
   {
-    hdf5::File run = hdf5::File::create(dir / "run.h5");
+    hdf5::File run = hdf5::File::create_in_memory(dir / "run.h5");
     hdf5::Group initial = run.group("initial_configuration");
     write_configuration(initial, first);
     hdf5::Group snapshot = run.group("snapshots/3");
     write_configuration(snapshot, second);
     write_configuration(snapshot, second);  // rewriting a snapshot replaces it
+    run.save_atomically();
   }
   const hdf5::File run = hdf5::File::open_read_only(dir / "run.h5");
   expect_identical(read_configuration(run.open_group("initial_configuration")), first);
@@ -254,39 +255,44 @@ TEST(ConfigurationIo, hdf5_file_with_a_bad_layout_is_an_input_error_naming_it) {
   const fs::path dir = support::temp_dir("bad_layout");
   const Configuration c = support::random_configuration(8, 0.1, 2);
   {
-    hdf5::File file = hdf5::File::create(dir / "no_group.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "no_group.h5");
     file.group("other");
+    file.save_atomically();
   }
   expect_input_error([&] { read_configuration(dir / "no_group.h5"); },
                      {(dir / "no_group.h5").string() + ": ", "no group 'configuration'"});
   {
-    hdf5::File file = hdf5::File::create(dir / "wrong_format.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "wrong_format.h5");
     hdf5::Group g = file.group("configuration");
     write_configuration(g, c);
     g.write_attribute("format", "something-else-2");
+    file.save_atomically();
   }
   expect_input_error([&] { read_configuration(dir / "wrong_format.h5"); },
                      {"wrong_format.h5: /configuration: format = 'something-else-2'", "oobleck-configuration-1"});
   {
-    hdf5::File file = hdf5::File::create(dir / "short_radii.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "short_radii.h5");
     hdf5::Group g = file.group("configuration");
     write_configuration(g, c);
     g.write("radii", std::vector<double>{1.0, 1.4});
+    file.save_atomically();
   }
   expect_input_error([&] { read_configuration(dir / "short_radii.h5"); }, {"short_radii.h5: ", "8 positions but 2 radii"});
   {
-    hdf5::File file = hdf5::File::create(dir / "flat_positions.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "flat_positions.h5");
     hdf5::Group g = file.group("configuration");
     write_configuration(g, c);
     g.write("positions", std::vector<double>(24, 1.0));
+    file.save_atomically();
   }
   expect_input_error([&] { read_configuration(dir / "flat_positions.h5"); },
                      {"flat_positions.h5: ", "/configuration/positions", "1-D, expected 2-D"});
   {
-    hdf5::File file = hdf5::File::create(dir / "bad_box.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "bad_box.h5");
     hdf5::Group g = file.group("configuration");
     write_configuration(g, c);
     g.write_attribute("ly", -2.0);
+    file.save_atomically();
   }
   expect_input_error([&] { read_configuration(dir / "bad_box.h5"); }, {"bad_box.h5: /configuration: box lengths"});
   write_text(dir / "text.h5", "not an HDF5 file\n");
@@ -301,7 +307,7 @@ TEST(Hdf5, handles_are_movable_and_not_copyable) {
   static_assert(!std::is_copy_constructible_v<hdf5::Group> && !std::is_copy_constructible_v<hdf5::Dataset>);
   static_assert(std::is_nothrow_move_constructible_v<hdf5::Handle>);
   const fs::path dir = support::temp_dir("hdf5_move");
-  hdf5::File file = hdf5::File::create(dir / "m.h5");
+  hdf5::File file = hdf5::File::create_in_memory(dir / "m.h5");
   hdf5::Group a = file.group("a");
   hdf5::Group moved = std::move(a);
   moved.write_attribute("x", 1.5);
@@ -317,7 +323,7 @@ TEST(Hdf5, datasets_round_trip) {
   const std::vector<std::int64_t> wide{1, -2, std::int64_t{1} << 50};
   const std::vector<std::int32_t> narrow{7, -8, 9};
   {
-    hdf5::File file = hdf5::File::create(dir / "d.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "d.h5");
     hdf5::Group g = file.group("data");
     g.write("doubles", doubles);
     g.write("rows", rows);
@@ -325,6 +331,7 @@ TEST(Hdf5, datasets_round_trip) {
     g.write("narrow", narrow);
     g.write("empty", std::vector<double>{});
     g.write("doubles", doubles);  // rewriting replaces
+    file.save_atomically();
   }
   const hdf5::File file = hdf5::File::open_read_only(dir / "d.h5");
   const hdf5::Group g = file.open_group("data");
@@ -341,7 +348,7 @@ TEST(Hdf5, datasets_round_trip) {
 
 TEST(Hdf5, nested_groups_are_created_found_and_listed) {
   const fs::path dir = support::temp_dir("hdf5_groups");
-  hdf5::File file = hdf5::File::create(dir / "g.h5");
+  hdf5::File file = hdf5::File::create_in_memory(dir / "g.h5");
   hdf5::Group snapshot = file.group("snapshots/3");
   EXPECT_EQ(snapshot.path(), "/snapshots/3");
   file.group("snapshots/10");
@@ -360,7 +367,7 @@ TEST(Hdf5, nested_groups_are_created_found_and_listed) {
 TEST(Hdf5, extendible_dataset_appends_rows) {
   const fs::path dir = support::temp_dir("hdf5_extendible");
   {
-    hdf5::File file = hdf5::File::create(dir / "t.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "t.h5");
     hdf5::Group series = file.group("timeseries");
     hdf5::ExtendibleDataset strain = series.create_extendible("strain", 4);
     strain.write_attribute("units", "1");
@@ -370,8 +377,8 @@ TEST(Hdf5, extendible_dataset_appends_rows) {
     strain.append(std::vector<double>{});
     strain.append({0.4, 0.5, 0.6, 0.7, 0.8, 0.9});  // across several chunks
     EXPECT_EQ(strain.rows(), 10u);
-    file.flush();
-    const hdf5::File reader = hdf5::File::open_read_only(dir / "t.h5");  // a second handle sees flushed data
+    file.save_atomically();
+    const hdf5::File reader = hdf5::File::open_read_only(dir / "t.h5");  // a second handle sees the saved file
     EXPECT_EQ(reader.open_group("timeseries").read_doubles("strain").size(), 10u);
   }
   {
@@ -391,7 +398,7 @@ TEST(Hdf5, extendible_dataset_appends_rows) {
 TEST(Hdf5, attributes_round_trip) {
   const fs::path dir = support::temp_dir("hdf5_attributes");
   {
-    hdf5::File file = hdf5::File::create(dir / "a.h5");
+    hdf5::File file = hdf5::File::create_in_memory(dir / "a.h5");
     hdf5::Group parameters = file.group("parameters");
     parameters.write_attribute("flow.shear_rate", 0.1);
     parameters.write_attribute("system.n", std::int64_t{512});
@@ -412,6 +419,7 @@ TEST(Hdf5, attributes_round_trip) {
     H5Aclose(attribute);
     H5Sclose(space);
     H5Tclose(type);
+    file.save_atomically();
   }
   const hdf5::File file = hdf5::File::open_read_only(dir / "a.h5");
   const hdf5::Group p = file.open_group("parameters");
@@ -448,8 +456,9 @@ TEST(Hdf5, failures_name_the_file_and_the_object) {
   const fs::path dir = support::temp_dir("hdf5_errors");
   const fs::path path = dir / "e.h5";
   {
-    hdf5::File file = hdf5::File::create(path);
+    hdf5::File file = hdf5::File::create_in_memory(path);
     file.group("timeseries").write("strain", std::vector<double>{1, 2});
+    file.save_atomically();
   }
   auto expect_error = [&](auto action, const std::vector<std::string>& fragments) {
     try {
@@ -475,5 +484,5 @@ TEST(Hdf5, failures_name_the_file_and_the_object) {
   },
                {path.string(), "cannot create dataset 'time'"});
   EXPECT_THROW(hdf5::File::open_read_only(dir / "absent.h5"), hdf5::Error);
-  EXPECT_THROW(hdf5::File::create(dir / "no_such_dir" / "x.h5"), hdf5::Error);
+  EXPECT_THROW(hdf5::File::create_in_memory(dir / "no_such_dir" / "x.h5"), hdf5::Error);
 }

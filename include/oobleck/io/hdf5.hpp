@@ -182,15 +182,14 @@ class Group : public Object {
 // and chunk indexes carry checksums, so corrupted metadata is an Error rather than a misread.
 class File : public Group {
  public:
-  // Truncates an existing file and writes to disk as it goes (tests, tools): a failed disk
-  // write in it meets the HDF5 1.10 crash below; files a user relies on use create_in_memory.
-  static File create(const std::filesystem::path& path);
   // A new file kept in memory (HDF5's core driver, nothing on disk) until save_atomically()
   // writes it to `path`. What every writer of run and configuration files uses: HDF5 then
   // never meets a failed disk write, which in 1.10 leaves a half-closed file in its id table
   // that H5close crashes on at exit (SIGSEGV after "disk full").
   static File create_in_memory(const std::filesystem::path& path);
   static File open_read_only(const std::filesystem::path& path);
+  // Edits in place, as libhdf5 goes (tests that craft damaged files): a failed disk write
+  // meets the 1.10 crash above. Nothing oobleck writes goes this way.
   static File open_read_write(const std::filesystem::path& path);
 
   void flush();  // push everything written so far to disk (readers see a consistent file)
