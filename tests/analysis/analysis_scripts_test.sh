@@ -6,7 +6,10 @@
 # seconds in all), runs every script of ANALYSIS_DIR on them, and checks that each expected
 # PNG and PDF exists, is non-empty and starts with the right signature, that the collected
 # CSV has one row per run, and that the Python steady mean of the viscosity equals the mean
-# that `oobleck info --json` reports. Exits non-zero with a message on the first failure.
+# that `oobleck info --json` reports; then what the figures show (labels, scales, colours,
+# hollow flagged points, titles: drawn by the scripts' functions and inspected), and that the
+# exports read back (.pvd; .vtp by VTK and the XYZ by ASE where python3-vtk9 / python3-ase are
+# installed). Exits non-zero with a message on the first failure.
 set -u
 
 fail() { echo "analysis_scripts_test: FAIL: $*" >&2; exit 1; }
@@ -141,6 +144,180 @@ assert np.isnan(m) and np.isnan(e)
 x, label = oa.rate_axis([0.1])
 assert x[0] == 0.1 and "Gamma" in label  # the PRL's unit is ours: no rescaled axis
 assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
+PY
+
+# The figures say what they show: labels, scales, colours, hollow flagged points, titles.
+PYTHONPATH="$analysis" MPLBACKEND=Agg "$python" - "$tmp/runs" "$tmp/info.json" <<'PY' || fail "figure content check failed"
+import json, math, sys
+import numpy as np
+import matplotlib.colors as mcolors
+import oobleck_analysis as oa
+import flow_curve, phase_diagram, timeseries, stress_eigenvalues, contact_network
+files = oa.find_runs([sys.argv[1]])
+runs = [oa.open_run(f) for f in files]
+info = json.load(open(sys.argv[2]))
+one = oa.open_run(files[1])  # phi0.50_rate0.5, the run info.json describes
+assert one.path.endswith("phi0.50_rate0.5/run.h5"), one.path
+
+# Drift and overlap flags: the numbers `oobleck info` reports.
+row = oa.run_row(one)
+checks = info["checks"]
+for key in ("viscosity_drift_sigmas", "max_overlap_peak"):
+    ref = checks[key]
+    if ref is None:
+        assert math.isnan(row[key]), (key, row[key])
+    else:
+        assert abs(row[key] - ref) <= 1e-9 * max(1.0, abs(ref)), (key, row[key], ref)
+assert row["flags"] == checks["flags"], (row["flags"], checks["flags"])
+assert oa.drift_sigmas(np.r_[np.ones(10), 2 + 0.01 * np.sin(np.arange(10.0))], np.arange(20.0), 0.0) > 3
+
+def hollow_lines(ax):
+    return [l for l in ax.get_lines() if len(l.get_xdata()) and l.get_markerfacecolor() == "none"]
+
+def legend_texts(ax):
+    leg = ax.get_legend()
+    return [t.get_text() for t in leg.get_texts()] if leg else []
+
+# Flow curves: η_r label, flagged runs hollow and named in the legend, n and window in the title.
+rows = oa.collect_rows(files)
+for r in rows:
+    r["flags"] = ""
+fig = flow_curve.plot_flow_curves(rows)
+ax_rate, ax_stress = fig.axes[:2]
+assert "eta_r" in ax_rate.get_ylabel() and "eta0" not in ax_rate.get_ylabel(), ax_rate.get_ylabel()
+assert not hollow_lines(ax_rate) and not any("flagged" in t for t in legend_texts(ax_stress))
+assert "n = 48" in fig._suptitle.get_text() and "last 50 %" in fig._suptitle.get_text(), fig._suptitle.get_text()
+rows[0]["flags"] = "drift"
+fig = flow_curve.plot_flow_curves(rows)
+ax_rate, ax_stress = fig.axes[:2]
+assert len(hollow_lines(ax_rate)) == 1 and len(hollow_lines(ax_rate)[0].get_xdata()) == 1, hollow_lines(ax_rate)
+assert any("hollow: flagged" in t for t in legend_texts(ax_stress)), legend_texts(ax_stress)
+
+# Phase diagram: the flagged run is a hollow ring, the legend says so.
+fig, ax = oa.plt.subplots()
+norm = mcolors.LogNorm(1, 1000)
+phase_diagram.plot_panel(ax, rows, [], "rate", False, norm)
+fig.canvas.draw()  # (colour-mapped face colours exist only once drawn)
+hollow = [c for c in ax.collections if c.get_gid() == "flagged" and len(c.get_facecolors()) == 0]
+assert len(hollow) == 1 and len(hollow[0].get_offsets()) == 1, [c.get_facecolors() for c in ax.collections]
+assert any("hollow: flagged" in t for t in legend_texts(ax)), legend_texts(ax)
+
+# Time series: the η_r label; a log axis while every part is positive, symlog once one is not.
+run = oa.open_run(files[1])
+for col in run.viscosity_components():
+    run.series[col] = np.abs(run.series[col]) + 1e-3
+top = timeseries.plot_run(run).axes[0]
+assert top.get_yscale() == "log" and "eta_r" in top.get_ylabel() and "eta0" not in top.get_ylabel()
+assert "n = 48" in top.get_title() and "last 50 %" in top.get_title(), top.get_title()
+run.series["viscosity_dashpot"][3] = -2.0
+top = timeseries.plot_run(run).axes[0]
+assert top.get_yscale() == "symlog", top.get_yscale()
+assert any(np.any(np.asarray(l.get_ydata(), dtype=float) < 0) for l in top.get_lines()), "the negative value is not drawn"
+
+# Stress eigenvalues: the range comes from all rows; start-up outliers do not set it.
+run = oa.open_run(files[1])
+values = np.concatenate([run.series[c] for c in oa.STRESS_EIGENVALUES])
+lo, hi = stress_eigenvalues.plot_vs_strain(run).axes[0].get_ylim()
+assert lo <= np.percentile(values, 5) and hi >= np.percentile(values, 95), (lo, hi)
+run.series["stress_eigenvalue_3"][0] = 1e3
+fig = stress_eigenvalues.plot_vs_strain(run)
+lo, hi = fig.axes[0].get_ylim()
+assert hi < 1e3 and "beyond it" in fig.axes[0].get_title() and len(fig.axes[0].child_axes) == 1, \
+    (hi, fig.axes[0].get_title())
+assert "n = 48" in fig.axes[0].get_title()
+
+# Cluster panel: one colour per run, each in the legend.
+cluster_rows = [oa.run_row(r) for r in runs]
+fig = contact_network.plot_clusters(runs, cluster_rows)
+ax = fig.axes[0]
+colours = {mcolors.to_hex(l.get_color()) for l in ax.get_lines()}
+assert len(ax.get_lines()) == len(runs) == 3 and len(colours) == 3, colours
+assert len(legend_texts(ax)) == 3, legend_texts(ax)
+
+# Network: discs scaled by radius (area ∝ a²), the cell sheared by strain·Lz.
+run = runs[0]
+snap = run.snapshots[-1]
+snap.radii = snap.radii.copy()
+snap.radii[0] = 2 * snap.radii[1]
+fig = contact_network.plot_network(run, -1)
+ax = fig.axes[0]
+discs = [c for c in ax.collections if hasattr(c, "get_sizes") and len(c.get_sizes()) == snap.n]
+assert len(discs) == 1, [len(c.get_sizes()) for c in ax.collections]
+sizes = discs[0].get_sizes()
+assert abs(sizes[0] / sizes[1] - 4.0) < 1e-9, sizes[:2]
+assert np.allclose(sizes / snap.radii ** 2, sizes[0] / snap.radii[0] ** 2)
+edges = contact_network.cell_edges(snap.box, snap.strain)
+tilt = (snap.strain * snap.box[2]) % snap.box[0]
+assert len(edges) == 12 and any(np.allclose(e[1], [tilt, 0, snap.box[2]]) for e in edges), edges
+wrapped = oa.wrap_into_sheared_cell(snap.positions, snap.box, snap.strain)
+u = wrapped[:, 0] - tilt * wrapped[:, 2] / snap.box[2]
+assert np.all(u >= -1e-12) and np.all(u < snap.box[0] + 1e-12), u
+PY
+
+# The exports read back: the .pvd lists every snapshot with its strain; with VTK's Python
+# module installed (python3-vtk9) its XML reader loads each .vtp; with ASE (python3-ase) the
+# extended XYZ reads, species as chemical symbols, every particle inside the sheared cell.
+"$oobleck" export "$one" --format all --out "$tmp/export" > "$tmp/export.log" 2>&1 ||
+  { cat "$tmp/export.log" >&2; fail "oobleck export --format all failed"; }
+"$python" - "$one" "$tmp/export" "$oobleck" <<'PY' || fail "export read-back check failed"
+import os, sys
+import xml.etree.ElementTree as ET
+import h5py
+import numpy as np
+run, folder = sys.argv[1], sys.argv[2]
+with h5py.File(run, "r") as f:
+    snaps = [f["snapshots"][str(k)] for k in range(len(f["snapshots"]))]
+    strains = [float(s.attrs["strain"]) for s in snaps]
+    radii = [np.asarray(s["radii"][...]) for s in snaps]
+    velocities = [np.asarray(s["velocities"][...]) for s in snaps]
+for part in ("particles", "contacts", "cell"):
+    sets = ET.parse(os.path.join(folder, part + ".pvd")).getroot().find("Collection").findall("DataSet")
+    assert [float(d.get("timestep")) for d in sets] == strains, (part, [d.get("timestep") for d in sets], strains)
+    for k, d in enumerate(sets):
+        assert d.get("file") == f"snapshot_{k}_{part}.vtp" and os.path.isfile(os.path.join(folder, d.get("file")))
+try:
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+except ImportError:
+    vtk = None
+    print("analysis_scripts_test: python3-vtk9 not installed: the .vtp files are not loaded by VTK", file=sys.stderr)
+if vtk is not None:
+    for k, strain in enumerate(strains):
+        reader = vtk.vtkXMLPolyDataReader()
+        reader.SetFileName(os.path.join(folder, f"snapshot_{k}_particles.vtp"))
+        reader.Update()
+        data = reader.GetOutput()
+        assert data.GetNumberOfPoints() == len(radii[k]) and data.GetNumberOfVerts() == len(radii[k])
+        assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("radius")), radii[k])
+        assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("velocity")), velocities[k])
+        assert vtk_to_numpy(data.GetPointData().GetArray("stress")).shape == (len(radii[k]), 9)
+        assert vtk_to_numpy(data.GetFieldData().GetArray("strain"))[0] == strain
+        cell = vtk.vtkXMLPolyDataReader()
+        cell.SetFileName(os.path.join(folder, f"snapshot_{k}_cell.vtp"))
+        cell.Update()
+        assert cell.GetOutput().GetNumberOfPoints() == 8 and cell.GetOutput().GetNumberOfLines() == 12
+    os.system(f"'{sys.argv[3]}' export '{run}' --format vtk --snapshot 0 --out '{folder}/legacy' > /dev/null")
+    legacy = vtk.vtkPolyDataReader()
+    legacy.SetFileName(os.path.join(folder, "legacy", "snapshot_0_particles.vtk"))
+    legacy.ReadAllFieldsOn()
+    legacy.Update()
+    data = legacy.GetOutput()
+    assert data.GetNumberOfPoints() == len(radii[0]), data.GetNumberOfPoints()
+    assert np.array_equal(vtk_to_numpy(data.GetPointData().GetArray("velocity")), velocities[0])
+    assert vtk_to_numpy(data.GetFieldData().GetArray("cell_vectors")).size == 9
+try:
+    from ase.io import read
+except ImportError:
+    read = None
+    print("analysis_scripts_test: python3-ase not installed: the extended XYZ is not read by ASE", file=sys.stderr)
+if read is not None:
+    frames = read(os.path.join(folder, "trajectory.xyz"), index=":")
+    assert len(frames) == len(strains)
+    for atoms, r, strain in zip(frames, radii, strains):
+        assert set(atoms.get_chemical_symbols()) <= {"Si", "La"} and len(atoms) == len(r)
+        assert np.array_equal(atoms.arrays["radius"], r) and atoms.info["Time"] == strain
+        scaled = np.linalg.solve(atoms.cell.array.T, atoms.positions.T).T
+        assert scaled.min() >= -1e-12 and scaled.max() < 1 + 1e-12, (scaled.min(), scaled.max())
 PY
 
 # Names and units come from the file: the quantity table oobleck writes into /timeseries.
