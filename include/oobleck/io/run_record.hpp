@@ -17,6 +17,7 @@
 #include "oobleck/geometry/pair_list.hpp"
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/io/provenance.hpp"
 #include "oobleck/state/contact_history.hpp"
 
 namespace oobleck {
@@ -99,6 +100,7 @@ struct RunRecord {
   std::string diagnosis;           // what failed, where
   std::string version = OOBLECK_VERSION;
   std::uint64_t run_id = new_run_id();  // ties the snapshot files to their run file
+  std::optional<Provenance> provenance;  // /provenance; absent in files of older versions
 };
 
 // The folder beside a run file that holds its snapshot files (run.h5 → run_snapshots/).
