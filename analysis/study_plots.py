@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of the oobleck studies (`oobleck study convergence|stiffness|crosscheck`).
+"""Figures of the oobleck studies (`oobleck study convergence|stiffness|crosscheck|stepsize`).
 
 What it is: the plotting half of the study commands. The C++ command runs the simulations,
 computes every number (errors, orders, verdicts) and writes DIR/study.csv and DIR/study.json;
@@ -30,6 +30,8 @@ How to read the figures:
   crosscheck   (a) RMS distance between the two trajectories against strain (log scale) with
                the fitted exponential; (b) both η_r series; (c) each steady mean's
                difference in combined standard errors, the agreement threshold dashed.
+
+  stepsize     drawn by study_stepsize_plot.py (η_r and Z against strain, with LF_DEM's series).
 
 Only numpy and matplotlib (Debian's python3-numpy, python3-matplotlib); Agg backend.
 """
@@ -265,15 +267,19 @@ def crosscheck(folder, rows, result):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    parser.add_argument("kind", choices=["convergence", "stiffness", "crosscheck"])
+    parser.add_argument("kind", choices=["convergence", "stiffness", "crosscheck", "stepsize"])
     parser.add_argument("folder", help="the study's --out folder (with study.csv and study.json)")
     parser.add_argument("--out", help="figure stem (default FOLDER/study)")
     args = parser.parse_args(argv)
     rows = read_csv(os.path.join(args.folder, "study.csv"))
     with open(os.path.join(args.folder, "study.json")) as f:
         result = json.load(f)
-    fig = {"convergence": convergence, "stiffness": stiffness, "crosscheck": crosscheck}[args.kind](
-        args.folder, rows, result)
+    if args.kind == "stepsize":  # its figure lives in study_stepsize_plot.py (it reads LF_DEM files too)
+        import study_stepsize_plot
+        fig = study_stepsize_plot.stepsize(args.folder, rows, result)
+    else:
+        fig = {"convergence": convergence, "stiffness": stiffness, "crosscheck": crosscheck}[args.kind](
+            args.folder, rows, result)
     paths = oa.save_figure(fig, args.out or os.path.join(args.folder, "study"))
     print("\n".join(paths))
     return 0

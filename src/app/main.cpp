@@ -8,6 +8,7 @@
 #include "oobleck/app/commands.hpp"
 #include "oobleck/app/methods_command.hpp"
 #include "oobleck/app/study.hpp"
+#include "oobleck/app/study_stepsize.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/snapshot_export.hpp"
@@ -45,6 +46,8 @@ struct CommandLine {
   CLI::App* stiffness_cmd = nullptr;
   CrosscheckStudy crosscheck;
   CLI::App* crosscheck_cmd = nullptr;
+  StepsizeStudy stepsize;
+  CLI::App* stepsize_cmd = nullptr;
 };
 
 void add_run_command(CLI::App& app, CommandLine& cli) {
@@ -189,13 +192,31 @@ void add_crosscheck_study(CLI::App* study_cmd, CommandLine& cli, const std::stri
   crosscheck_cmd->add_option("--sigmas", crosscheck.agreement_sigmas, "agreement threshold in standard errors (default 2)");
 }
 
+void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
+  StepsizeStudy& st = cli.stepsize;
+  auto* cmd = cli.stepsize_cmd = study_cmd->add_subcommand(
+      "stepsize", "BDF and a fixed-step method at several disp_max: departure from the converged run, thickening");
+  add_study_options(cmd, st.options, cli.quiet);
+  cmd->add_option("--disp-max", st.disp_max, "disp_max values of the fixed-step runs (default 1e-3,3e-4,1e-4)");
+  cmd->add_option("--fixed-method", st.fixed_method, "the fixed-step method (default predictor-corrector)");
+  cmd->add_option("--rtol", st.rtol, "the BDF run's rtol (default 1e-3)");
+  cmd->add_option("--reference-rtol", st.reference_rtol,
+                  "reference: BDF at this rtol (default: the run at the smallest disp_max)");
+  cmd->add_option("--threshold", st.departure_threshold, "departure: relative η_r difference above this (default 0.1)");
+  cmd->add_option("--sustain", st.departure_sustain, "... at every row over this strain (default 0.02)");
+  cmd->add_option("--thick-eta", st.thickened_eta, "thickened: late mean η_r above this (default 80)");
+  cmd->add_option("--thick-z", st.thickened_contacts, "... or late mean contacts per particle above this (default 2)");
+  cmd->add_option("--lfdem", st.lfdem_files, "LF_DEM data_*.dat series to draw with the runs");
+}
+
 void add_study_commands(CLI::App& app, CommandLine& cli) {
   const std::string every_method = integrator_names_where([](const IntegratorRow&) { return true; });
-  auto* study_cmd = app.add_subcommand("study", "studies: convergence, stiffness, crosscheck (table, figure, conclusion)");
+  auto* study_cmd = app.add_subcommand("study", "studies: convergence, stiffness, crosscheck, stepsize (table, figure, conclusion)");
   study_cmd->require_subcommand(1);
   add_convergence_study(study_cmd, cli, every_method);
   add_stiffness_study(study_cmd, cli);
   add_crosscheck_study(study_cmd, cli, every_method);
+  add_stepsize_study(study_cmd, cli);
 }
 
 // Every command, in the order `oobleck --help` lists them.
@@ -242,6 +263,10 @@ int run_parsed_command(CommandLine& cli) {
   if (*cli.crosscheck_cmd) {
     cli.crosscheck.options.progress = progress;
     return command_study_crosscheck(cli.crosscheck);
+  }
+  if (*cli.stepsize_cmd) {
+    cli.stepsize.options.progress = progress;
+    return command_study_stepsize(cli.stepsize);
   }
   return 0;
 }

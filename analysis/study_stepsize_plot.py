@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""The stepsize study's figure (`oobleck study stepsize`): η_r and contacts per particle against strain.
+
+What it shows
+    (a) η_r against strain (log axis) for every method of the study: BDF at its rtol (solid),
+    the fixed-step method at each disp_max (dashed, darker = finer step), the converged
+    reference thick black; LF_DEM's series given to the study with --lfdem (study.json's
+    "lfdem_files") dotted with markers, η_r in oobleck's convention (LF_DEM's viscosity + 5φ/2,
+    read by lfdem_compare.read_lfdem from LF_DEM's own header). A vertical tick marks each
+    method's departure strain; the shaded band is the late window of the steady means.
+    (b) contacts per particle, same lines.
+How to run
+    Called by the study as `study_plots.py stepsize DIR`; by hand:
+    /usr/bin/python3 analysis/study_stepsize_plot.py DIR [--out STEM]
+How to read it
+    A method that follows the black curve through the rise of η_r (the DST onset) resolves it;
+    one that stays low (or rises early) misplaces the onset. Numbers: DIR/summary.txt, methods.csv.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import lfdem_compare as lc  # noqa: E402
+import oobleck_analysis as oa  # noqa: E402
+
+plt = oa.plt
+
+
+def _series(rows, label):
+    pts = [(r["strain"], r["eta"], r["contacts_per_particle"]) for r in rows if r.get("method") == label]
+    return [p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts]
+
+
+def stepsize(folder, rows, result):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    methods = result.get("methods", [])
+    fixed = [m for m in methods if m["method"] != "bdf" and not m.get("reference")]
+    for i, m in enumerate(methods):
+        g, eta, z = _series(rows, m["label"])
+        if not g:
+            continue
+        if m.get("reference"):
+            style = dict(color="k", lw=2.2, ls="-")
+        elif m["method"] == "bdf":
+            style = dict(color="C0", lw=1.4, ls="-")
+        else:
+            shade = 0.35 + 0.65 * (fixed.index(m) + 1) / max(1, len(fixed)) if m in fixed else 1.0
+            style = dict(color=plt.cm.Reds(shade), lw=1.4, ls="--")
+        label = m["label"] + ("" if m.get("thickened") is None else (" (thickened)" if m["thickened"] else ""))
+        a.semilogy(g, eta, label=label, **style)
+        b.plot(g, z, label=m["label"], **style)
+        dep = m.get("departure_strain")
+        if dep is not None and math.isfinite(dep):
+            a.axvline(dep, color=style["color"], ls=":", lw=0.9)
+    for k, path in enumerate(result.get("lfdem_files", [])):
+        try:
+            d = lc.read_lfdem(path)
+        except (OSError, ValueError) as e:
+            print(f"study_stepsize_plot: {path}: {e}", file=sys.stderr)
+            continue
+        window = result.get("strain_window", max(d.strain))
+        keep = d.strain <= window + 1e-9
+        style = dict(color=f"C{(k + 2) % 10}", ls=":", marker="o", ms=3, lw=1.2)
+        a.semilogy(d.strain[keep], d.viscosity()[keep], label=f"LF_DEM {d.name}", **style)
+        if d.has(lc.CONTACTS):
+            b.plot(d.strain[keep], d.column(lc.CONTACTS)[keep], label=f"LF_DEM {d.name}", **style)
+    late = result.get("late_window_from")
+    for ax in (a, b):
+        if late is not None:
+            ax.axvspan(late, result.get("strain_window", late), color="0.9", zorder=0)
+        ax.set_xlabel("strain")
+    a.set_ylabel("η_r")
+    b.set_ylabel("contacts per particle Z")
+    a.legend(fontsize=7)
+    b.legend(fontsize=7)
+    fig.suptitle(f"Stepsize study: {result.get('verdict', '')}", fontsize=8, wrap=True)
+    fig.tight_layout()
+    return fig
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    parser.add_argument("folder", help="the study's --out folder (study.csv and study.json)")
+    parser.add_argument("--out", help="figure stem (default FOLDER/study)")
+    args = parser.parse_args(argv)
+    import study_plots
+    rows = study_plots.read_csv(os.path.join(args.folder, "study.csv"))
+    with open(os.path.join(args.folder, "study.json")) as f:
+        result = json.load(f)
+    print("\n".join(oa.save_figure(stepsize(args.folder, rows, result), args.out or os.path.join(args.folder, "study"))))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
