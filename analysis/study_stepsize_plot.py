@@ -9,6 +9,9 @@ What it shows
     read by lfdem_compare.read_lfdem from LF_DEM's own header). A vertical tick marks each
     method's departure strain; the shaded band is the late window of the steady means.
     (b) contacts per particle, same lines.
+    With LF_DEM files it also writes DIR/lfdem_comparison.csv (and prints it): per (method, LF_DEM
+    file) the mean and largest relative η_r difference over their common strains and both mean
+    contact numbers (lfdem_compare.compare, the same numbers as analysis/lfdem_compare.py).
 How to run
     Called by the study as `study_plots.py stepsize DIR`; by hand:
     /usr/bin/python3 analysis/study_stepsize_plot.py DIR [--out STEM]
@@ -35,6 +38,31 @@ def _series(rows, label):
     return [p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts]
 
 
+def lfdem_comparison(folder, rows, result, lfdem):
+    """Every method against every LF_DEM series: DIR/lfdem_comparison.csv, one row per pair."""
+    out = []
+    for m in result.get("methods", []):
+        g, eta, z = _series(rows, m["label"])
+        if not g:
+            continue
+        curve = lc.Curve(m["label"], g, eta, z, [math.nan] * len(g), "oobleck")
+        for d in lfdem:
+            row = lc.compare(curve, lc.curve_of_lfdem(d))
+            if row:
+                out.append(row)
+    if not out:
+        return
+    path = os.path.join(folder, "lfdem_comparison.csv")
+    with open(path, "w") as f:
+        f.write(",".join(out[0]) + "\n")
+        for row in out:
+            f.write(",".join(str(v) for v in row.values()) + "\n")
+    for row in out:
+        print(f"{row['test']} vs {row['reference']}: strain {row['from_strain']:g}-{row['to_strain']:g}, η_r mean "
+              f"rel. diff {100 * row['mean_rel_diff_viscosity']:.2f} %, max {100 * row['max_rel_diff_viscosity']:.2f} %"
+              f"; contacts {row['test_mean_contacts']:.3g} vs {row['reference_mean_contacts']:.3g}")
+
+
 def stepsize(folder, rows, result):
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
     methods = result.get("methods", [])
@@ -56,18 +84,21 @@ def stepsize(folder, rows, result):
         dep = m.get("departure_strain")
         if dep is not None and math.isfinite(dep):
             a.axvline(dep, color=style["color"], ls=":", lw=0.9)
+    lfdem = []
     for k, path in enumerate(result.get("lfdem_files", [])):
         try:
             d = lc.read_lfdem(path)
         except (OSError, ValueError) as e:
             print(f"study_stepsize_plot: {path}: {e}", file=sys.stderr)
             continue
+        lfdem.append(d)
         window = result.get("strain_window", max(d.strain))
         keep = d.strain <= window + 1e-9
         style = dict(color=f"C{(k + 2) % 10}", ls=":", marker="o", ms=3, lw=1.2)
         a.semilogy(d.strain[keep], d.viscosity()[keep], label=f"LF_DEM {d.name}", **style)
         if d.has(lc.CONTACTS):
             b.plot(d.strain[keep], d.column(lc.CONTACTS)[keep], label=f"LF_DEM {d.name}", **style)
+    lfdem_comparison(folder, rows, result, lfdem)
     late = result.get("late_window_from")
     for ax in (a, b):
         if late is not None:
