@@ -200,8 +200,8 @@ void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
   cmd->add_option("--disp-max", st.disp_max, "disp_max values of the fixed-step runs (default 1e-3,3e-4,1e-4)");
   cmd->add_option("--fixed-method", st.fixed_method, "the fixed-step method (default predictor-corrector)");
   cmd->add_option("--rtol", st.rtol, "the BDF run's rtol (default 1e-3)");
-  cmd->add_option("--reference-rtol", st.reference_rtol,
-                  "reference: BDF at this rtol (default: the run at the smallest disp_max)");
+  cmd->add_option("--reference-rtol", st.reference_rtol, "the reference: BDF at this rtol (default: rtol / 10)");
+  cmd->add_flag("--reference-finest", st.reference_finest, "the reference: the fixed-step run at the smallest disp_max");
   cmd->add_option("--threshold", st.departure_threshold, "departure: relative η_r difference above this (default 0.1)");
   cmd->add_option("--sustain", st.departure_sustain, "... at every row over this strain (default 0.02)");
   cmd->add_option("--thick-eta", st.thickened_eta, "thickened: late mean η_r above this (default 80)");

@@ -60,6 +60,7 @@ void check_stepsize_study(const StepsizeStudy& s) {
   if (!(s.rtol > 0 && s.rtol <= 0.1)) throw InputError("--rtol must be in (0, 0.1]");
   if (s.reference_rtol && !(*s.reference_rtol > 0 && *s.reference_rtol <= 0.1))
     throw InputError("--reference-rtol must be in (0, 0.1]");
+  if (s.reference_rtol && s.reference_finest) throw InputError("--reference-rtol and --reference-finest exclude each other");
   if (!(s.departure_threshold > 0)) throw InputError("--threshold must be > 0");
   if (!(s.departure_sustain >= 0)) throw InputError("--sustain must be >= 0");
   if (s.options.skip_fraction < 0 || s.options.skip_fraction >= 1)
@@ -79,11 +80,13 @@ StepsizePlan plan_stepsize(const StepsizeStudy& s, const StudyContext& c) {
   std::sort(steps.rbegin(), steps.rend());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
   for (double d : steps) plan.methods.push_back(fixed_step_method(s.fixed_method, d, window_keys));
-  if (s.reference_rtol) {
-    plan.methods.push_back(bdf_method(*s.reference_rtol, c, window_keys, "reference-"));
+  // An error-controlled reference, ten times tighter than the BDF under test and independent of
+  // the fixed-step runs it judges (and, measured on cases/crosscheck, cheaper than disp_max 1e-4).
+  if (!s.reference_finest) {
+    plan.methods.push_back(bdf_method(s.reference_rtol.value_or(s.rtol / 10), c, window_keys, "reference-"));
     plan.methods.back().label += " (reference)";
   }
-  plan.reference = plan.methods.size() - 1;  // the extra BDF, or the smallest disp_max
+  plan.reference = plan.methods.size() - 1;  // the BDF reference, or the smallest disp_max
   plan.methods[plan.reference].reference = true;
   if (c.parameters.integrator.dt)
     std::fprintf(stderr,

@@ -3,6 +3,7 @@
 // run, analyse, write.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -88,10 +89,14 @@ std::string verdict_text(const StepsizePlan& plan, const StepsizeAnalysis& a) {
   };
   std::string text = fmt::format("the converged trajectory ({}) {}", plan.methods[plan.reference].label,
                                  ref_thick ? "thickens" : "does not thicken");
-  if (!same.empty()) text += fmt::format("; {} {} too", list(same), ref_thick ? "thicken" : "do not thicken");
+  // "thickens" / "thicken", "does not thicken" / "do not thicken" by the number of methods.
+  auto verb = [](bool thick, std::size_t count) {
+    return std::string(thick ? (count == 1 ? "thickens" : "thicken") : (count == 1 ? "does not thicken" : "do not thicken"));
+  };
+  if (!same.empty()) text += fmt::format("; {} {} too", list(same), verb(ref_thick, same.size()));
   if (!other.empty())
-    text += fmt::format("; {} {}: {} the DST onset", list(other), ref_thick ? "do not thicken" : "thicken",
-                        other.size() == 1 ? "this step misplaces" : "these steps misplace");
+    text += fmt::format("; {} {}: {} the DST onset", list(other), verb(!ref_thick, other.size()),
+                        other.size() == 1 ? "its step misplaces" : "their steps misplace");
   return text;
 }
 
@@ -164,9 +169,11 @@ StudyDocument stepsize_study(const StepsizeStudy& s) {
     if (!std::filesystem::is_regular_file(f)) throw InputError(fmt::format("--lfdem {}: no such file", f));
   const StudyContext c = prepare_study(s.options, "stepsize");
   const StepsizePlan plan = plan_stepsize(s, c);
+  // The costliest first (the reference, then the finest steps): with --jobs the slow run does not start last.
   std::vector<RunPoint> points;
-  for (const StepsizeMethod& m : plan.methods) points.push_back(m.run);
-  const StudyRuns runs = run_study_points(c, points);
+  for (auto m = plan.methods.rbegin(); m != plan.methods.rend(); ++m) points.push_back(m->run);
+  StudyRuns runs = run_study_points(c, points);
+  std::reverse(runs.runs.begin(), runs.runs.end());
   const StepsizeAnalysis a = analyse_stepsize(s, plan, runs.runs);
   StudyDocument d;
   d.table = series_table(plan, a);

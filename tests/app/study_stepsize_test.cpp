@@ -88,12 +88,14 @@ TEST(StepsizeStudy, runs_every_method_on_a_smooth_case_and_writes_its_files) {
   s.options.executable = OOBLECK_BINARY;
   s.disp_max = "1e-2,1e-3";
   s.thickened_eta = 1e9;
+  s.reference_finest = true;  // three runs, not four
   const nlohmann::json j = run_stepsize_study(s);
   EXPECT_EQ(j.at("exit_code"), 0) << j.dump(2);
   ASSERT_EQ(j.at("methods").size(), 3u);
   EXPECT_EQ(j["methods"][0]["method"], "bdf");
   EXPECT_EQ(j["methods"][1]["step_parameter"], 1e-2);  // by decreasing disp_max
   EXPECT_TRUE(j["methods"][2]["reference"].get<bool>());
+  EXPECT_EQ(j["reference"], "predictor-corrector disp_max 0.001");
   for (const auto& m : j["methods"]) {
     EXPECT_EQ(m["status"], "finished") << m.dump();
     EXPECT_TRUE(m["departure_strain"].is_null()) << m.dump();  // a smooth case: every method agrees
@@ -120,6 +122,31 @@ TEST(StepsizeStudy, rejects_an_adaptive_fixed_method_and_a_bad_list) {
   s.fixed_method = "bdf";
   EXPECT_THROW(check_stepsize_study(s), InputError);
   s.fixed_method = "predictor-corrector";
+  s.reference_rtol = 1e-5;
+  EXPECT_NO_THROW(check_stepsize_study(s));
+  s.reference_finest = true;
+  EXPECT_THROW(check_stepsize_study(s), InputError);
+  s.reference_finest = false;
   s.disp_max = "1e-3,x";
   EXPECT_THROW(check_stepsize_study(s), InputError);
+}
+
+TEST(PhysicsStepsizeFigure, draws_every_method_and_the_lfdem_series) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "/usr/bin/python3 absent";
+  const fs::path dir = oobleck::testing::temp_dir("study_stepsize_figure");
+  StepsizeStudy s;
+  s.options.case_file = oobleck::testing::write_smooth_case(dir);
+  s.options.out_dir = dir / "out";
+  s.options.progress = false;
+  s.options.executable = OOBLECK_BINARY;
+  s.disp_max = "1e-2";
+  s.rtol = 1e-5;  // the default reference: BDF at rtol / 10
+  const fs::path lfdem = oobleck::testing::lfdem_file("reference/N256_rate0.02_dispmax1e-3.dat");
+  if (!lfdem.empty()) s.lfdem_files = {lfdem.string()};
+  const nlohmann::json j = run_stepsize_study(s);
+  ASSERT_EQ(j.at("methods").size(), 3u);
+  EXPECT_EQ(j["reference"], "bdf rtol 1e-06 (reference)");
+  EXPECT_TRUE(j["methods"][2]["reference"].get<bool>());
+  EXPECT_TRUE(j.contains("figure")) << j.value("figure_problem", std::string());
+  EXPECT_GT(fs::file_size(dir / "out" / "study.png"), 1000u);
 }

@@ -21,7 +21,8 @@ struct StepsizeStudy {
   std::string fixed_method = "predictor-corrector";  // the fixed-step method run at every disp_max
   std::string disp_max = "1e-3,3e-4,1e-4";           // a comma list
   double rtol = 1e-3;                                // the BDF run's tolerance (atol scaled with the case's)
-  std::optional<double> reference_rtol;  // reference: BDF at this rtol (default: the smallest disp_max run)
+  std::optional<double> reference_rtol;  // the reference: BDF at this rtol (default: rtol / 10) ...
+  bool reference_finest = false;         // ... or the fixed-step run at the smallest disp_max
   double departure_threshold = 0.1;      // |η_r − η_ref| / η_ref above this ...
   double departure_sustain = 0.02;       // ... at every row over this much strain
   double thickened_eta = 80;             // thickened: late-window mean η_r above this ...
@@ -40,7 +41,7 @@ struct StepsizeMethod {
 
 struct StepsizePlan {
   double window = 0;
-  std::vector<StepsizeMethod> methods;  // BDF, the fixed-step runs by decreasing disp_max, then the reference if extra
+  std::vector<StepsizeMethod> methods;  // BDF, the fixed-step runs by decreasing disp_max, then a BDF reference
   std::size_t reference = 0;            // index into methods
 };
 
