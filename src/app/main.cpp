@@ -199,6 +199,8 @@ void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
   add_study_options(cmd, st.options, cli.quiet);
   cmd->add_option("--disp-max", st.disp_max, "disp_max values of the fixed-step runs (default 1e-3,3e-4,1e-4)");
   cmd->add_option("--fixed-method", st.fixed_method, "the fixed-step method (default predictor-corrector)");
+  cmd->add_flag("--stability-cap", st.stability_cap,
+               "keep the fixed-step runs' stability cap (default: LF_DEM's plain dt = disp_max / max speed)");
   cmd->add_option("--rtol", st.rtol, "the BDF run's rtol (default 1e-3)");
   cmd->add_option("--reference-rtol", st.reference_rtol, "the reference: BDF at this rtol (default: rtol / 10)");
   cmd->add_flag("--reference-finest", st.reference_finest, "the reference: the fixed-step run at the smallest disp_max");

@@ -33,7 +33,7 @@ StepsizeMethod bdf_method(double rtol, const StudyContext& c, const std::vector<
   return m;
 }
 
-StepsizeMethod fixed_step_method(const std::string& method, double disp_max,
+StepsizeMethod fixed_step_method(const std::string& method, double disp_max, bool stability_cap,
                                  const std::vector<std::string>& window_keys) {
   StepsizeMethod m;
   m.method = method;
@@ -43,6 +43,9 @@ StepsizeMethod fixed_step_method(const std::string& method, double disp_max,
   m.run.overrides = window_keys;
   m.run.overrides.push_back("integrator.method=" + method);
   m.run.overrides.push_back("integrator.disp_max=" + toml_value_text(disp_max));
+  // The cap shrinks the step below disp_max / max speed once contacts are stiff (measured on
+  // cases/crosscheck: 19,609 steps at disp_max 1e-3 over strain 0.3): not the rule under study.
+  if (!stability_cap) m.run.overrides.push_back("integrator.stability_cap=false");
   return m;
 }
 
@@ -79,7 +82,7 @@ StepsizePlan plan_stepsize(const StepsizeStudy& s, const StudyContext& c) {
   std::vector<double> steps = parse_number_list(s.disp_max, "--disp-max");
   std::sort(steps.rbegin(), steps.rend());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  for (double d : steps) plan.methods.push_back(fixed_step_method(s.fixed_method, d, window_keys));
+  for (double d : steps) plan.methods.push_back(fixed_step_method(s.fixed_method, d, s.stability_cap, window_keys));
   // An error-controlled reference, ten times tighter than the BDF under test and independent of
   // the fixed-step runs it judges (and, measured on cases/crosscheck, cheaper than disp_max 1e-4).
   if (!s.reference_finest) {

@@ -20,7 +20,8 @@ struct StepsizeStudy {
   StudyOptions options;
   std::string fixed_method = "predictor-corrector";  // the fixed-step method run at every disp_max
   std::string disp_max = "1e-3,3e-4,1e-4";           // a comma list
-  double rtol = 1e-3;                                // the BDF run's tolerance (atol scaled with the case's)
+  bool stability_cap = false;  // false: LF_DEM's plain step rule dt = disp_max / max speed (see docs/crosscheck.md)
+  double rtol = 1e-3;          // the BDF run's tolerance (atol scaled with the case's)
   std::optional<double> reference_rtol;  // the reference: BDF at this rtol (default: rtol / 10) ...
   bool reference_finest = false;         // ... or the fixed-step run at the smallest disp_max
   double departure_threshold = 0.1;      // |η_r − η_ref| / η_ref above this ...
