@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -419,20 +420,31 @@ double remaining_wall_seconds(double segment_start, double strain, double end_st
   return done > 0 ? segment_seconds * std::max(0.0, end_strain - strain) / done : 0;
 }
 
-int Simulation::advance_to_end() {
+namespace {
+// The between-steps poll (util/interrupt.hpp) for one scope: removed on the way out.
+struct StepPollScope {
+  explicit StepPollScope(std::function<bool()> poll) { set_step_poll(std::move(poll)); }
+  ~StepPollScope() { set_step_poll({}); }
+};
+}  // namespace
+
+// Where this run or restart begins: the ETA's origin, the wall-clock checkpoints' and a
+// provenance segment.
+void Simulation::start_segment() {
   wall_start_ = now_seconds();
   segment_start_strain_ = integrator_->time();
   segment_start_shear_ = problem_->strain_of(integrator_->time(), integrator_->state().data());
   last_checkpoint_wall_ = wall_seconds();
   if (record_.provenance) record_.provenance->segments.push_back(begin_segment(segment_start_shear_ - record_.start_strain));
-  // Between steps: the tests' hook, then whether a wall-clock checkpoint is due (removed on the way out).
-  set_step_poll([this] {
+}
+
+int Simulation::advance_to_end() {
+  start_segment();
+  // Between steps: the tests' hook, then whether a wall-clock checkpoint is due.
+  const StepPollScope poll([this] {
     if (options_.between_steps) options_.between_steps();
     return wall_checkpoint_due();
   });
-  struct PollRemover {
-    ~PollRemover() { set_step_poll({}); }
-  } remove_poll_on_exit;
   const RunParameters& rp = record_.parameters.run;
   // t: the strain (rate control) or the time in units 1/σ̃ (stress control, rows every
   // output_interval of time: γ̇ may vanish).

@@ -91,8 +91,11 @@ RunSegment read_segment(const hdf5::Group& g) {
   s.ended = timestamp_attribute(g, "ended", true);
   s.wall_seconds = number_attribute(g, "wall_seconds", 0, HUGE_VAL);
   s.status = text_attribute(g, "status");
-  if (s.status != "running" && s.status != "finished" && s.status != "interrupted" && s.status != "failed")
-    corrupt(g, fmt::format("attribute 'status' is '{}', not running, finished, interrupted or failed", s.status));
+  const bool known = s.status == "running" || s.status == "finished" || s.status == "jammed" ||
+                     s.status == "interrupted" || s.status == "failed";
+  if (!known)
+    corrupt(g, fmt::format("attribute 'status' is '{}', not running, finished, jammed, interrupted or failed",
+                           s.status));
   return s;
 }
 

@@ -170,8 +170,9 @@ TEST(Preemption, wall_clock_checkpoints_leave_the_series_unchanged_and_restart_w
     if (!copied && walled->integrator().time() > kStopAfter) {
       copied = true;
       copied_at = walled->integrator().time();
-      fs::create_directories(dir / "copy");
+      fs::create_directories(dir / "copy");  // the run folder: run.h5 and its snapshot files
       fs::copy_file(dir / "walled" / "run.h5", dir / "copy" / "run.h5");
+      fs::copy(dir / "walled" / "run_snapshots", dir / "copy" / "run_snapshots", fs::copy_options::recursive);
     }
   };
   walled.emplace(parse_case(kDenseCase, dir / "walled" / "case.toml", {"run.checkpoint_wall=40"}), o);

@@ -72,6 +72,7 @@ class Simulation {
   bool wall_checkpoint_due() const;
   double wall_seconds() const;
   void note_segment_progress();  // this segment's end strain, wall time and status in the provenance
+  void start_segment();
   int advance_to_end();  // run() without the handling of a failed save
   void save();
   IntegratorStats current_stats() const;
