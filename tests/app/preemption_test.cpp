@@ -59,6 +59,10 @@ constexpr double kStopAfter = 0.03;  // the hook stops or copies the run at the 
 // geometry, where the uninterrupted one remembered the previous step's mode and velocities.
 constexpr double kExactEventsTolerance = 1e-5;
 constexpr double kStepThroughTolerance = 1e-2;
+// A real kill -TERM lands at whatever step the machine reached (no hook): the departure then
+// grows over the 0.17 strain left to run, measured 1.1e-3 to 1.2e-2 (the last under ASan). A
+// resume from the wrong state departs by O(1).
+constexpr double kSignalAnywhereTolerance = 5e-2;
 
 SimulationOptions options_in(const fs::path& dir) {
   SimulationOptions o;
@@ -249,7 +253,7 @@ TEST(Preemption, kill_term_on_the_binary_checkpoints_there_and_restart_records_a
   const RunRecord whole = read_run_file(dir / "whole" / "run.h5");
   const RunRecord resumed = read_run_file(cut);
   EXPECT_EQ(resumed.status, "finished");
-  compare_rows(whole, resumed, partial.checkpoint->strain, kStepThroughTolerance);
+  compare_rows(whole, resumed, partial.checkpoint->strain, kSignalAnywhereTolerance);
   ASSERT_TRUE(resumed.provenance);
   ASSERT_EQ(resumed.provenance->segments.size(), 2u);
   const RunSegment& first = resumed.provenance->segments[0];
