@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
@@ -18,15 +19,6 @@ namespace oobleck {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string shell_quoted(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-                        std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string command_line(const std::vector<std::string>& argv) {
   std::string s;

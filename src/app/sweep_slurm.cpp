@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/job_pool.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
@@ -83,15 +84,6 @@ long time_limit_seconds(const std::string& text) {
   if (parts.size() == 1) return parts[0] * 60;             // M
   if (parts.size() == 2) return parts[0] * 60 + parts[1];  // M:S
   return parts[0] * 3600 + parts[1] * 60 + parts[2];       // H:M:S
-}
-
-std::string shell_quoted(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-                        std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
 }
 
 std::string now_text() {
