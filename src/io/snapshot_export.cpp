@@ -8,18 +8,13 @@
 #include <iterator>
 
 #include "oobleck/util/errors.hpp"
+#include "print_to.hpp"
 
 namespace oobleck {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// fmt's "{}" for a double is the shortest decimal that reads back to the same double.
-template <class... Args>
-void print_to(std::ostream& out, fmt::format_string<Args...> format, Args&&... args) {
-  fmt::format_to(std::ostreambuf_iterator<char>(out), format, std::forward<Args>(args)...);
-}
 
 // The x component of the third cell vector: strain·Lz reduced into [0, Lx).
 double lees_edwards_tilt(const Configuration& c) {

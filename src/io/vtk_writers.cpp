@@ -10,17 +10,13 @@
 
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"
+#include "print_to.hpp"
 
 namespace oobleck {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-template <class... Args>
-void print_to(std::ostream& out, fmt::format_string<Args...> format, Args&&... args) {
-  fmt::format_to(std::ostreambuf_iterator<char>(out), format, std::forward<Args>(args)...);
-}
 
 std::ofstream open_output(const fs::path& file) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
