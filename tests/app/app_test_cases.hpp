@@ -31,6 +31,31 @@ inline void write_lfdem_configuration(const std::filesystem::path& file, const s
   for (const auto& s : spheres) out << s.x << " " << s.y << " " << s.z << " " << s.radius << "\n";
 }
 
+// Fifty spheres at φ = 0.58 with soft friction (k_n 2000, k_t 1000, μ = 1), BDF at rtol 1e-4:
+// contacts form, slide and break over a strain of 0.06; checkpoints every 0.02.
+inline std::string dense_frictional_case(const std::string& name) {
+  return "name = \"" + name + "\"\n" + R"([system]
+n = 50
+phi = 0.58
+seed = 3
+[flow]
+shear_rate = 1
+[contact]
+kn = 2000
+kt = 1000
+mu = 1.0
+[integrator]
+method = "bdf"
+rtol = 1e-4
+atol = 1e-7
+[run]
+strain = 0.06
+output_interval = 0.005
+snapshot_interval = 1
+checkpoint_interval = 0.02
+)";
+}
+
 // Four spheres (two of each size) in an 8³ box, four pairs within lubrication range, none
 // touching over a strain of 0.1: a smooth problem (no contact events). Returns the case file.
 inline std::filesystem::path write_smooth_case(const std::filesystem::path& dir, const std::string& extra = "") {

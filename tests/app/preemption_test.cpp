@@ -20,6 +20,7 @@
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
+#include "app_test_cases.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -29,27 +30,7 @@ namespace {
 
 // The restart-identity case: fifty spheres at φ = 0.58, contacts forming, sliding and
 // breaking over a strain of 0.06, checkpoints every 0.02.
-const char* kDenseCase = R"(name = "preemption"
-[system]
-n = 50
-phi = 0.58
-seed = 3
-[flow]
-shear_rate = 1
-[contact]
-kn = 2000
-kt = 1000
-mu = 1.0
-[integrator]
-method = "bdf"
-rtol = 1e-4
-atol = 1e-7
-[run]
-strain = 0.06
-output_interval = 0.005
-snapshot_interval = 1
-checkpoint_interval = 0.02
-)";
+const std::string kDenseCase = oobleck::testing::dense_frictional_case("preemption");
 
 constexpr double kStopAfter = 0.03;  // the hook stops or copies the run at the first step past this strain
 // Bounds on the largest relative departure of η_r of a run resumed from a checkpoint at a step

@@ -8,6 +8,7 @@
 
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "app_test_cases.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -18,27 +19,7 @@ namespace {
 // Fifty spheres at φ = 0.58 with soft friction: contacts form, slide and break within a strain
 // of 0.04, and the pair list rebuilt at the checkpoint of strain 0.04 has as many pairs as
 // the one before it, but other pairs (the case the stale Newton block handles got wrong).
-const char* kDenseCase = R"(name = "restart_identity"
-[system]
-n = 50
-phi = 0.58
-seed = 3
-[flow]
-shear_rate = 1
-[contact]
-kn = 2000
-kt = 1000
-mu = 1.0
-[integrator]
-method = "bdf"
-rtol = 1e-4
-atol = 1e-7
-[run]
-strain = 0.06
-output_interval = 0.005
-snapshot_interval = 1
-checkpoint_interval = 0.02
-)";
+const std::string kDenseCase = oobleck::testing::dense_frictional_case("restart_identity");
 
 constexpr double kSplit = 0.04;  // a checkpoint of the uninterrupted run
 
