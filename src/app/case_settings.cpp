@@ -25,6 +25,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
   s.rhs_tolerance = c.integrator.rhs_tolerance;
   s.newton_tolerance = c.integrator.newton_tolerance;
   s.stretch_atol_scale = c.integrator.stretch_atol_scale;
+  s.exact_stress_jacobian = c.integrator.stress_jacobian == "exact";
   return s;
 }
 

@@ -180,9 +180,11 @@ std::vector<PlannedRun> plan_batch(const fs::path& base_case, const std::vector<
 
 std::string run_end_text(const fs::path& dir, int exit_code) {
   std::optional<RunRecord> r;
+  std::string unreadable;  // a run that ended with a file `info` refuses has not finished
   try {
     r = read_run_file(dir / "run.h5");
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
+    unreadable = e.what();
   }
   const double reached =
       r && r->series.rows() && r->series.has("strain") ? r->series.column("strain").back() - r->start_strain : 0.0;
@@ -196,6 +198,7 @@ std::string run_end_text(const fs::path& dir, int exit_code) {
         reached, r->checkpoint->strain - r->start_strain);
   }
   std::string diagnosis = r ? r->diagnosis : std::string();
+  if (!r && fs::exists(dir / "run.h5")) diagnosis = unreadable;
   if (diagnosis.empty()) {  // the last line of the log says why
     std::ifstream log(dir / "log.txt");
     for (std::string line; std::getline(log, line);)

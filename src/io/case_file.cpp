@@ -534,6 +534,8 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   const fs::path case_folder = origin.empty() ? fs::current_path() : fs::absolute(origin).parent_path();
   CaseParameters p = stored_values(given);
   p.flow.control = flow_control(given);
+  if (p.flow.control == FlowControl::stress && !given.has("run.checkpoint_interval"))
+    p.run.checkpoint_interval = kStressCheckpointInterval;
   check_configuration_source(given);
   check_large_species_present(given, p);
   if (given.has("system.configuration")) resolve_configuration(given, case_folder, p);

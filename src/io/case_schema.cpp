@@ -255,6 +255,11 @@ const std::vector<KeySpec>& specs() {
         "predictor-corrector: oobleck's (modes held over the step, stretch rates in the ODE) or LF_DEM's own "
         "(contact update and Coulomb projection after predictor and corrector, its step rule, no stability cap)",
         [](auto& p) -> auto& { return p.integrator.scheme; }));
+    t.push_back(choice(
+        "integrator", "stress_jacobian", {"exact", "frozen-rate"},
+        "bdf under stress control: the Newton matrix with the shear rate's dependence on the state (exact) or "
+        "with the shear rate frozen at each setup (frozen-rate); docs/numerics.md has the measurement",
+        [](auto& p) -> auto& { return p.integrator.stress_jacobian; }));
     KeySpec dt = real(
         "integrator", "dt", above(0), note(fixed_step + ": strain step; absent: disp_max rule"),
         [](auto& p) -> auto& { return p.integrator.dt; });
@@ -321,7 +326,8 @@ const std::vector<KeySpec>& specs() {
         "run", "snapshot_interval", above(0), note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
         [](auto& p) -> auto& { return p.run.snapshot_interval; }));
     t.push_back(real(
-        "run", "checkpoint_interval", above(0), note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints")),
+        "run", "checkpoint_interval", above(0), note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints") +
+                                                      "; default 0.1, under stress control 10"),
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
     KeySpec checkpoint_wall = real(
         "run", "checkpoint_wall", above(0),

@@ -15,6 +15,8 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
+
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/util/errors.hpp"
@@ -430,13 +432,26 @@ std::vector<Snapshot> read_snapshots(const hdf5::Group& snaps, std::size_t n, co
   return snapshots;
 }
 
+// Whether the run's resolved case imposes a stress: its strain is then an output, which may
+// pass run.strain by a row's worth or go back below the start (recoil).
+bool stress_controlled(const std::string& case_toml) {
+  try {
+    const toml::table parsed = toml::parse(case_toml);
+    return static_cast<bool>(parsed["flow"]["stress"]);
+  } catch (const toml::parse_error&) {
+    return false;  // the case text is judged where it is parsed (exit 2 there)
+  }
+}
+
 // /checkpoint, checked against the run it belongs to (its rows, snapshots, n and intervals).
 Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r) {
   Checkpoint c;
   c.strain = finite_attribute(g, "strain");
   c.time = finite_attribute(g, "time");
   const double tol = 1e-9 * (1 + std::abs(r.end_strain));
-  if (c.strain < r.start_strain - tol || c.strain > r.end_strain + tol)
+  if (stress_controlled(r.case_toml)) {
+    if (c.time < -tol) corrupt(g, "", fmt::format("attribute 'time' is {}, before the run's start", c.time));
+  } else if (c.strain < r.start_strain - tol || c.strain > r.end_strain + tol)
     corrupt(g, "", fmt::format("attribute 'strain' is {}, outside the run's {}..{}", c.strain, r.start_strain,
                                r.end_strain));
   c.rows = static_cast<std::size_t>(bounded_attribute(g, "rows", static_cast<std::int64_t>(r.series.rows())));

@@ -42,6 +42,7 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions, const 
   const PairList list(wrapped, radii_, box_, strain, settings_.model.lubrication.max_gap, settings_.skin);
   balance_.set_pairs(list);
   newton_.set_pattern(balance_.resistance());
+  coupling_.active = false;  // its vectors are of the old layout
   const std::size_t h = static_cast<std::size_t>(history_size(settings_.model.law));
   layout_ = StateLayout(n, list.size(), h, settings_.control == FlowControl::stress);
   state_.assign(layout_.size(), 0.0);
@@ -144,6 +145,7 @@ void Suspension::evaluate(double t, const double* y) {
                                            "positive), giving the shear rate {:.3g}", per_rate, shear_rate_)};
     }
     velocity_ = shear_rate_ * uh + uf;
+    unit_rate_velocity_ = std::move(uh);
   }
   if (!velocity_.allFinite()) {
     invalidate();
@@ -356,6 +358,7 @@ bool Suspension::newton_setup(double t, const double* y, double gamma, bool jaco
   try {
     if (reuse) {
       newton_.reassemble(gamma);
+      refactor_shear_rate_coupling();
       return false;
     }
     linearize(t, y);
@@ -364,13 +367,17 @@ bool Suspension::newton_setup(double t, const double* y, double gamma, bool jaco
     newton_.setup(make_linearization(layout_, balance_, linearization_, shear_rate_,
                                      settings_.model.contact.relaxation_time),
                   gamma, last_signature_);
+    couple_shear_rate(t, y);
   } catch (const std::runtime_error& e) {
     throw RecoverableFailure{e.what()};
   }
   return true;
 }
 
-void Suspension::newton_solve(const double* b, double* z) { newton_.solve(b, z); }
+void Suspension::newton_solve(const double* b, double* z) {
+  newton_.solve(b, z);
+  apply_shear_rate_coupling(z);
+}
 
 void Suspension::newton_refresh() {
   if (dae_mode_) {
@@ -392,6 +399,8 @@ void Suspension::newton_refresh() {
     newton_.setup(make_linearization(layout_, balance_, linearization_, shear_rate_,
                                      settings_.model.contact.relaxation_time),
                   newton_.gamma(), last_signature_);
+    const std::vector<double> y = evaluated_y_;
+    couple_shear_rate(evaluated_t_, y.data());
   } catch (const std::runtime_error& e) {
     throw RecoverableFailure{e.what()};
   }

@@ -73,6 +73,11 @@ TEST(RunEnds, say_what_the_run_file_holds_not_what_was_hoped) {
   write_run_file(run / "run.h5", r);
   EXPECT_NE(run_end_text(run, 130).find("no checkpoint written"), std::string::npos) << run_end_text(run, 130);
   EXPECT_EQ(run_end_text(dir / "absent", 130), "interrupted at strain 0; no checkpoint written");
+  // A file the reader refuses: the end says why (it used to say "failed (exit 0) ...: " and nothing).
+  { std::ofstream(run / "run.h5", std::ios::trunc) << "not hdf5"; }
+  const std::string refused = run_end_text(run, 0);
+  EXPECT_NE(refused.find("failed (exit 0)"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("run.h5"), std::string::npos) << refused;
 }
 
 TEST(RunEnds, logs_end_with_the_status_and_runs_never_started_leave_none) {

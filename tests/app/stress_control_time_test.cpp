@@ -118,10 +118,19 @@ TEST(StressControlInTime, a_jammed_run_ends_with_status_jammed_and_exit_0) {
 
 // The default criterion does not call a flowing state jammed (the runs above finished), and a
 // run under stress control ends at run.strain when that comes before run.time.
+// Its file reads back: the final checkpoint is past run.strain (the sweep of the reduced S-curve
+// found such a finished run refused by `info` as corrupt).
 TEST(StressControlInTime, run_strain_ends_a_stress_controlled_run_at_the_first_row_past_it) {
-  Simulation s(parse_case(plain_packing(0.05, "strain = 0.02\noutput_interval = 0.01"), "strain.toml"),
-               in_memory());
+  const fs::path dir = oobleck::testing::temp_dir("stress_time_strain_end");
+  SimulationOptions o = in_memory();
+  o.write_file = true;
+  o.run_file = dir / "run.h5";
+  Simulation s(parse_case(plain_packing(0.05, "strain = 0.02\noutput_interval = 0.01"), "strain.toml"), o);
   ASSERT_EQ(s.run(), 0) << s.record().diagnosis;
+  const RunRecord back = read_run_file(o.run_file);
+  EXPECT_EQ(back.status, "finished");
+  ASSERT_TRUE(back.checkpoint.has_value());
+  EXPECT_GT(back.checkpoint->strain, back.end_strain);
   const TimeSeries& ts = s.record().series;
   EXPECT_EQ(s.record().status, "finished");
   const std::vector<double>& strain = ts.column("strain");
@@ -163,4 +172,17 @@ TEST(StressControlInTime, restart_with_a_longer_time_continues_to_it) {
   ASSERT_EQ(ts.rows(), 11u);
   EXPECT_NEAR(ts.column("time").back() * 0.05, 1.0, 1e-9);
   expect_every_row_on_target(ts, 0.05);
+}
+
+// Each checkpoint re-initializes BDF: under stress control the default interval is of time and
+// 10 (rate control's 0.1 as time came ~20x as often per strain); a given interval is kept.
+TEST(StressControlInTime, the_default_checkpoint_interval_is_ten_units_of_time_under_stress_control) {
+  EXPECT_EQ(parse_case(plain_packing(0.05, "time = 1"), "s.toml").run.checkpoint_interval, kStressCheckpointInterval);
+  EXPECT_EQ(parse_case(plain_packing(0.05, "time = 1\ncheckpoint_interval = 0.3"), "s.toml").run.checkpoint_interval,
+            0.3);
+  EXPECT_EQ(parse_case(plain_packing(0.05, "time = 1"), "s.toml", {"run.checkpoint_interval=2"}).run.checkpoint_interval,
+            2.0);
+  std::string rate = plain_packing(1, "strain = 1");
+  rate.replace(rate.find("stress = 1"), 10, "shear_rate = 1");
+  EXPECT_EQ(parse_case(rate, "r.toml").run.checkpoint_interval, 0.1);
 }

@@ -40,7 +40,7 @@ TEST(CaseFile, unknown_key_names_file_line_and_accepted_keys) {
 
   const std::string integrator = parse_error(minimal_with("integrator", "metod = \"bdf\""));
   EXPECT_EQ(integrator.rfind("case.toml:8: unknown key integrator.metod", 0), 0u) << integrator;
-  EXPECT_NE(integrator.find("method, rtol, atol, stretch_atol_scale, events, scheme, dt, disp_max, skin, linear_solver, newton_solver, rhs_tolerance, "
+  EXPECT_NE(integrator.find("method, rtol, atol, stretch_atol_scale, events, scheme, stress_jacobian, dt, disp_max, skin, linear_solver, newton_solver, rhs_tolerance, "
                             "newton_tolerance, max_order, max_newton_iterations, max_steps"),
             std::string::npos)
       << integrator;

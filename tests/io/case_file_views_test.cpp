@@ -75,7 +75,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.rtol",
       "integrator.atol",
       "integrator.stretch_atol_scale",
-      "integrator.events", "integrator.scheme",
+      "integrator.events", "integrator.scheme", "integrator.stress_jacobian",
       "integrator.dt",
       "integrator.disp_max",
       "integrator.skin",

@@ -95,6 +95,40 @@ TEST(NewtonSystem, sparse_newton_solve_matches_finite_difference_jacobian) {
   }
 }
 
+// Stress control: γ̇ follows from the state, so the Newton matrix needs ∂γ̇/∂y and the strain
+// column ∂f/∂γ (the Lees-Edwards shift moves the boundary pairs). With them (the default) the
+// solve matches the dense solve with the finite-difference Jacobian; with γ̇ frozen it does not.
+TEST(NewtonSystem, stress_control_newton_solve_includes_the_shear_rates_dependence_on_the_state) {
+  for (bool exact : {true, false}) {
+    SmallSystem sys = small_system(25);
+    sys.settings.control = FlowControl::stress;
+    sys.settings.exact_stress_jacobian = exact;
+    sys.settings.newton_method = NewtonMethod::direct;
+    Suspension p(sys.conf, sys.settings, sys.history);
+    ASSERT_TRUE(p.layout().has_strain());
+    const double t = p.initial_variable();
+    std::vector<double> y = p.state();
+    for (std::size_t k = 0; k < 3 * sys.conf.size(); ++k) y[k] = 1e-3 * std::sin(1.0 + k);
+    std::vector<double> f(y.size());
+    p.rhs(t, y.data(), f.data());
+    ASSERT_GT(p.force_balance().contact_counts().contacts, 2);
+    const Eigen::MatrixXd j = fd_jacobian(p, t, y, 1e-7);
+    const double gamma = 1e-2;
+    const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(y.size(), y.size()) - gamma * j;
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(y.size());
+    const Eigen::VectorXd expected = m.partialPivLu().solve(b);
+    p.newton_setup(t, y.data(), gamma);
+    Eigen::VectorXd z(y.size());
+    p.newton_solve(b.data(), z.data());
+    const double error = (z - expected).norm() / expected.norm();
+    if (exact) {
+      EXPECT_LT(error, 1e-5);
+    } else {
+      EXPECT_GT(error, 1e-3) << "γ̇ frozen: the test would not see a missing coupling";
+    }
+  }
+}
+
 // The rolling law's 6-value history gives 12×6, 6×6 and 6×12 blocks: the same check.
 TEST(NewtonSystem, rolling_law_newton_solve_matches_finite_difference_jacobian) {
   CoulombRollingLaw rolling;

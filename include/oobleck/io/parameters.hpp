@@ -57,12 +57,17 @@ struct RepulsionCaseParameters {
 // The run ends at whichever of `strain` and `time` comes first (or when jammed). Intervals are
 // of the integrators' independent variable: strain under rate control, time in units 1/γ̇_ref
 // = η0/σ (σ̃ × the `time` column) under stress control, where γ̇ may vanish.
+// The default checkpoint interval under stress control, in time (units η0/σ): each checkpoint
+// re-initializes BDF, and rate control's 0.1 taken as time came ~20x as often per strain at
+// η_r ≈ 20 (+10 % steps); 10 is 0.5 strain at η_r = 20, 0.01-0.05 on the thickened branch.
+inline constexpr double kStressCheckpointInterval = 10;
+
 struct RunParameters {
   double strain = 5.0;              // total strain of the run, > 0
   double time = std::numeric_limits<double>::infinity();  // total time, units 1/γ̇_ref, > 0; inf: none
   double output_interval = 0.01;    // time-series rows, > 0
   double snapshot_interval = 0.5;   // configuration snapshots, > 0
-  double checkpoint_interval = 0.1; // exact-restart checkpoints, > 0
+  double checkpoint_interval = 0.1; // exact-restart checkpoints, > 0 (stress control: kStressCheckpointInterval)
   std::optional<double> checkpoint_wall;  // also a checkpoint every this many wall seconds, > 0; absent: none
   double jam_window = 20;           // stress control: time window of the jammed test, > 0
   double jam_rate = 1e-4;           // jammed: |Δγ| over the window < jam_rate × window; 0: never

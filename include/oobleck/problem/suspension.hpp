@@ -36,6 +36,9 @@ struct SuspensionSettings {
   double rhs_tolerance = 1e-8;     // PCG on a stale factor for the RHS solves (0: always refactor)
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
   double stretch_atol_scale = 1;   // absolute tolerance of stretches over that of displacements
+  // Stress control: the Newton matrix includes ∂γ̇/∂y and ∂f/∂γ (a rank-two Woodbury update,
+  // suspension_stress_newton.cpp); false freezes γ̇ at the setup's value.
+  bool exact_stress_jacobian = true;
 };
 
 // Everything measured at one state.
@@ -147,6 +150,20 @@ class Suspension final : public OdeProblem {
   void rates(const double* y, const Eigen::VectorXd& u, double shear_rate, double* ydot);
   void assemble_only(double t, const double* y);  // geometry, R and forces; no factorization
   void invalidate() { evaluated_t_ = std::numeric_limits<double>::quiet_NaN(); }
+  // Stress control's exact Newton matrix M = M_0 − γ U Vᵀ (suspension_stress_newton.cpp):
+  // U = [∂f/∂γ̇, ∂f/∂γ at fixed γ̇], V = [∂γ̇/∂y, e_γ]; γ̇'s gradient only along vectors.
+  void couple_shear_rate(double t, const double* y);  // U at (t, y), after a new linearization there
+  void refactor_shear_rate_coupling();                // Z = M_0⁻¹ U and the capacitance, for M_0 now
+  void apply_shear_rate_coupling(double* z);          // z = M_0⁻¹ b in, M⁻¹ b out
+  double shear_rate_derivative(const double* v);      // ∂γ̇/∂y · v at the coupling point
+  struct LastEvaluation {  // what a probe evaluation must give back
+    Eigen::VectorXd velocity, unit_rate_velocity;
+    double shear_rate;
+    std::size_t signature;
+    double max_speed;
+  };
+  LastEvaluation keep_last_evaluation() const;
+  void restore_last_evaluation(const LastEvaluation& kept);
 
   SuspensionSettings settings_;
   std::vector<double> radii_;
@@ -180,6 +197,17 @@ class Suspension final : public OdeProblem {
   bool dae_mode_ = false;
   double dae_t_ = 0;
   std::vector<double> dae_y_, dae_u_;
+  // Stress control: U_H, the velocities per unit γ̇ of the last evaluation, and the Woodbury terms.
+  Eigen::VectorXd unit_rate_velocity_;
+  struct ShearRateCoupling {
+    bool active = false;
+    double t = 0, shear_rate = 0;
+    std::vector<double> y;         // the point U and V are taken at
+    std::vector<ContactMode> modes;  // the held modes γ̇ at y was evaluated with
+    bool held = false;
+    Eigen::MatrixXd u, z;          // n×2: U and M_0⁻¹ U
+    Eigen::Matrix2d capacitance;   // (I − γ Vᵀ Z)⁻¹
+  } coupling_;
 };
 
 }  // namespace oobleck
