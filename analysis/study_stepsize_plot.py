@@ -3,7 +3,8 @@
 
 What it shows
     (a) η_r against strain (log axis) for every method of the study: BDF at its rtol (solid),
-    the fixed-step method at each disp_max (dashed, darker = finer step), the converged
+    the fixed-step method at each disp_max, one colour family per integrator.scheme (LF_DEM's
+    own step "lfdem" red dashed, oobleck's blue-violet dash-dot; darker = finer step), the converged
     reference thick black; LF_DEM's series given to the study with --lfdem (study.json's
     "lfdem_files") dotted with markers, η_r in oobleck's convention (LF_DEM's viscosity + 5φ/2,
     read by lfdem_compare.read_lfdem from LF_DEM's own header). A vertical tick marks each
@@ -67,6 +68,7 @@ def stepsize(folder, rows, result):
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
     methods = result.get("methods", [])
     fixed = [m for m in methods if m["method"] != "bdf" and not m.get("reference")]
+    families = {"lfdem": (plt.cm.Reds, "--"), "oobleck": (plt.cm.Purples, "-.")}
     for i, m in enumerate(methods):
         g, eta, z = _series(rows, m["label"])
         if not g:
@@ -76,8 +78,10 @@ def stepsize(folder, rows, result):
         elif m["method"] == "bdf":
             style = dict(color="C0", lw=1.4, ls="-")
         else:
-            shade = 0.35 + 0.65 * (fixed.index(m) + 1) / max(1, len(fixed)) if m in fixed else 1.0
-            style = dict(color=plt.cm.Reds(shade), lw=1.4, ls="--")
+            cmap, ls = families.get(m.get("scheme") or "oobleck", (plt.cm.Greens, ":"))
+            same = [f for f in fixed if f.get("scheme") == m.get("scheme")]
+            shade = 0.45 + 0.55 * (same.index(m) + 1) / max(1, len(same)) if m in same else 1.0
+            style = dict(color=cmap(shade), lw=1.4, ls=ls)
         label = m["label"] + ("" if m.get("thickened") is None else (" (thickened)" if m["thickened"] else ""))
         a.semilogy(g, eta, label=label, **style)
         b.plot(g, z, label=m["label"], **style)

@@ -225,6 +225,9 @@ void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
   add_study_options(cmd, st.options, cli.quiet);
   cmd->add_option("--disp-max", st.disp_max, "disp_max values of the fixed-step runs (default 1e-3,3e-4,1e-4)");
   cmd->add_option("--fixed-method", st.fixed_method, "the fixed-step method (default predictor-corrector)");
+  cmd->add_option("--fixed-schemes", st.fixed_schemes,
+                  "integrator.scheme of the fixed-step runs: lfdem or oobleck, each at every --disp-max or as "
+                  "SCHEME:D[/D...] (default lfdem,oobleck:1e-3)");
   cmd->add_flag("--stability-cap", st.stability_cap,
                "keep the fixed-step runs' stability cap (default: LF_DEM's plain dt = disp_max / max speed)");
   cmd->add_option("--rtol", st.rtol, "the BDF run's rtol (default 1e-3)");

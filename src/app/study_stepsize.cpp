@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <sstream>
 
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
@@ -33,25 +35,67 @@ StepsizeMethod bdf_method(double rtol, const StudyContext& c, const std::vector<
   return m;
 }
 
-StepsizeMethod fixed_step_method(const std::string& method, double disp_max, bool stability_cap,
-                                 const std::vector<std::string>& window_keys) {
+StepsizeMethod fixed_step_method(const std::string& method, const std::string& scheme, double disp_max,
+                                 bool stability_cap, const std::vector<std::string>& window_keys) {
   StepsizeMethod m;
   m.method = method;
+  m.scheme = scheme;
   m.step_parameter = disp_max;
-  m.label = fmt::format("{} disp_max {}", method, short_number(disp_max));
-  m.run.name = fmt::format("{}-dispmax{}", method, short_number(disp_max));
+  m.label = fmt::format("{} {} disp_max {}", scheme, method, short_number(disp_max));
+  m.run.name = fmt::format("{}-{}-dispmax{}", scheme, method, short_number(disp_max));
   m.run.overrides = window_keys;
   m.run.overrides.push_back("integrator.method=" + method);
+  m.run.overrides.push_back("integrator.scheme=" + scheme);
   m.run.overrides.push_back("integrator.disp_max=" + toml_value_text(disp_max));
   // The cap shrinks the step below disp_max / max speed once contacts are stiff (measured on
   // cases/crosscheck: 19,609 steps at disp_max 1e-3 over strain 0.3): not the rule under study.
+  // (The lfdem scheme has no cap, as LF_DEM.)
   if (!stability_cap) m.run.overrides.push_back("integrator.stability_cap=false");
   return m;
 }
 
+std::vector<double> decreasing_unique(std::vector<double> v) {
+  std::sort(v.rbegin(), v.rend());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+// integrator.scheme's values (src/io/case_schema.cpp).
+const std::vector<std::string> kFixedSchemes = {"lfdem", "oobleck"};
+constexpr const char* kFixedSchemesAccepted =
+    "accepted: a comma list of lfdem or oobleck, each alone (at every --disp-max) or as SCHEME:D[/D...]";
+
 double relative_difference(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 
 }  // namespace
+
+std::vector<FixedScheme> parse_fixed_schemes(const std::string& text, const std::vector<double>& disp_max) {
+  std::vector<FixedScheme> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    item.erase(std::remove_if(item.begin(), item.end(), [](unsigned char ch) { return std::isspace(ch); }), item.end());
+    if (item.empty()) continue;
+    const std::size_t colon = item.find(':');
+    FixedScheme f;
+    f.scheme = item.substr(0, colon);
+    if (std::find(kFixedSchemes.begin(), kFixedSchemes.end(), f.scheme) == kFixedSchemes.end())
+      throw InputError(fmt::format("--fixed-schemes {}: '{}' is not a scheme ({})", text, f.scheme, kFixedSchemesAccepted));
+    for (const FixedScheme& g : out)
+      if (g.scheme == f.scheme)
+        throw InputError(fmt::format("--fixed-schemes {}: '{}' is listed twice ({})", text, f.scheme, kFixedSchemesAccepted));
+    if (colon == std::string::npos) {
+      f.disp_max = disp_max;
+    } else {
+      std::string list = item.substr(colon + 1);
+      std::replace(list.begin(), list.end(), '/', ',');
+      f.disp_max = parse_number_list(list, "--fixed-schemes " + f.scheme + ":");
+    }
+    f.disp_max = decreasing_unique(f.disp_max);
+    out.push_back(std::move(f));
+  }
+  if (out.empty()) throw InputError(fmt::format("--fixed-schemes '{}': no scheme given ({})", text, kFixedSchemesAccepted));
+  return out;
+}
 
 void check_stepsize_study(const StepsizeStudy& s) {
   if (integrator_named(s.fixed_method, "--fixed-method").step_control != StepControl::dt_or_disp_max)
@@ -59,7 +103,11 @@ void check_stepsize_study(const StepsizeStudy& s) {
                                  integrator_names_where([](const IntegratorRow& r) {
                                    return r.step_control == StepControl::dt_or_disp_max;
                                  })));
-  parse_number_list(s.disp_max, "--disp-max");
+  for (const FixedScheme& f : parse_fixed_schemes(s.fixed_schemes, parse_number_list(s.disp_max, "--disp-max")))
+    if (f.scheme != "oobleck" && s.fixed_method != "predictor-corrector")
+      throw InputError(fmt::format("--fixed-schemes {}: the {} scheme is a predictor-corrector (--fixed-method "
+                                   "predictor-corrector; with --fixed-method {} use --fixed-schemes oobleck)",
+                                   s.fixed_schemes, f.scheme, s.fixed_method));
   if (!(s.rtol > 0 && s.rtol <= 0.1)) throw InputError("--rtol must be in (0, 0.1]");
   if (s.reference_rtol && !(*s.reference_rtol > 0 && *s.reference_rtol <= 0.1))
     throw InputError("--reference-rtol must be in (0, 0.1]");
@@ -79,17 +127,22 @@ StepsizePlan plan_stepsize(const StepsizeStudy& s, const StudyContext& c) {
                                                 fmt::format("run.snapshot_interval={}", toml_value_text(c.strain)),
                                                 fmt::format("run.checkpoint_interval={}", toml_value_text(c.strain))};
   plan.methods.push_back(bdf_method(s.rtol, c, window_keys, ""));
-  std::vector<double> steps = parse_number_list(s.disp_max, "--disp-max");
-  std::sort(steps.rbegin(), steps.rend());
-  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
-  for (double d : steps) plan.methods.push_back(fixed_step_method(s.fixed_method, d, s.stability_cap, window_keys));
+  const std::vector<FixedScheme> schemes = parse_fixed_schemes(s.fixed_schemes, parse_number_list(s.disp_max, "--disp-max"));
+  std::size_t finest = 0;  // the fixed-step run at the smallest disp_max (the first scheme's on a tie)
+  for (const FixedScheme& f : schemes)
+    for (double d : f.disp_max) {
+      plan.methods.push_back(fixed_step_method(s.fixed_method, f.scheme, d, s.stability_cap, window_keys));
+      if (finest == 0 || d < plan.methods[finest].step_parameter) finest = plan.methods.size() - 1;
+    }
   // An error-controlled reference, ten times tighter than the BDF under test and independent of
   // the fixed-step runs it judges (and, measured on cases/crosscheck, cheaper than disp_max 1e-4).
-  if (!s.reference_finest) {
+  if (s.reference_finest) {
+    plan.reference = finest;
+  } else {
     plan.methods.push_back(bdf_method(s.reference_rtol.value_or(s.rtol / 10), c, window_keys, "reference-"));
     plan.methods.back().label += " (reference)";
+    plan.reference = plan.methods.size() - 1;
   }
-  plan.reference = plan.methods.size() - 1;  // the BDF reference, or the smallest disp_max
   plan.methods[plan.reference].reference = true;
   if (c.parameters.integrator.dt)
     std::fprintf(stderr,

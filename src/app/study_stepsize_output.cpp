@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "oobleck/app/study_stepsize.hpp"
 #include "oobleck/integrators/registry.hpp"
@@ -48,6 +49,7 @@ CsvTable methods_table(const StepsizePlan& plan, const StepsizeAnalysis& a) {
     csv.add_row();
     csv.set("method", p.label);
     csv.set("integrator", p.method);
+    csv.set("scheme", p.scheme);
     csv.set("step_parameter", p.step_parameter);
     csv.set("reference", std::string(p.reference ? "yes" : "no"));
     csv.set("status", r.status);
@@ -103,6 +105,7 @@ std::string verdict_text(const StepsizePlan& plan, const StepsizeAnalysis& a) {
 nlohmann::json method_json(const StepsizeMethod& p, const StepsizeResult& r) {
   nlohmann::json j = {{"label", p.label},
                       {"method", p.method},
+                      {"scheme", p.scheme.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.scheme)},
                       {"step_parameter", p.step_parameter},
                       {"reference", p.reference},
                       {"run", p.run.name},
@@ -169,11 +172,20 @@ StudyDocument stepsize_study(const StepsizeStudy& s) {
     if (!std::filesystem::is_regular_file(f)) throw InputError(fmt::format("--lfdem {}: no such file", f));
   const StudyContext c = prepare_study(s.options, "stepsize");
   const StepsizePlan plan = plan_stepsize(s, c);
-  // The costliest first (the reference, then the finest steps): with --jobs the slow run does not start last.
+  // The costliest first (the reference, then the fixed-step runs by increasing disp_max, then BDF):
+  // with --jobs the slow run does not start last.
+  std::vector<std::size_t> order(plan.methods.size());
+  for (std::size_t m = 0; m < order.size(); ++m) order[m] = m;
+  auto cost_rank = [&](std::size_t m) {
+    const StepsizeMethod& p = plan.methods[m];
+    return p.reference ? 0.0 : p.method == "bdf" ? std::numeric_limits<double>::infinity() : p.step_parameter;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost_rank(a) < cost_rank(b); });
   std::vector<RunPoint> points;
-  for (auto m = plan.methods.rbegin(); m != plan.methods.rend(); ++m) points.push_back(m->run);
-  StudyRuns runs = run_study_points(c, points);
-  std::reverse(runs.runs.begin(), runs.runs.end());
+  for (std::size_t m : order) points.push_back(plan.methods[m].run);
+  StudyRuns ran = run_study_points(c, points);
+  StudyRuns runs{std::vector<StudyRun>(plan.methods.size()), ran.interrupted};
+  for (std::size_t k = 0; k < order.size(); ++k) runs.runs[order[k]] = std::move(ran.runs[k]);
   const StepsizeAnalysis a = analyse_stepsize(s, plan, runs.runs);
   StudyDocument d;
   d.table = series_table(plan, a);

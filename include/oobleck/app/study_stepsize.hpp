@@ -20,6 +20,9 @@ struct StepsizeStudy {
   StudyOptions options;
   std::string fixed_method = "predictor-corrector";  // the fixed-step method run at every disp_max
   std::string disp_max = "1e-3,3e-4,1e-4";           // a comma list
+  // integrator.scheme of the fixed-step runs: SCHEME (at every --disp-max) or SCHEME:D[/D...] (at
+  // those): LF_DEM's own step at every disp_max, oobleck's at LF_DEM's default step.
+  std::string fixed_schemes = "lfdem,oobleck:1e-3";
   bool stability_cap = false;  // false: LF_DEM's plain step rule dt = disp_max / max speed (see docs/crosscheck.md)
   double rtol = 1e-3;          // the BDF run's tolerance (atol scaled with the case's)
   std::optional<double> reference_rtol;  // the reference: BDF at this rtol (default: rtol / 10) ...
@@ -31,10 +34,20 @@ struct StepsizeStudy {
   std::vector<std::string> lfdem_files;  // LF_DEM data_*.dat series drawn with the runs
 };
 
+// One entry of --fixed-schemes: an integrator.scheme and the disp_max it runs at.
+struct FixedScheme {
+  std::string scheme;             // "lfdem" or "oobleck"
+  std::vector<double> disp_max;   // by decreasing value
+};
+
+// Throws InputError naming --fixed-schemes and the accepted values; disp_max given as the default list.
+std::vector<FixedScheme> parse_fixed_schemes(const std::string& text, const std::vector<double>& disp_max);
+
 // One method's run in the study.
 struct StepsizeMethod {
-  std::string label;       // "bdf rtol 1e-3", "predictor-corrector disp_max 1e-4"
+  std::string label;       // "bdf rtol 1e-3", "lfdem predictor-corrector disp_max 0.0001"
   std::string method;      // integrator.method
+  std::string scheme;      // integrator.scheme of a fixed-step run; empty for BDF
   double step_parameter;   // rtol or disp_max
   bool reference = false;  // the converged trajectory the others are compared with
   RunPoint run;
@@ -42,7 +55,7 @@ struct StepsizeMethod {
 
 struct StepsizePlan {
   double window = 0;
-  std::vector<StepsizeMethod> methods;  // BDF, the fixed-step runs by decreasing disp_max, then a BDF reference
+  std::vector<StepsizeMethod> methods;  // BDF, per scheme the fixed-step runs by decreasing disp_max, then a BDF reference
   std::size_t reference = 0;            // index into methods
 };
 
