@@ -26,6 +26,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lfdem_compare as lc  # noqa: E402
@@ -98,7 +99,8 @@ def stepsize(folder, rows, result):
         lfdem.append(d)
         window = result.get("strain_window", max(d.strain))
         keep = d.strain <= window + 1e-9
-        style = dict(color=f"C{(k + 2) % 10}", ls=":", marker="o", ms=3, lw=1.2)
+        # Green, orange, ...: not the reds and violets of the fixed-step runs.
+        style = dict(color=("C2", "C1", "C8", "C9", "C7")[k % 5], ls=":", marker="o", ms=3, lw=1.2)
         a.semilogy(d.strain[keep], d.viscosity()[keep], label=f"LF_DEM {d.name}", **style)
         if d.has(lc.CONTACTS):
             b.plot(d.strain[keep], d.column(lc.CONTACTS)[keep], label=f"LF_DEM {d.name}", **style)
@@ -112,7 +114,7 @@ def stepsize(folder, rows, result):
     b.set_ylabel("contacts per particle Z")
     a.legend(fontsize=7)
     b.legend(fontsize=7)
-    fig.suptitle(f"Stepsize study: {result.get('verdict', '')}", fontsize=8, wrap=True)
+    fig.suptitle(textwrap.fill(f"Stepsize study: {result.get('verdict', '')}", 170), fontsize=8)
     fig.tight_layout()
     return fig
 
