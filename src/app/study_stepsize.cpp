@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -79,10 +79,12 @@ std::vector<FixedScheme> parse_fixed_schemes(const std::string& text, const std:
     FixedScheme f;
     f.scheme = item.substr(0, colon);
     if (std::find(kFixedSchemes.begin(), kFixedSchemes.end(), f.scheme) == kFixedSchemes.end())
-      throw InputError(fmt::format("--fixed-schemes {}: '{}' is not a scheme ({})", text, f.scheme, kFixedSchemesAccepted));
+      throw InputError(
+          fmt::format("--fixed-schemes {}: '{}' is not a scheme ({})", text, f.scheme, kFixedSchemesAccepted));
     for (const FixedScheme& g : out)
       if (g.scheme == f.scheme)
-        throw InputError(fmt::format("--fixed-schemes {}: '{}' is listed twice ({})", text, f.scheme, kFixedSchemesAccepted));
+        throw InputError(
+            fmt::format("--fixed-schemes {}: '{}' is listed twice ({})", text, f.scheme, kFixedSchemesAccepted));
     if (colon == std::string::npos) {
       f.disp_max = disp_max;
     } else {
@@ -93,7 +95,8 @@ std::vector<FixedScheme> parse_fixed_schemes(const std::string& text, const std:
     f.disp_max = decreasing_unique(f.disp_max);
     out.push_back(std::move(f));
   }
-  if (out.empty()) throw InputError(fmt::format("--fixed-schemes '{}': no scheme given ({})", text, kFixedSchemesAccepted));
+  if (out.empty())
+    throw InputError(fmt::format("--fixed-schemes '{}': no scheme given ({})", text, kFixedSchemesAccepted));
   return out;
 }
 
@@ -105,9 +108,10 @@ void check_stepsize_study(const StepsizeStudy& s) {
                                  })));
   for (const FixedScheme& f : parse_fixed_schemes(s.fixed_schemes, parse_number_list(s.disp_max, "--disp-max")))
     if (f.scheme != "oobleck" && s.fixed_method != "predictor-corrector")
-      throw InputError(fmt::format("--fixed-schemes {}: the {} scheme is a predictor-corrector (--fixed-method "
-                                   "predictor-corrector; with --fixed-method {} use --fixed-schemes oobleck)",
-                                   s.fixed_schemes, f.scheme, s.fixed_method));
+      throw InputError(
+          fmt::format("--fixed-schemes {}: the {} scheme is a predictor-corrector (--fixed-method "
+                      "predictor-corrector; with --fixed-method {} use --fixed-schemes oobleck)",
+                      s.fixed_schemes, f.scheme, s.fixed_method));
   if (!(s.rtol > 0 && s.rtol <= 0.1)) throw InputError("--rtol must be in (0, 0.1]");
   if (s.reference_rtol && !(*s.reference_rtol > 0 && *s.reference_rtol <= 0.1))
     throw InputError("--reference-rtol must be in (0, 0.1]");
@@ -127,7 +131,8 @@ StepsizePlan plan_stepsize(const StepsizeStudy& s, const StudyContext& c) {
                                                 fmt::format("run.snapshot_interval={}", toml_value_text(c.strain)),
                                                 fmt::format("run.checkpoint_interval={}", toml_value_text(c.strain))};
   plan.methods.push_back(bdf_method(s.rtol, c, window_keys, ""));
-  const std::vector<FixedScheme> schemes = parse_fixed_schemes(s.fixed_schemes, parse_number_list(s.disp_max, "--disp-max"));
+  const std::vector<FixedScheme> schemes =
+      parse_fixed_schemes(s.fixed_schemes, parse_number_list(s.disp_max, "--disp-max"));
   std::size_t finest = 0;  // the fixed-step run at the smallest disp_max (the first scheme's on a tie)
   for (const FixedScheme& f : schemes)
     for (double d : f.disp_max) {

@@ -113,10 +113,11 @@ nlohmann::json method_json(const StepsizeMethod& p, const StepsizeResult& r) {
                       {"departure_strain", json_number(r.departure)},
                       {"mean_eta_difference", json_number(r.mean_difference)},
                       {"max_eta_difference", json_number(r.max_difference)},
-                      {"late_eta", {{"mean", json_number(r.late_eta.mean)},
-                                    {"min", json_number(r.late_eta.min)},
-                                    {"max", json_number(r.late_eta.max)},
-                                    {"rows", r.late_eta.rows}}},
+                      {"late_eta",
+                       {{"mean", json_number(r.late_eta.mean)},
+                        {"min", json_number(r.late_eta.min)},
+                        {"max", json_number(r.late_eta.max)},
+                        {"rows", r.late_eta.rows}}},
                       {"late_contacts_per_particle", json_number(r.late_contacts.mean)},
                       {"thickened", r.finished() ? nlohmann::json(r.thickened) : nlohmann::json(nullptr)}};
   if (r.stats) j["wall_seconds"] = r.stats->wall_seconds, j["steps"] = r.stats->steps, j["rhs_evals"] = r.stats->rhs_evals;
@@ -180,7 +181,8 @@ StudyDocument stepsize_study(const StepsizeStudy& s) {
     const StepsizeMethod& p = plan.methods[m];
     return p.reference ? 0.0 : p.method == "bdf" ? std::numeric_limits<double>::infinity() : p.step_parameter;
   };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost_rank(a) < cost_rank(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost_rank(a) < cost_rank(b); });
   std::vector<RunPoint> points;
   for (std::size_t m : order) points.push_back(plan.methods[m].run);
   StudyRuns ran = run_study_points(c, points);

@@ -36,8 +36,8 @@ struct StepsizeStudy {
 
 // One entry of --fixed-schemes: an integrator.scheme and the disp_max it runs at.
 struct FixedScheme {
-  std::string scheme;             // "lfdem" or "oobleck"
-  std::vector<double> disp_max;   // by decreasing value
+  std::string scheme;            // "lfdem" or "oobleck"
+  std::vector<double> disp_max;  // by decreasing value
 };
 
 // Throws InputError naming --fixed-schemes and the accepted values; disp_max given as the default list.
@@ -55,7 +55,7 @@ struct StepsizeMethod {
 
 struct StepsizePlan {
   double window = 0;
-  std::vector<StepsizeMethod> methods;  // BDF, per scheme the fixed-step runs by decreasing disp_max, then a BDF reference
+  std::vector<StepsizeMethod> methods;  // BDF, each scheme's runs by decreasing disp_max, then a BDF reference
   std::size_t reference = 0;            // index into methods
 };
 
