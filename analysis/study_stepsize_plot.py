@@ -3,7 +3,8 @@
 
 What it shows
     (a) η_r against strain (log axis) for every method of the study: BDF at its rtol (solid),
-    the fixed-step method at each disp_max (dashed, darker = finer step), the converged
+    the fixed-step method at each disp_max, one colour family per integrator.scheme (LF_DEM's
+    own step "lfdem" red dashed, oobleck's blue-violet dash-dot; darker = finer step), the converged
     reference thick black; LF_DEM's series given to the study with --lfdem (study.json's
     "lfdem_files") dotted with markers, η_r in oobleck's convention (LF_DEM's viscosity + 5φ/2,
     read by lfdem_compare.read_lfdem from LF_DEM's own header). A vertical tick marks each
@@ -25,6 +26,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import lfdem_compare as lc  # noqa: E402
@@ -67,6 +69,7 @@ def stepsize(folder, rows, result):
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
     methods = result.get("methods", [])
     fixed = [m for m in methods if m["method"] != "bdf" and not m.get("reference")]
+    families = {"lfdem": (plt.cm.Reds, "--"), "oobleck": (plt.cm.Purples, "-.")}
     for i, m in enumerate(methods):
         g, eta, z = _series(rows, m["label"])
         if not g:
@@ -76,8 +79,10 @@ def stepsize(folder, rows, result):
         elif m["method"] == "bdf":
             style = dict(color="C0", lw=1.4, ls="-")
         else:
-            shade = 0.35 + 0.65 * (fixed.index(m) + 1) / max(1, len(fixed)) if m in fixed else 1.0
-            style = dict(color=plt.cm.Reds(shade), lw=1.4, ls="--")
+            cmap, ls = families.get(m.get("scheme") or "oobleck", (plt.cm.Greens, ":"))
+            same = [f for f in fixed if f.get("scheme") == m.get("scheme")]
+            shade = 0.45 + 0.55 * (same.index(m) + 1) / max(1, len(same)) if m in same else 1.0
+            style = dict(color=cmap(shade), lw=1.4, ls=ls)
         label = m["label"] + ("" if m.get("thickened") is None else (" (thickened)" if m["thickened"] else ""))
         a.semilogy(g, eta, label=label, **style)
         b.plot(g, z, label=m["label"], **style)
@@ -94,7 +99,8 @@ def stepsize(folder, rows, result):
         lfdem.append(d)
         window = result.get("strain_window", max(d.strain))
         keep = d.strain <= window + 1e-9
-        style = dict(color=f"C{(k + 2) % 10}", ls=":", marker="o", ms=3, lw=1.2)
+        # Green, orange, ...: not the reds and violets of the fixed-step runs.
+        style = dict(color=("C2", "C1", "C8", "C9", "C7")[k % 5], ls=":", marker="o", ms=3, lw=1.2)
         a.semilogy(d.strain[keep], d.viscosity()[keep], label=f"LF_DEM {d.name}", **style)
         if d.has(lc.CONTACTS):
             b.plot(d.strain[keep], d.column(lc.CONTACTS)[keep], label=f"LF_DEM {d.name}", **style)
@@ -108,7 +114,7 @@ def stepsize(folder, rows, result):
     b.set_ylabel("contacts per particle Z")
     a.legend(fontsize=7)
     b.legend(fontsize=7)
-    fig.suptitle(f"Stepsize study: {result.get('verdict', '')}", fontsize=8, wrap=True)
+    fig.suptitle(textwrap.fill(f"Stepsize study: {result.get('verdict', '')}", 170), fontsize=8)
     fig.tight_layout()
     return fig
 
