@@ -9,7 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "oobleck/app/simulation.hpp"
+
 namespace oobleck::testing {
+
+// A run kept in memory and quiet: no run file, no progress line.
+inline SimulationOptions in_memory() {
+  SimulationOptions o;
+  o.progress = false;
+  o.write_file = false;
+  return o;
+}
 
 struct Sphere {
   double x, y, z, radius;

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "app/app_test_cases.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/util/errors.hpp"
@@ -21,12 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-SimulationOptions in_memory() {
-  SimulationOptions o;
-  o.progress = false;
-  o.write_file = false;
-  return o;
-}
+using oobleck::testing::in_memory;
 
 // The small packing (n = 48, φ = 0.5), generated.
 std::string plain_packing(double stress, const std::string& run) {

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "integration_fixtures.hpp"
+#include "app/app_test_cases.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
@@ -24,12 +25,7 @@ const RunRecord& run_in_memory(Simulation& s) {
   return s.record();
 }
 
-SimulationOptions in_memory() {
-  SimulationOptions o;
-  o.progress = false;
-  o.write_file = false;
-  return o;
-}
+using oobleck::testing::in_memory;
 
 const char* kStressControlled = R"(name = "stress-control"
 [system]

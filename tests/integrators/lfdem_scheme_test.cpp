@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "integration_fixtures.hpp"
+#include "app/app_test_cases.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
@@ -22,12 +23,7 @@ using namespace oobleck;
 
 namespace {
 
-SimulationOptions in_memory() {
-  SimulationOptions o;
-  o.progress = false;
-  o.write_file = false;
-  return o;
-}
+using oobleck::testing::in_memory;
 
 // LF_DEM data file columns by the names of its header ("#4: viscosity"), rows of numbers.
 std::map<std::string, std::vector<double>> read_lfdem_series(const std::filesystem::path& file) {

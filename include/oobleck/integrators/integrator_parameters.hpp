@@ -16,7 +16,7 @@ struct IntegratorParameters {
   // predictor-corrector: oobleck's (held modes, ODE stretch rates) | lfdem (LF_DEM's contact update)
   std::string scheme = "oobleck";
   // bdf under stress control: exact (∂γ̇/∂y and ∂f/∂γ in the Newton matrix) | frozen-rate
-  std::string stress_jacobian = "exact";
+  std::string stress_jacobian = "frozen-rate";
   std::optional<double> dt;        // fixed-step methods: strain step, > 0
   double disp_max = 1e-3;          // LF_DEM adaptive rule when dt is absent, > 0
   double skin = 0.5;               // pair-list skin, a1 units, > 0

@@ -37,8 +37,8 @@ struct SuspensionSettings {
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
   double stretch_atol_scale = 1;   // absolute tolerance of stretches over that of displacements
   // Stress control: the Newton matrix includes ∂γ̇/∂y and ∂f/∂γ (a rank-two Woodbury update,
-  // suspension_stress_newton.cpp); false freezes γ̇ at the setup's value.
-  bool exact_stress_jacobian = true;
+  // suspension_stress_newton.cpp); false (the default: bench/stress_jacobian.sh) freezes γ̇ at the setup's value.
+  bool exact_stress_jacobian = false;
 };
 
 // Everything measured at one state.
