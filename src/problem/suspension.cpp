@@ -55,6 +55,8 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions, const 
   linearization_.assign(list.size(), PairLinearization(static_cast<int>(h)));
   linearization_valid_ = false;
   modes_.assign(list.size(), ContactMode::automatic);
+  onset_history_.assign(h * list.size(), 0.0);
+  has_onset_offsets_ = false;
   held_ = false;
   // Exact events hold each pair's state between switches; start from the geometry.
   if (settings_.exact_events) modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.history_begin());
@@ -82,11 +84,27 @@ ContactHistory Suspension::contact_history(const double* y) const {
   ContactHistory out;
   out.size = layout_.history_size();
   const PairList& pairs = balance_.pairs();
+  std::vector<double> h(out.size);
   for (std::size_t s = 0; s < pairs.size(); ++s) {
-    const double* h = y + layout_.history(s);
-    if (std::any_of(h, h + out.size, [](double v) { return v != 0; })) out.add(pairs.id(s), h);
+    slot_law_history(s, y, h.data());
+    if (std::any_of(h.begin(), h.end(), [](double v) { return v != 0; })) out.add(pairs.id(s), h.data());
   }
   return out;
+}
+
+void Suspension::slot_law_history(std::size_t s, const double* y, double* out) const {
+  const std::size_t h = layout_.history_size();
+  const double* raw = y + layout_.history(s);
+  const double* onset = onset_history_.data() + h * s;
+  for (std::size_t k = 0; k < h; ++k) out[k] = has_onset_offsets_ ? raw[k] - onset[k] : raw[k];
+}
+
+const double* Suspension::law_histories(const double* y) {
+  const double* raw = y + layout_.history_begin();
+  if (!has_onset_offsets_) return raw;
+  law_histories_.resize(onset_history_.size());
+  for (std::size_t k = 0; k < onset_history_.size(); ++k) law_histories_[k] = raw[k] - onset_history_[k];
+  return law_histories_.data();
 }
 
 double Suspension::elapsed_time(double t, const double* y) const {
@@ -99,7 +117,7 @@ void Suspension::assemble_only(double t, const double* y) {
   const std::size_t n3 = 3 * radii_.size();
   positions_scratch_.resize(n3);
   for (std::size_t k = 0; k < n3; ++k) positions_scratch_[k] = reference_positions_[k] + y[k];
-  balance_.assemble(positions_scratch_.data(), strain_of(t, y), y + layout_.history_begin(),
+  balance_.assemble(positions_scratch_.data(), strain_of(t, y), law_histories(y),
                     uses_modes() ? modes_.data() : nullptr);
 }
 
@@ -167,15 +185,16 @@ void Suspension::rates(const double* y, const Eigen::VectorXd& u, double shear_r
     ydot[o] += imposed_velocity_x(z, affine);  // the imposed flow
     speed = std::max(speed, u.segment<3>(6 * p).norm());
   }
-  std::visit([&](const auto& law) { speed = std::max(speed, history_rates(law, y, u, shear_rate, ydot)); },
+  const double* histories = law_histories(y);
+  std::visit([&](const auto& law) { speed = std::max(speed, history_rates(law, histories, u, shear_rate, ydot)); },
              settings_.model.law);
   if (layout_.has_strain()) ydot[layout_.strain()] = shear_rate;
   max_speed_ = c * speed;  // per unit t
 }
 
 template <class Law>
-double Suspension::history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
-                                 double* ydot) const {
+double Suspension::history_rates(const Law& law, const double* histories, const Eigen::VectorXd& u,
+                                 double shear_rate, double* ydot) const {
   constexpr int H = Law::history_size;
   using History = HistoryT<double, H>;
   const double c = layout_.has_strain() ? 1.0 : 1.0 / shear_rate;
@@ -184,7 +203,7 @@ double Suspension::history_rates(const Law& law, const double* y, const Eigen::V
   double speed = 0;  // of the histories the law's step rule counts
   for (std::size_t s = 0; s < pairs.size(); ++s) {
     const std::size_t o = layout_.history(s);
-    const History xi = Eigen::Map<const History>(y + o);
+    const History xi = Eigen::Map<const History>(histories + H * s);
     History rate;
     if (terms[s].touching || xi.squaredNorm() > 0) {
       Vec12T<double> v;
@@ -460,10 +479,13 @@ bool Suspension::needs_restart(double t, const double* y) const {
 
 void Suspension::restart(double t, const double* y) {
   // Keep the contact histories (and, with exact events, the held modes) of touching pairs
-  // only: a separated pair's history is dropped.
+  // only: a separated pair's history is dropped. Step-through: the onset offsets are folded
+  // in (the law's history is kept), and a contact starting here (held apart over the step
+  // just taken) starts unstretched, as hold_modes would have made it.
   const double strain = strain_of(t, y);
   ContactHistory keep;
   keep.size = layout_.history_size();
+  std::vector<double> h(keep.size);
   std::vector<std::pair<PairId, ContactMode>> held;
   const auto& pairs = balance_.pairs();
   const std::vector<Vec3> x = positions(y);
@@ -472,8 +494,9 @@ void Suspension::restart(double t, const double* y) {
     const bool touching = settings_.exact_events ? modes_[s] != ContactMode::separated
                                                  : r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j];
     if (settings_.exact_events && touching) held.emplace_back(pairs.id(s), modes_[s]);
-    const double* h = y + layout_.history(s);
-    if (touching && std::any_of(h, h + keep.size, [](double v) { return v != 0; })) keep.add(pairs.id(s), h);
+    slot_law_history(s, y, h.data());
+    if (held_ && !settings_.exact_events && held_apart(modes_[s])) std::fill(h.begin(), h.end(), 0.0);
+    if (touching && std::any_of(h.begin(), h.end(), [](double v) { return v != 0; })) keep.add(pairs.id(s), h.data());
   }
   build(strain, x, keep);  // the law's H is unchanged: no size check
   if (settings_.exact_events) {

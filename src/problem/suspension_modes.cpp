@@ -2,6 +2,7 @@
 // exact-event roots and switches, and the fixed-step projection. Each pair's decision is
 // its contact law's (contacts/); this file only loops over slots and keeps the range.
 #include <algorithm>
+#include <array>
 
 #include "oobleck/problem/suspension.hpp"
 
@@ -57,18 +58,28 @@ void Suspension::hold_modes(double t, const double* y) {
   // The law's slip → stick decision reads the velocities of the last evaluation.
   const bool have_velocities = velocity_.size() == static_cast<Eigen::Index>(6 * radii_.size());
   bool changed = !held_;
+  const std::size_t h = layout_.history_size();
+  std::array<double, kMaxContactHistory> since_onset{};
   std::visit(
       [&](const auto& law) {
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
           const PairGeometry g = slot_geometry(s, x.data(), strain_of(t, y));
+          double* onset = onset_history_.data() + h * s;
           ContactMode m;
           if (!g.in_contact()) {
             m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
+            std::fill(onset, onset + h, 0.0);  // apart: the state's history decays on t_n, unused
           } else {
             const ContactMode previous = held_ ? modes_[s] : ContactMode::automatic;
+            const double* raw = y + layout_.history(s);
+            // A new contact (held apart over the step just taken) starts unstretched, as with
+            // exact events: its springs act on the history less its value now, so the state
+            // stays continuous and the integrator goes on without a restart.
+            if (held_apart(previous)) std::copy(raw, raw + h, onset);
+            for (std::size_t k = 0; k < h; ++k) since_onset[k] = raw[k] - onset[k];
             Vec12T<double> v;
             if (have_velocities) v = balance_.pair_velocity(s, velocity_);
-            m = law.held_mode(g, y + layout_.history(s), previous, have_velocities ? &v : nullptr, shear_rate_,
+            m = law.held_mode(g, since_onset.data(), previous, have_velocities ? &v : nullptr, shear_rate_,
                               settings_.model.contact);
           }
           changed |= m != modes_[s];
@@ -76,6 +87,7 @@ void Suspension::hold_modes(double t, const double* y) {
         }
       },
       settings_.model.law);
+  has_onset_offsets_ = std::any_of(onset_history_.begin(), onset_history_.end(), [](double v) { return v != 0; });
   held_ = true;
   if (changed) invalidate();
 }
@@ -141,10 +153,24 @@ int Suspension::handle_roots(double t, double* y, const int* which) {
 
 void Suspension::project(double t, double* y) {
   const std::vector<double> x = absolute_positions(y);
+  const std::size_t h = layout_.history_size();
+  std::array<double, kMaxContactHistory> since_onset{};
   std::visit(
       [&](const auto& law) {
-        for (std::size_t s = 0; s < balance_.pairs().size(); ++s)
-          law.project(slot_geometry(s, x.data(), strain_of(t, y)), y + layout_.history(s), settings_.model.contact);
+        for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+          const PairGeometry g = slot_geometry(s, x.data(), strain_of(t, y));
+          double* history = y + layout_.history(s);
+          double* onset = onset_history_.data() + h * s;
+          if (!has_onset_offsets_ || std::all_of(onset, onset + h, [](double v) { return v == 0; })) {
+            law.project(g, history, settings_.model.contact);
+            continue;
+          }
+          // The law projects its own history (the state's less the onset offset).
+          for (std::size_t k = 0; k < h; ++k) since_onset[k] = history[k] - onset[k];
+          law.project(g, since_onset.data(), settings_.model.contact);
+          if (!g.in_contact()) std::fill(onset, onset + h, 0.0);  // dropped: the offset with it
+          for (std::size_t k = 0; k < h; ++k) history[k] = since_onset[k] + onset[k];
+        }
       },
       settings_.model.law);
   invalidate();

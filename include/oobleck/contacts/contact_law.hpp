@@ -100,6 +100,15 @@ inline bool touching(ContactMode mode, double gap) {
     default: return false;
   }
 }
+// A contact or a separation held over a step (step-through, fixed-step): decided at the step start.
+inline bool held_contact(ContactMode mode) { return mode == ContactMode::held_stick || mode == ContactMode::held_slip; }
+inline bool held_apart(ContactMode mode) {
+  return mode == ContactMode::held_apart_near || mode == ContactMode::held_apart_far;
+}
+// A held contact whose gap opened within the step: its springs take the overlap as zero
+// (no attractive normal spring, no negative Coulomb cone) until the step end re-decides it.
+// Continuous at h = 0 (F_n and the cone vanish there), so the step's system stays smooth enough.
+inline bool held_open(ContactMode mode, double gap) { return held_contact(mode) && gap > 0; }
 // Whether an apart pair is within the lubrication range.
 inline bool in_range(ContactMode mode, double reduced_gap, double max_gap) {
   if (mode == ContactMode::held_apart_near) return true;

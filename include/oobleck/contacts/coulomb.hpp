@@ -26,6 +26,7 @@ ContactForceT<T> contact_force(const PairGeometryT<T>& g, const Vec3T<T>& stretc
   const double abar = g.mean_radius();
   const Vec3T<T>& n = g.normal;
   c.normal_force = -p.kn * abar * g.gap;
+  if (held_open(mode, value_of(g.gap))) c.normal_force = 0.0 * g.gap;  // never pulls: cap μ F_n stays ≥ 0
   const Vec3T<T> tangential_stretch = stretch - n * n.dot(stretch);
   Vec3T<T> ft = p.kt * abar * tangential_stretch;
   const T ft_norm2 = ft.squaredNorm();
@@ -67,7 +68,8 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
   const Vec3T<T>& n = g.normal;
   const Vec3T<T> ts = stretch - n * n.dot(stretch);
   const T ts_norm = sqrt(ts.squaredNorm());
-  const T cone = p.cone(g.gap);
+  T cone = p.cone(g.gap);
+  if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;  // a held contact opened within the step: no negative cone
   if (held_sliding(mode) ? value_of(ts_norm) > 0 : p.on_cone(value_of(ts_norm), value_of(g.gap))) {
     const Vec3T<T> dir = ts / ts_norm;
     const T outward = rate.dot(dir);

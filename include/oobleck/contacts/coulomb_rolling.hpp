@@ -99,7 +99,8 @@ class CoulombRollingLaw : public CoulombStickSlip<6> {
     Vec3T<T> rolling = rolling_arm(g) * spin_difference.cross(n) - n * zeta.dot(normal_turn);
     const Vec3T<T> zt = zeta - n * n.dot(zeta);
     const T zt_norm = sqrt(zt.squaredNorm());
-    const T cone = rolling_cone(g.gap, p);
+    T cone = rolling_cone(g.gap, p);
+    if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;  // opened within a held step: no negative cap
     if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: no outward growth
       const Vec3T<T> dir = zt / zt_norm;
       const T outward = rolling.dot(dir);

@@ -138,8 +138,12 @@ class Suspension final : public OdeProblem {
   PairGeometry slot_geometry(std::size_t s, const double* x, double strain) const;
   // The history rows of ydot for law `law`; returns the largest speed its step rule counts.
   template <class Law>
-  double history_rates(const Law& law, const double* y, const Eigen::VectorXd& u, double shear_rate,
+  double history_rates(const Law& law, const double* histories, const Eigen::VectorXd& u, double shear_rate,
                        double* ydot) const;
+  // The law's history of every slot at state y: the state's, less the onset offsets.
+  const double* law_histories(const double* y);
+  // Slot s's law history at state y into `out` (H values).
+  void slot_law_history(std::size_t s, const double* y, double* out) const;
   bool uses_modes() const { return settings_.exact_events || held_; }
   void require_lfdem_law() const;  // InputError unless the law is LF_DEM's (coulomb)
   SlotInputs slot_inputs(std::size_t s) const;
@@ -157,6 +161,12 @@ class Suspension final : public OdeProblem {
   double initial_variable_ = 0;
   std::vector<double> state_;
   std::vector<ContactMode> modes_;
+  // Step-through: each held contact's history at its onset (H per slot, zero otherwise). Its
+  // springs act on the state's history minus this, so a new contact starts unstretched while
+  // the state stays continuous (no restart); folded into the state at every restart.
+  std::vector<double> onset_history_;
+  bool has_onset_offsets_ = false;
+  std::vector<double> law_histories_;  // scratch: the state's histories less the offsets
   ForceBalance balance_;
   NewtonSystem newton_;
   std::vector<PairLinearization> linearization_;
