@@ -158,14 +158,13 @@ TEST(SlidingContact, fixed_step_methods_slide_on_the_cone_and_stick_after_the_sl
 }
 
 TEST(SlidingContact, backward_euler_halves_a_step_newton_cannot_solve_and_finishes) {
-  // dt = 0.02 is 20 dashpot times: KINSOL fails on 3 steps (measured), each redone as
-  // halves. Output rows every 0.05 (as `oobleck run` with output_interval 0.05). Without
-  // the rows the last step before 2.5 fails even after 6 halvings (scaled residual 433 at
-  // strain 2.48, the pair apart): a known weakness, see docs/numerics.md.
-  Integration run(pressed_pair(), case_from(kSlidingCase, {"integrator.method=backward-euler", "integrator.dt=0.02"}));
-  for (int k = 1; k <= 50; ++k) run.integrator->advance(0.05 * k);
+  // dt = 0.5 is 500 dashpot times, rows every 0.5: KINSOL fails on 1 step (measured), redone
+  // as halves. dt = 0.02 used to fail on 3 steps, when a held contact that opened within the
+  // step still pulled (its spring now takes the overlap as zero): up to dt = 0.25 no step fails.
+  Integration run(pressed_pair(), case_from(kSlidingCase, {"integrator.method=backward-euler", "integrator.dt=0.5"}));
+  for (int k = 1; k <= 5; ++k) run.integrator->advance(0.5 * k);
   const IntegratorStats s = run.integrator->stats();
   EXPECT_DOUBLE_EQ(run.time(), kEndStrain);
   EXPECT_GT(s.nonlinear_fails, 0) << "no step needed halving: the test no longer exercises the fallback";
-  EXPECT_GT(s.steps, 125) << "halved steps are counted as steps";
+  EXPECT_GT(s.steps, 5) << "halved steps are counted as steps";
 }

@@ -13,8 +13,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Issue 9's dense packing (k_n = 1e5), shortened: explicit Euler at dt = 0.02 (20x the dashpot
-// time) finished with η_r = −197 before; here η_r < 1 from strain 0.04 (measured: 44, then −327).
+// Issue 9's dense packing (k_n = 1e5), shortened: explicit Euler at dt = 0.005 (180x the stiffest
+// contact's relaxation time) goes η_r 50, 68, 23, then −31 at strain 0.06 (measured). At dt = 0.02
+// the rows went negative only through held contacts that opened within a step and pulled; they
+// no longer pull (docs/numerics.md), and that run now stays dissipative, though erratic.
 const char* kDense = R"(name = "unstable"
 [system]
 n = 64
@@ -43,13 +45,13 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(UnstableRun, negative_dissipation_of_an_explicit_step_exits_3_without_the_blown_up_row) {
-  const auto [code, r] = run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.02"});
+  const auto [code, r] = run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.005"});
   EXPECT_EQ(code, 3);
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "below the solvent's 1")) << r.diagnosis;
   EXPECT_TRUE(contains(r.diagnosis, "(pair ")) << r.diagnosis;  // the stiffest contact
   ASSERT_TRUE(r.checkpoint.has_value());
-  EXPECT_LT(r.checkpoint->strain, 0.04);
+  EXPECT_LT(r.checkpoint->strain, 0.06);
   ASSERT_GT(r.series.rows(), 0u);
   for (double eta : r.series.column("viscosity")) EXPECT_GE(eta, 1.0);
 }
