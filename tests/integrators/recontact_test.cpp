@@ -2,14 +2,13 @@
 // separation starts unstretched with step-through as with exact events (the stretch the
 // state still carries is an offset, not a force), and step-through's difference from exact
 // events shrinks as rtol tightens.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "integration_fixtures.hpp"
 
@@ -42,8 +41,8 @@ ContactHistory carried_stretch() {
 struct ContactSeries {
   std::vector<double> tangential_force;  // |F_t| every row (0 while apart)
   std::vector<double> normal_force;
-  double onset = -1;                      // strain of the first touching row
-  double tangential_at_onset = -1;        // |F_t| there
+  double onset = -1;                // strain of the first touching row
+  double tangential_at_onset = -1;  // |F_t| there
 };
 
 constexpr double kRow = 2e-5;
@@ -113,7 +112,6 @@ TEST(EventModeRecontact, step_through_minus_exact_events_shrinks_with_rtol) {
     differences.push_back(max_difference(step.tangential_force, exact.tangential_force));
   }
   for (std::size_t k = 1; k < differences.size(); ++k)
-    EXPECT_LT(differences[k], 0.5 * differences[k - 1])
-        << fmt::format("max |ΔF_t| {:.3g}, {:.3g}, {:.3g} at rtol 1e-4, 1e-6, 1e-8", differences[0], differences[1],
-                       differences[2]);
+    EXPECT_LT(differences[k], 0.5 * differences[k - 1]) << fmt::format(
+        "max |ΔF_t| {:.3g}, {:.3g}, {:.3g} at rtol 1e-4, 1e-6, 1e-8", differences[0], differences[1], differences[2]);
 }

@@ -100,7 +100,8 @@ class CoulombRollingLaw : public CoulombStickSlip<6> {
     const Vec3T<T> zt = zeta - n * n.dot(zeta);
     const T zt_norm = sqrt(zt.squaredNorm());
     T cone = rolling_cone(g.gap, p);
-    if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;  // opened within a held step: no negative cap
+    // A held contact opened within the step: no negative cap.
+    if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;
     if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: no outward growth
       const Vec3T<T> dir = zt / zt_norm;
       const T outward = rolling.dot(dir);
