@@ -193,7 +193,7 @@ void NewtonSystem::apply_lambda_inverse(const double* b, double* v) const {
     Eigen::Map<Eigen::Vector3d>(v + o) = lx * Eigen::Map<const Eigen::Vector3d>(b + o);
   }
   visit_history_size(lin_.history_size, [&](auto h) { apply_history_lambda_inverse<decltype(h)::value>(b, v); });
-  if (layout.has_strain()) v[layout.strain()] = b[layout.strain()];  // dγ/dt = γ̇: ∂γ̇/∂y ignored (numerics.md)
+  if (layout.has_strain()) v[layout.strain()] = b[layout.strain()];  // γ̇ frozen (∂γ̇/∂y: suspension_stress_newton.cpp)
 }
 
 template <int H>
