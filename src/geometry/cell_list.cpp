@@ -1,6 +1,8 @@
 #include "oobleck/geometry/cell_list.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace oobleck {
@@ -9,8 +11,12 @@ CellList::CellList(const Box& box, const std::vector<Vec3>& wrapped, double reac
     : box_(box), reach_(reach) {
   if (!(reach > 0)) throw std::invalid_argument("CellList: reach must be positive");
   const Vec3 lengths = box.lengths();
-  for (int d = 0; d < 3; ++d) cells_[d] = std::max(1, static_cast<int>(lengths[d] / reach));
-  while (static_cast<long>(cells_[0]) * cells_[1] * cells_[2] > max_cells) {
+  // Counted in double and capped first: a long box over a short reach (L / reach > INT_MAX, or a
+  // product past LONG_MAX) must not overflow on the way to the cap.
+  const double cap = static_cast<double>(std::clamp(max_cells, 1L, static_cast<long>(std::numeric_limits<int>::max() / 2)));
+  for (int d = 0; d < 3; ++d) cells_[d] = static_cast<int>(std::clamp(std::floor(lengths[d] / reach), 1.0, cap));
+  const auto count = [&] { return static_cast<double>(cells_[0]) * cells_[1] * cells_[2]; };
+  while (count() > cap) {
     auto largest = std::max_element(cells_.begin(), cells_.end());
     *largest = std::max(1, *largest * 3 / 4);
   }

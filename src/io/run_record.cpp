@@ -545,8 +545,12 @@ void RunFileWriter::save(const RunRecord& r) {
 void write_run_file(const fs::path& file, const RunRecord& r) { RunFileWriter(file).save(r); }
 
 
-RunRecord read_run_file(const fs::path& file) {
-  if (!fs::exists(file)) throw InputError(file, 0, "run file not found");
+RunRecord read_run_file(const fs::path& path) {
+  // A run's output folder names its run file (what `oobleck run --out` printed).
+  const fs::path file = fs::is_directory(path) ? path / "run.h5" : path;
+  if (!fs::exists(file))
+    throw InputError(file, 0, file == path ? "run file not found" : "run file not found (the folder is not a run's output)");
+  if (!fs::is_regular_file(file)) throw InputError(file, 0, "is not a regular file, expected a run file (run.h5)");
   RunRecord r;
   try {
     hdf5::File f = hdf5::File::open_read_only(file);

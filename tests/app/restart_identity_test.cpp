@@ -79,6 +79,9 @@ struct Method {
   const char* label;
   std::vector<std::string> sets;
 };
+// gtest prints the parameter after each test's name (ctest lists it): the label, not its bytes.
+inline void PrintTo(const Method& m, std::ostream* os) { *os << m.label; }
+
 
 // Stress control (flow.stress = 1) repeats its rows too (bdf, with and without exact events,
 // and the predictor-corrector, measured through the binary), but this case takes 20-40 s per
@@ -95,33 +98,35 @@ const Method kMethods[] = {
 
 }  // namespace
 
-TEST(RestartIdentity, a_run_resumed_from_a_checkpoint_repeats_the_uninterrupted_rows_bit_for_bit) {
-  for (const Method& m : kMethods) {
-    SCOPED_TRACE(m.label);
-    const fs::path dir = oobleck::testing::temp_dir(std::string("restart_identity_") + m.label);
-    const RunRecord whole = run_to_end(m.sets, dir / "whole");
-    std::vector<std::string> to_split = m.sets;
-    to_split.push_back("run.strain=" + std::to_string(kSplit));
-    run_to_end(to_split, dir / "split");
-    expect_identical_rows(whole, resume_to_end(dir / "split"));
-  }
+// One test per integrator, so ctest spreads them over the cores and names the one that differs.
+class RestartIdentity : public ::testing::TestWithParam<Method> {};
+
+TEST_P(RestartIdentity, a_run_resumed_from_a_checkpoint_repeats_the_uninterrupted_rows_bit_for_bit) {
+  const Method& m = GetParam();
+  const fs::path dir = oobleck::testing::temp_dir(std::string("restart_identity_") + m.label);
+  const RunRecord whole = run_to_end(m.sets, dir / "whole");
+  std::vector<std::string> to_split = m.sets;
+  to_split.push_back("run.strain=" + std::to_string(kSplit));
+  run_to_end(to_split, dir / "split");
+  expect_identical_rows(whole, resume_to_end(dir / "split"));
 }
 
-TEST(RestartIdentity, a_run_stalled_past_a_checkpoint_and_restarted_with_a_larger_limit_repeats_the_uninterrupted_rows) {
-  for (const Method& m : kMethods) {
-    SCOPED_TRACE(m.label);
-    const fs::path dir = oobleck::testing::temp_dir(std::string("restart_identity_stall_") + m.label);
-    const RunRecord whole = run_to_end(m.sets, dir / "whole");
-    std::vector<std::string> stalling = m.sets;
-    stalling.push_back("integrator.max_steps=" + std::to_string(most_steps_between_checkpoints(whole) - 1));
-    const RunRecord stalled = run_to_end(stalling, dir / "stalled", 3);
-    ASSERT_EQ(stalled.status, "failed");
-    EXPECT_NE(stalled.diagnosis.find("integrator.max_steps"), std::string::npos) << stalled.diagnosis;
-    expect_identical_rows(whole, resume_to_end(dir / "stalled", {"integrator.max_steps=100000000"}));
-  }
+TEST_P(RestartIdentity, a_run_stalled_past_a_checkpoint_and_restarted_with_a_larger_limit_repeats_the_uninterrupted_rows) {
+  const Method& m = GetParam();
+  const fs::path dir = oobleck::testing::temp_dir(std::string("restart_identity_stall_") + m.label);
+  const RunRecord whole = run_to_end(m.sets, dir / "whole");
+  std::vector<std::string> stalling = m.sets;
+  stalling.push_back("integrator.max_steps=" + std::to_string(most_steps_between_checkpoints(whole) - 1));
+  const RunRecord stalled = run_to_end(stalling, dir / "stalled", 3);
+  ASSERT_EQ(stalled.status, "failed");
+  EXPECT_NE(stalled.diagnosis.find("integrator.max_steps"), std::string::npos) << stalled.diagnosis;
+  expect_identical_rows(whole, resume_to_end(dir / "stalled", {"integrator.max_steps=100000000"}));
 }
 
-TEST(RestartIdentity, max_steps_counts_the_steps_since_the_last_checkpoint) {
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, RestartIdentity, ::testing::ValuesIn(kMethods),
+                         [](const ::testing::TestParamInfo<Method>& info) { return std::string(info.param.label); });
+
+TEST(RestartIdentityLimits, max_steps_counts_the_steps_since_the_last_checkpoint) {
   // 600 fixed steps of 1e-4: one checkpoint interval of 0.06 needs all of them, three of 0.02
   // need 200 each; a limit of 250 stops the first run only (a resumed run could not count the
   // steps before its checkpoint otherwise than from it).

@@ -90,3 +90,19 @@ TEST(CellList, neighbour_across_the_periodic_face_is_offered_once_at_the_next_im
   cells.for_each_candidate(0, 0.0, [&](int j, const Vec3i& k) { offered.emplace_back(j, k.x(), k.y(), k.z()); });
   EXPECT_EQ(std::count(offered.begin(), offered.end(), Candidate{1, 1, 0, 0}), 1);
 }
+
+// A box far longer than the reach (an LF_DEM header with lx = 1e200, or three sides of 1e9 whose
+// cell product passes LONG_MAX) gets capped cells, not an overflowed count (found by lfdem_fuzz).
+TEST(CellList, a_box_past_the_int_range_in_reach_units_caps_its_cells_without_overflow) {
+  for (const Box& box : {Box(1e200, 10.0, 10.0), Box(1e9, 1e9, 1e9)}) {
+    const std::vector<Vec3> x = {Vec3(1.0, 1.0, 1.0), Vec3(1.5, 1.0, 1.0), Vec3(0.5 * box.lx(), 5.0, 5.0)};
+    const CellList cells(box, x, 2.0, 64);
+    const auto& nc = cells.cells_per_axis();
+    EXPECT_LE(static_cast<double>(nc[0]) * nc[1] * nc[2], 64.0);
+    std::vector<int> near_first;
+    cells.for_each_candidate(0, 0.0, [&](int j, const Vec3i& k) {
+      if ((x[j] + box.image_offset(k, 0.0) - x[0]).norm() < 2.0) near_first.push_back(j);
+    });
+    EXPECT_EQ(std::count(near_first.begin(), near_first.end(), 1), 1);
+  }
+}

@@ -49,6 +49,17 @@ class RunFileValidation : public ::testing::Test {
   oobleck::RunRecord original_;
 };
 
+TEST_F(RunFileValidation, a_run_folder_reads_as_its_run_file_and_a_folder_without_one_is_refused) {
+  const oobleck::RunRecord from_folder = oobleck::read_run_file(file_.parent_path());
+  EXPECT_EQ(from_folder.status, original_.status);
+  EXPECT_EQ(from_folder.series.rows(), original_.series.rows());
+  EXPECT_EQ(oobleck::testing::run_binary({"info", file_.parent_path().string()}), 0);
+  const fs::path empty = dir_ / "not_a_run";
+  fs::create_directories(empty);
+  expect_unreadable(empty, {"run.h5", "not a run's output"});
+  EXPECT_EQ(oobleck::testing::run_binary({"info", empty.string()}), 2);
+}
+
 TEST_F(RunFileValidation, history_shorter_than_its_pair_ids_names_the_dataset) {
   {
     auto g = edit().open_group("checkpoint");

@@ -25,6 +25,9 @@ struct GoldenCase {
   const char* file;  // LF_DEM text: in tests/regression/data if it is there, else in ../shared/data/lfdem
   const char* toml;  // everything but [system]
 };
+// gtest prints the parameter after each test's name (ctest lists it): the name, not its bytes.
+inline void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
+
 
 // The bench cases (bench/dst512.toml, convergence_dst.sh, integrators_bench's n = 256 DST
 // case) over windows of a few 1e-3 of strain: seconds each. They start from thickened states
