@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -179,6 +180,10 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
   for (const char* length : {"lx", "ly", "lz"})
     if (!(*value_of(length) > 0))
       throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", length, *value_of(length)));
+  if (const double volume = *value_of("lx") * *value_of("ly") * *value_of("lz"); !std::isfinite(volume))
+    throw InputError(file, 2, fmt::format("lx · ly · lz = {} · {} · {} is not a finite volume (accepted: a product below {:g})",
+                                          *value_of("lx"), *value_of("ly"), *value_of("lz"),
+                                          std::numeric_limits<double>::max()));
   if (const double* dispy = value_of("dispy"); dispy && *dispy != 0)
     throw InputError(file, 2,
                      fmt::format("dispy = {} is not supported (accepted: 0; oobleck shears along x only)", *dispy));

@@ -204,6 +204,8 @@ TEST(ConfigurationIo, lfdem_header_with_conflicting_or_unknown_names_is_an_input
       {"missing", "# np1 np2 vf lx ly vf1 vf2 dispx\n# 1 0 0.1 10 10 0.1 0 2\n", ":1: ", {"missing name 'lz'"}},
       {"infinite_shift", "# np1 np2 vf lx ly lz vf1 vf2 dispx\n# 1 0 0.1 10 10 8 0.1 0 inf\n", ":2: ",
        {"dispx = 'inf' is not a finite number"}},
+      {"infinite_volume", "# np1 np2 vf lx ly lz vf1 vf2 dispx\n# 1 0 0.1 1e200 10 1e200 0.1 0 0\n", ":2: ",
+       {"lx · ly · lz = 1e+200 · 10 · 1e+200 is not a finite volume"}},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
