@@ -544,7 +544,6 @@ void RunFileWriter::save(const RunRecord& r) {
 
 void write_run_file(const fs::path& file, const RunRecord& r) { RunFileWriter(file).save(r); }
 
-
 RunRecord read_run_file(const fs::path& path) {
   // A run's output folder names its run file (what `oobleck run --out` printed).
   const fs::path file = fs::is_directory(path) ? path / "run.h5" : path;
