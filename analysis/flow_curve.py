@@ -31,6 +31,7 @@ How to read it
     that only stress control can hold; crosses near Γ̇ → 0 are shear-jammed states.
 """
 
+import math
 import sys
 
 import numpy as np
@@ -47,8 +48,22 @@ def draw_points(ax, x, y, flagged, colour):
                     markerfacecolor=face, markeredgewidth=1.2, zorder=3)
 
 
-def plot_flow_curves(rows, skip_fraction=0.5, blocks=8):
+def physical_stiffness(row):
+    """k_n in F_R*/a1: case files give it in units of the reference rate (Γ̇ under rate
+    control, σ̃ under stress control; docs/model.md, Units)."""
+    reference = row.get("target_stress") if row.get("control") == "stress" else row.get("target_rate")
+    # Three digits: the case files round K/σ̃ (166667 · 0.3 is K = 5e4 too).
+    return float(f"{row['kn'] * reference:.3g}") if oa._finite(reference) else math.nan
+
+
+def plot_flow_curves(rows, skip_fraction=0.5, blocks=8, stiffness="per-rate"):
     fig, (ax_rate, ax_stress, ax_curve) = plt.subplots(1, 3, figsize=(16, 4.5))
+    # Lines join runs of one k_n as the case files give it (per rate: the PRL's hard-sphere
+    # convention), or with --stiffness physical of one k_n in F_R*/a1 (one system across rates
+    # and stresses: cases/prl2013/s_curve_reduced*.toml).
+    if stiffness == "physical":
+        rows = [dict(r, kn=physical_stiffness(r)) for r in rows]
+    kn_label = "$K$" if stiffness == "physical" else "$k_n$"
     # Runs of different sizes n are kept apart (the PRL compares n = 512 and 2048 too).
     keys = ("phi", "kn", "n") if len({r["n"] for r in rows}) > 1 else ("phi", "kn")
     groups = oa.group_rows(rows, keys)
@@ -69,7 +84,7 @@ def plot_flow_curves(rows, skip_fraction=0.5, blocks=8):
             rate_err = np.nan_to_num(oa.rate_axis([r["shear_rate_err"] for r in line])[0])
             stress, stress_lab = oa.stress_axis([r["stress"] for r in line])
             stress_err = np.nan_to_num(oa.stress_axis([r["stress_err"] for r in line])[0])
-            label = f"φ={phi:.3g}, $k_n$={kn:.3g}{size}, μ={mu:g}"
+            label = f"φ={phi:.3g}, {kn_label}={kn:.3g}{size}, μ={mu:g}"
             flagged = np.array([oa.is_flagged(r) for r in line])
             any_flagged = any_flagged or flagged.any()
             for ax, x, xerr in ((ax_rate, rate, rate_err), (ax_stress, stress, stress_err)):
@@ -99,7 +114,7 @@ def plot_flow_curves(rows, skip_fraction=0.5, blocks=8):
         if any_flagged:
             handles.append(oa.flagged_legend_handle())
         ax_stress.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
-                         title="colour: (φ, $k_n$); line: μ", title_fontsize=7)
+                         title=f"colour: (φ, {kn_label}); line: μ", title_fontsize=7)
     sizes = sorted({r["n"] for r in rows if r["n"]})
     fig.suptitle(f"Flow curves, {len(rows)} run(s), n = {', '.join(str(n) for n in sizes)}; "
                  f"{oa.averaging_window_text(skip_fraction, blocks)} (error bars)", fontsize=9)
@@ -133,13 +148,16 @@ def main(argv=None):
     p = oa.script_parser(__doc__, "flow_curve",
                          "output stem: STEM.png, STEM.pdf, STEM.csv")
     p.add_argument("--csv", default=None, help="CSV path (default STEM.csv)")
+    p.add_argument("--stiffness", choices=("per-rate", "physical"), default="per-rate",
+                   help="join runs of one k_n as given (per rate, default) or of one k_n · reference "
+                        "rate (F_R*/a1: one physical system across rates and stresses)")
     oa.add_common_arguments(p)
     a, files, stem = oa.parse_script_arguments(p, argv)
     rows = oa.collect_rows(files, a.skip_fraction, a.blocks)
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
-    fig = plot_flow_curves(rows, a.skip_fraction, a.blocks)
+    fig = plot_flow_curves(rows, a.skip_fraction, a.blocks, a.stiffness)
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))

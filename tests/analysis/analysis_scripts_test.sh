@@ -92,6 +92,18 @@ rows=$(($(wc -l < "$fig/flow_curve.csv") - 1))
 script flow_curve.py "${two[@]}" --out "$fig/flow_curve_two" --csv "$fig/other.csv"
 figure "$fig/flow_curve_two"
 [ -s "$fig/other.csv" ] || fail "flow_curve.py --csv did not write the CSV where asked"
+# --stiffness physical joins runs of one k_n · reference rate: a stress-controlled run at σ̃ = 0.3
+# with k_n = 166667 per σ̃ and a rate-controlled one at Γ̇ = 0.5 with 1e5 per Γ̇ are one system.
+script flow_curve.py "$tmp/runs" --stiffness physical --out "$fig/flow_curve_physical"
+figure "$fig/flow_curve_physical"
+PYTHONPATH="$analysis" "$python" - <<'PY' || fail "flow_curve.physical_stiffness is not k_n times the reference rate"
+import math, flow_curve
+stress = {"control": "stress", "kn": 166667.0, "target_stress": 0.3, "target_rate": math.nan}
+rate = {"control": "rate", "kn": 1e5, "target_rate": 0.5, "target_stress": math.nan}
+assert flow_curve.physical_stiffness(stress) == 5e4 == flow_curve.physical_stiffness(rate)
+assert math.isnan(flow_curve.physical_stiffness({"control": "rate", "kn": 1e5, "target_rate": math.nan}))
+PY
+
 # The PRL's rate unit is ours (docs/model.md, Units): no rescaled "PRL axis" option is left.
 "$analysis/flow_curve.py" "$one" --prl-axis --out "$fig/no_prl_axis" > "$tmp/script.log" 2>&1 &&
   fail "flow_curve.py accepted --prl-axis (removed: the PRL's unit is oobleck's)"
