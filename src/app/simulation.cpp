@@ -205,8 +205,8 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   r.series.truncate(c.rows);
   r.snapshots.resize(std::min(r.snapshots.size(), c.snapshots));
   s->problem_ = std::make_unique<Suspension>(c.configuration, settings_from_case(r.parameters), c.history, c.time);
-  // Held event modes come from an exact-events checkpoint; a step-through checkpoint has
-  // none, and the modes then stay as the geometry says (touching pairs stay in contact).
+  // The held modes go on: exact events' of every touching pair, step-through's stick/slip
+  // (a file from before these has none: the geometry then decides, touching pairs stay in contact).
   if (!c.modes.empty()) s->problem_->set_modes(c.modes);
   s->integrator_ = integrator_at_start(r.parameters.integrator, *s->problem_, s->problem_->initial_variable());
   s->base_stats_ = c.stats;

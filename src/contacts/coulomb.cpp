@@ -28,10 +28,13 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
   const Vec3 xi(stretch);
   const Vec3 ts = xi - g.normal * g.normal.dot(xi);
   // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
-  // the last Newton iterate of the step just taken) are close enough for its sign.
-  if (previous == ContactMode::held_slip && velocity && ts.norm() > 0)
+  // the last Newton iterate of the step just taken) are close enough for its sign. Without
+  // them (the first step after a rebuild or a resume) a sliding contact slides one more step.
+  if (previous == ContactMode::held_slip && ts.norm() > 0) {
+    if (!velocity) return ContactMode::held_slip;
     return outward_slip(g, xi, ts, *velocity, shear_rate) < 0 ? ContactMode::held_stick  // reversal: sticks again
                                                               : ContactMode::held_slip;
+  }
   return p.on_cone(ts.norm(), g.gap) ? ContactMode::held_slip : ContactMode::held_stick;
 }
 

@@ -1,13 +1,25 @@
 #include "oobleck/geometry/box.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace oobleck {
 
 Box::Box(double lx, double ly, double lz) : lx_(lx), ly_(ly), lz_(lz) {
-  if (!(lx > 0 && ly > 0 && lz > 0) || !std::isfinite(lx * ly * lz))
-    throw std::invalid_argument("box lengths must be positive and finite");
+  if (const std::string why = invalid_lengths(lx, ly, lz); !why.empty()) throw std::invalid_argument(why);
+}
+
+std::string Box::invalid_lengths(double lx, double ly, double lz) {
+  for (const auto& [name, length] : {std::pair{"lx", lx}, {"ly", ly}, {"lz", lz}})
+    if (!(length > 0)) return fmt::format("{} = {} is out of range (accepted: > 0)", name, length);
+  if (!std::isfinite(lx * ly * lz))
+    return fmt::format("lx · ly · lz = {} · {} · {} is not a finite volume (accepted: a product below {:g})", lx,
+                       ly, lz, std::numeric_limits<double>::max());
+  return {};
 }
 
 Vec3 Box::image_offset(const Vec3i& k, double strain) const {

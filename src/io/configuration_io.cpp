@@ -9,7 +9,6 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -19,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/geometry/starting_configuration.hpp"
+#include "oobleck/io/input_file.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -77,15 +77,6 @@ class LineReader {
   std::istream& in_;
   long number_ = 0;
 };
-
-void require_readable_file(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) throw InputError(file, 0, "configuration file does not exist");
-  if (fs::is_directory(file, ec)) throw InputError(file, 0, "is a directory, expected a configuration file");
-  // A FIFO or a device (/dev/zero) would block or never end: refused before it is opened.
-  if (!fs::is_regular_file(file, ec))
-    throw InputError(file, 0, "is not a regular file (a FIFO, device or socket), expected a configuration file");
-}
 
 // A configuration that fails validate() is bad input in this file.
 void validate_read(const Configuration& configuration, const fs::path& file, const std::string& where = "") {
@@ -177,13 +168,8 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
   for (const char* count : {"np1", "np2"})
     if (const double n = *value_of(count); !(n >= 0 && n < 1e12 && std::floor(n) == n))
       throw InputError(file, 2, fmt::format("{} = {} is not a particle count (accepted: integer ≥ 0)", count, n));
-  for (const char* length : {"lx", "ly", "lz"})
-    if (!(*value_of(length) > 0))
-      throw InputError(file, 2, fmt::format("{} = {} is out of range (accepted: > 0)", length, *value_of(length)));
-  if (const double volume = *value_of("lx") * *value_of("ly") * *value_of("lz"); !std::isfinite(volume))
-    throw InputError(file, 2, fmt::format("lx · ly · lz = {} · {} · {} is not a finite volume (accepted: a product below {:g})",
-                                          *value_of("lx"), *value_of("ly"), *value_of("lz"),
-                                          std::numeric_limits<double>::max()));
+  if (const std::string why = Box::invalid_lengths(*value_of("lx"), *value_of("ly"), *value_of("lz")); !why.empty())
+    throw InputError(file, 2, why);
   if (const double* dispy = value_of("dispy"); dispy && *dispy != 0)
     throw InputError(file, 2,
                      fmt::format("dispy = {} is not supported (accepted: 0; oobleck shears along x only)", *dispy));
@@ -202,7 +188,7 @@ LfdemHeader read_lfdem_header(LineReader& reader, const fs::path& file) {
 // ---------------------------------------------------------------------------------------------
 
 Configuration read_lfdem(const fs::path& file) {
-  require_readable_file(file);
+  require_regular_file(file, "a configuration file");
   std::ifstream in(file);
   if (!in) throw InputError(file, 0, fmt::format("cannot open configuration file for reading ({})", std::strerror(errno)));
   LineReader reader(in);
@@ -312,7 +298,7 @@ Configuration read_configuration(const hdf5::Group& group) {
     return configuration;
   } catch (const hdf5::Error& e) {
     throw input_error_from(e);
-  } catch (const std::invalid_argument& e) {  // from Box: lengths not positive
+  } catch (const std::invalid_argument& e) {  // from Box: Box::invalid_lengths
     throw InputError(file, 0, where + e.what());
   }
 }
@@ -331,7 +317,7 @@ void write_configuration_hdf5(const fs::path& file, const Configuration& configu
 }
 
 Configuration read_configuration_hdf5(const fs::path& file) {
-  require_readable_file(file);
+  require_regular_file(file, "a configuration file");
   try {
     const hdf5::File in = hdf5::File::open_read_only(file);
     // A run file (oobleck run) starts a new run from its last checkpoint.

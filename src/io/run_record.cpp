@@ -19,6 +19,7 @@
 
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
+#include "oobleck/io/input_file.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -547,9 +548,7 @@ void write_run_file(const fs::path& file, const RunRecord& r) { RunFileWriter(fi
 RunRecord read_run_file(const fs::path& path) {
   // A run's output folder names its run file (what `oobleck run --out` printed).
   const fs::path file = fs::is_directory(path) ? path / "run.h5" : path;
-  if (!fs::exists(file))
-    throw InputError(file, 0, file == path ? "run file not found" : "run file not found (the folder is not a run's output)");
-  if (!fs::is_regular_file(file)) throw InputError(file, 0, "is not a regular file, expected a run file (run.h5)");
+  require_regular_file(file, file == path ? "a run file (run.h5)" : "a run file (the folder is not a run's output)");
   RunRecord r;
   try {
     hdf5::File f = hdf5::File::open_read_only(file);

@@ -495,27 +495,21 @@ void Suspension::restart(double t, const double* y) {
   ContactHistory keep;
   keep.size = layout_.history_size();
   std::vector<double> h(keep.size);
-  std::vector<std::pair<PairId, ContactMode>> held;
+  const std::vector<std::pair<PairId, ContactMode>> held = modes_by_id();
   const auto& pairs = balance_.pairs();
   const std::vector<Vec3> x = positions(y);
   for (std::size_t s = 0; s < pairs.size(); ++s) {
     const Vec3 r = x[pairs[s].j] - x[pairs[s].i] + box_.image_offset(pairs[s].image, strain);
     const bool touching = settings_.exact_events ? modes_[s] != ContactMode::separated
                                                  : r.norm() < radii_[pairs[s].i] + radii_[pairs[s].j];
-    if (settings_.exact_events && touching) held.emplace_back(pairs.id(s), modes_[s]);
     slot_law_history(s, y, h.data());
     if (held_ && !settings_.exact_events && held_apart(modes_[s])) std::fill(h.begin(), h.end(), 0.0);
     if (touching && std::any_of(h.begin(), h.end(), [](double v) { return v != 0; })) keep.add(pairs.id(s), h.data());
   }
   build(strain, x, keep);  // the law's H is unchanged: no size check
-  if (settings_.exact_events) {
-    for (auto& m : modes_) m = ContactMode::separated;
-    const std::size_t n = radii_.size();
-    for (const auto& [id, mode] : held) {
-      const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
-      if (s >= 0) modes_[s] = mode;
-    }
-  }
+  if (settings_.exact_events || !held.empty()) set_modes(held);  // the held states go on
+  // As after a resume from a checkpoint taken here, which has no velocities: the two go on alike.
+  velocity_.resize(0);
   ++rebuilds_;
 }
 

@@ -34,20 +34,27 @@ void Suspension::modes_from_geometry(double strain, const double* x, const doubl
 
 std::vector<std::pair<PairId, ContactMode>> Suspension::modes_by_id() const {
   std::vector<std::pair<PairId, ContactMode>> out;
-  if (!settings_.exact_events) return out;
   for (std::size_t s = 0; s < modes_.size(); ++s)
-    if (modes_[s] != ContactMode::separated) out.emplace_back(balance_.pairs().id(s), modes_[s]);
+    if (settings_.exact_events ? modes_[s] != ContactMode::separated : held_ && held_contact(modes_[s]))
+      out.emplace_back(balance_.pairs().id(s), modes_[s]);
   return out;
 }
 
+// Step-through: the modes become those held over the step just taken, so the next
+// hold_modes keeps a sliding contact sliding unless its slip reversed. Deciding afresh from
+// the geometry would hold stuck every sliding contact whose stretch trails a growing cone
+// (it ends each step just inside it): a spurious stick at every rebuild and checkpoint.
 void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes) {
-  if (!settings_.exact_events) return;
-  std::fill(modes_.begin(), modes_.end(), ContactMode::separated);
+  const bool exact = settings_.exact_events;
+  // A checkpoint of the other event mode: its modes are not this run's states (the geometry decides).
+  if (std::any_of(modes.begin(), modes.end(), [&](const auto& m) { return held_contact(m.second) == exact; })) return;
+  std::fill(modes_.begin(), modes_.end(), exact ? ContactMode::separated : ContactMode::automatic);
   const std::size_t n = radii_.size();
   for (const auto& [id, mode] : modes) {
     const int s = balance_.pairs().find(static_cast<int>(id / n), static_cast<int>(id % n));
     if (s >= 0) modes_[s] = mode;
   }
+  if (!exact) held_ = !modes.empty();
   invalidate();
 }
 

@@ -1,4 +1,4 @@
-// Continuing a step-through run with exact events: the checkpoint holds no event modes, so
+// Continuing a step-through run with exact events: the checkpoint holds step-through's modes, not exact events', so
 // the pairs touching at the checkpoint must stay in contact (not be released as separated).
 #include <gtest/gtest.h>
 

@@ -378,7 +378,7 @@ TEST(ConfigurationIo, hdf5_file_with_a_bad_layout_is_an_input_error_naming_it) {
     g.write_attribute("ly", -2.0);
     file.save_atomically();
   }
-  expect_input_error([&] { read_configuration(dir / "bad_box.h5"); }, {"bad_box.h5: /configuration: box lengths"});
+  expect_input_error([&] { read_configuration(dir / "bad_box.h5"); }, {"bad_box.h5: /configuration: ly = -2 is out of range (accepted: > 0)"});
   write_text(dir / "text.h5", "not an HDF5 file\n");
   expect_input_error([&] { read_configuration(dir / "text.h5"); }, {"text.h5: ", "cannot open file for reading"});
 }

@@ -13,7 +13,12 @@ namespace oobleck {
 class Box {
  public:
   Box() = default;
+  // Throws std::invalid_argument with invalid_lengths' reason.
   Box(double lx, double ly, double lz);
+
+  // Why these lengths make no box, naming the accepted range; empty when they do (every
+  // side > 0 and a finite volume). Readers report it at their own line.
+  static std::string invalid_lengths(double lx, double ly, double lz);
 
   double lx() const { return lx_; }
   double ly() const { return ly_; }

@@ -122,7 +122,8 @@ class Suspension final : public OdeProblem {
   const NewtonSystem& newton_system() const { return newton_; }  // benchmarks
   long rebuilds() const { return rebuilds_; }
   const std::vector<ContactMode>& modes() const { return modes_; }
-  // Held contact modes (exact events) by pair id, and their restoration after a resume.
+  // Held contact modes by pair id (exact events: every touching pair; step-through: the
+  // stick/slip held over the step just taken), and their restoration after a resume.
   std::vector<std::pair<PairId, ContactMode>> modes_by_id() const;
   void set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes);
   double reference_strain() const { return reference_strain_; }
