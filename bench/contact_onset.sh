@@ -3,17 +3,19 @@
 #
 # What it shows: with `contact.dashpot_onset` = 0 (LF_DEM's model) the squeeze resistance jumps
 # at h = 0 from lubrication 1/δ to the dashpot, so the approach speed jumps when a contact forms.
-# Step-through places each onset up to a step late, and rtol does not control that lag. With
+# Step-through places each onset up to a step late, and rtol does not control that lag; its
+# contact roots (`integrator.events = "contacts"`) end a step at each contact start and end instead. With
 # 0.01 the resistance hands over smoothly (C²) over 1 % overlap. Per dashpot_onset and
-# per method (BDF step-through or exact events, at several rtol) it prints the steps, the
+# per method (BDF step-through, contact roots or exact events, at several rtol) it prints the steps, the
 # right-hand sides, the wall seconds and the largest relative η_r deviation from exact events
 # at rtol 1e-8 with the same dashpot_onset (rows every 5e-4 strain).
 # State: a generated n = 64, φ = 0.58 packing (seed 3, μ = 1, k_n = 1e4, Γ̇ = 1), sheared to
 # strain 0.3 at BDF rtol 1e-3 (thickened, Z ≈ 4), then a window of 0.02 strain from there.
 # Measured 2026-12-16 (quiet machine), deviation at dashpot_onset 0 / 0.01:
-#   step-through rtol 1e-4 … 1e-7: 4.6e-4, 4.5e-4, 5.6e-4, 5.2e-4 / 1.3e-4, 4.2e-5, 9.7e-6, 5.9e-6;
-#   exact events rtol 1e-4 … 1e-7: 1.8e-5, 2.5e-6, 4.4e-7, 3.9e-8 / 3.0e-5, 4.9e-6, 9.2e-7, 1.1e-5;
-#   290-1476 steps for step-through, 0.9-4.2 s each (bench/README.md).
+#   step-through rtol 1e-4 … 1e-7: 2.0e-4, 2.0e-4, 1.2e-4, 1.5e-4 / 4.0e-5, 1.8e-5, 8.7e-6, 4.6e-6;
+#   contact roots rtol 1e-4 … 1e-7: 3.0e-5, 4.2e-6, 2.3e-6, 8.5e-7 / 3.3e-5, 1.6e-5, 1.1e-5, 8.3e-6;
+#   exact events rtol 1e-4 … 1e-7: 1.3e-5, 2.0e-6, 4.8e-7, 2.4e-7 / 9.0e-6, 2.6e-6, 3.5e-5, 1.3e-6;
+#   300-1550 steps each, 0.7-4.7 s (bench/README.md).
 #
 # Usage: bench/contact_onset.sh [BUILD_DIR]
 #   Environment: OUT (default out/bench-contact-onset). Runs one at a time; run it alone for timings.
@@ -71,7 +73,7 @@ run() {  # dashpot_onset events rtol
 }
 for d in 0 0.01; do
   run "$d" exact 1e-8
-  for r in 1e-4 1e-5 1e-6 1e-7; do run "$d" step-through "$r"; run "$d" exact "$r"; done
+  for r in 1e-4 1e-5 1e-6 1e-7; do run "$d" step-through "$r"; run "$d" contacts "$r"; run "$d" exact "$r"; done
 done
 
 /usr/bin/python3 - "$out" <<'PY'
@@ -84,7 +86,7 @@ print("| dashpot_onset | events | rtol | steps | rhs | wall s | max rel. η_r de
 print("|---|---|---|---|---|---|---|")
 for d in ("0", "0.01"):
     ref, *_ = series(f"d{d}-exact-1e-8")
-    for events in ("step-through", "exact"):
+    for events in ("step-through", "contacts", "exact"):
         for r in ("1e-4", "1e-5", "1e-6", "1e-7"):
             eta, steps, rhs, wall = series(f"d{d}-{events}-{r}")
             n = min(len(eta), len(ref))

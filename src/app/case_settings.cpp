@@ -22,6 +22,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
     s.newton_solver = parse_solver_backend(c.integrator.newton_solver);
   }
   s.exact_events = c.integrator.events == "exact";
+  s.contact_roots = c.integrator.events == "contacts";
   s.rhs_tolerance = c.integrator.rhs_tolerance;
   s.newton_tolerance = c.integrator.newton_tolerance;
   s.stretch_atol_scale = c.integrator.stretch_atol_scale;

@@ -14,6 +14,7 @@ Vec3 project_stretch(const PairGeometry& g, const Vec3& stretch, const ContactPa
 }
 
 namespace {
+constexpr double kFrictionHysteresis = 1e-10;  // as the gap roots' (problem/suspension_modes.cpp)
 // The rate of the stretch along itself before any sliding rule: < 0 winds it back.
 double outward_slip(const PairGeometry& g, const Vec3& xi, const Vec3& ts, const PairVelocityT<double>& v,
                     double shear_rate) {
@@ -30,8 +31,14 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
   // Slip → stick needs the direction of slip: the velocities of the last evaluation (at
   // the last Newton iterate of the step just taken) are close enough for its sign. Without
   // them (the first step after a rebuild or a resume) a sliding contact slides one more step.
+  // It sticks again only inside the cone: a stretch still beyond it (relaxing onto a cone that
+  // shrank) would pull harder than μ F_n if stuck, so it slides on while it winds back. Sticking
+  // there made such a contact alternate stick, slip, stick at every step end (the cap pushes the
+  // slip back, the over-stretched spring pushes it out), measured on 260 of 565 steps.
+  // The fixed-step projection leaves a sliding stretch on the cone to round-off: that sticks.
+  constexpr double kConeSlack = 1e-6;
   if (previous == ContactMode::held_slip && ts.norm() > 0) {
-    if (!velocity) return ContactMode::held_slip;
+    if (!velocity || ts.norm() > (1 + kConeSlack) * p.cone(g.gap)) return ContactMode::held_slip;
     return outward_slip(g, xi, ts, *velocity, shear_rate) < 0 ? ContactMode::held_stick  // reversal: sticks again
                                                               : ContactMode::held_slip;
   }
@@ -48,14 +55,19 @@ ContactMode coulomb_mode_from_state(const PairGeometry& g, const double* stretch
 double coulomb_friction_root(const PairGeometry& g, const double* stretch, ContactMode mode,
                              const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) {
   // μ = 0: nothing to locate (a stick root cone − |ξ_t| = −|ξ_t| starts at zero and never changes sign).
-  if (p.mu == 0) return 1.0;
+  if (p.mu == 0) return mode == ContactMode::slip ? -1.0 : 1.0;  // slides for ever
   const Vec3 xi(stretch);
   const Vec3 ts = xi - g.normal * g.normal.dot(xi);
   switch (mode) {
     case ContactMode::stick:  // sticks while |ξ_t| < cone
       return (p.cone(g.gap) - ts.norm()) / g.mean_radius();
-    case ContactMode::slip:  // slides while the raw slip points outwards
-      return ts.norm() > 0 ? -outward_slip(g, xi, ts, velocity, shear_rate) : 1.0;
+    case ContactMode::slip:  // slides while the raw slip points outwards or the stretch is beyond the cone
+      // Inside by a margin (the gap roots' hysteresis, relative to ā), so the stick root
+      // starts positive: a stick starting on or beyond the cone was never released, and
+      // held F_t above μ F_n (measured: η_r 0.4 % above the fixed-step limit, n = 256).
+      return ts.norm() > 0 ? std::min(-outward_slip(g, xi, ts, velocity, shear_rate),
+                                      (p.cone(g.gap) - ts.norm()) / g.mean_radius() - kFrictionHysteresis)
+                           : 1.0;
     default:
       return 1.0;
   }

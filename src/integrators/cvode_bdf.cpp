@@ -41,6 +41,17 @@ void CvodeBdf::create() {
     require(CVodeRootInit(mem, events_->root_count(), root_callback), "CVodeRootInit");
 }
 
+// A contact started or ended (contact roots): the same memory and linear solver, BDF from order 1 at the
+// last step's size (CVODE's own first-step estimate would start far smaller).
+void CvodeBdf::restart_in_place() {
+  harvest(done_);  // CVodeReInit zeroes the counters: keep them
+  std::copy(y_.begin(), y_.end(), y_vec_->data());
+  void* mem = mem_.get();
+  require(CVodeReInit(mem, t_, y_vec_->get()), "CVodeReInit");
+  if (last_step_ > 0) require(CVodeSetInitStep(mem, last_step_), "CVodeSetInitStep");
+  ++done_.reinits;
+}
+
 void CvodeBdf::harvest(IntegratorStats& s) const {
   void* mem = mem_.get();
   long v = 0;

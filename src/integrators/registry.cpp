@@ -22,7 +22,7 @@ std::unique_ptr<Integrator> make_bdf(const IntegratorParameters& p, OdeProblem& 
 
 // The DAE methods have no root functions: exact events are refused (also by the case schema).
 void refuse_root_functions(OdeProblem& problem) {
-  if (problem.root_count() > 0) throw InputError("integrator.events = exact needs integrator.method = bdf");
+  if (problem.root_count() > 0) throw InputError("integrator.events = exact or contacts needs integrator.method = bdf");
 }
 
 std::unique_ptr<Integrator> make_ida(const IntegratorParameters& p, OdeProblem& problem, double t0) {
@@ -89,12 +89,12 @@ const IntegratorRow& integrator_named(std::string_view name, std::string_view wh
 std::optional<IntegratorKeyConflict> integrator_key_conflict(const IntegratorParameters& p, bool rate_control) {
   const IntegratorRow* row = find_integrator(p.method);
   if (!row) return std::nullopt;
-  if (p.events == "exact" && !row->exact_events)
+  if (p.events != "step-through" && !row->exact_events)
     return IntegratorKeyConflict{
         "integrator.events",
-        fmt::format("integrator.events = \"exact\" needs a method that locates events (accepted: {}); "
+        fmt::format("integrator.events = \"{}\" needs a method that locates events (accepted: {}); "
                     "integrator.method = \"{}\" steps through them",
-                    integrator_names_where([](const IntegratorRow& r) { return r.exact_events; }), row->name)};
+                    p.events, integrator_names_where([](const IntegratorRow& r) { return r.exact_events; }), row->name)};
   if (p.scheme != "oobleck" && row->name != "predictor-corrector")
     return IntegratorKeyConflict{
         "integrator.scheme",
@@ -126,7 +126,7 @@ std::string integrator_table_text() {
   std::string out;
   for (const IntegratorRow& row : integrator_table())
     out += fmt::format("  {:<{}}  {:<10}  {:<14}  {:<21}  {:<3}  {}\n", row.name, width, row.kind(), row.step_keys(),
-                       row.exact_events ? "exact or step-through" : "step-through", row.dae_form ? "DAE" : "ODE",
+                       row.exact_events ? "step-through, contacts or exact" : "step-through", row.dae_form ? "DAE" : "ODE",
                        row.description);
   return out;
 }

@@ -81,7 +81,13 @@ void SundialsStepper::advance(double t_out) {
     if (roots_found(flag, which)) {
       ++done_.root_events;
       if (events_->handle_roots(t_, y_.data(), which.data()) > 0) {
-        reinitialize();  // the contact state switched (and stretches may have jumped): start afresh
+        // The contact state switched (and stretches may have jumped): start afresh.
+        if (events_->switches_keep_layout()) {
+          steps_.hold_modes(t_, y_.data());
+          restart_in_place();
+        } else {
+          reinitialize();
+        }
       }
       continue;
     }

@@ -248,7 +248,7 @@ const std::vector<KeySpec>& specs() {
         "integrator", "stretch_atol_scale", above(0), note(adaptive + ": stretches' absolute tolerance over atol"),
         [](auto& p) -> auto& { return p.integrator.stretch_atol_scale; }));
     t.push_back(choice(
-        "integrator", "events", {"step-through", "exact"}, note("exact: " + locating),
+        "integrator", "events", {"step-through", "contacts", "exact"}, note("contacts, exact: " + locating),
         [](auto& p) -> auto& { return p.integrator.events; }));
     t.push_back(choice(
         "integrator", "scheme", {"oobleck", "lfdem"},

@@ -60,7 +60,10 @@ void Suspension::build(double strain, const std::vector<Vec3>& positions, const 
   has_onset_offsets_ = false;
   held_ = false;
   // Exact events hold each pair's state between switches; start from the geometry.
-  if (settings_.exact_events) modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.history_begin());
+  if (settings_.exact_events) {
+    modes_from_geometry(strain, reference_positions_.data(), state_.data() + layout_.history_begin());
+    settle_slip_ = true;
+  }
   invalidate();
 }
 

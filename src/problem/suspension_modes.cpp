@@ -8,6 +8,14 @@
 
 namespace oobleck {
 
+// Hysteresis of the gap roots (reduced units): contact starts at h = −εā and ends at h = +εā.
+// Without it, right after a switch the new mode's gap root sat at round-off noise around 0
+// (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of strain after a separation): CVODE reported a
+// spurious crossing there, then stopped with CV_ILL_INPUT "Root found at and very near t"
+// (two-sphere collision test, tests/integrators). Now the new root starts 2ε away from zero.
+// ε is far above the round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
+constexpr double kEventHysteresis = 1e-10;
+
 std::vector<double> Suspension::absolute_positions(const double* y) const {
   std::vector<double> x(3 * radii_.size());
   for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_positions_[k] + y[k];
@@ -58,8 +66,39 @@ void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& mo
   invalidate();
 }
 
+void Suspension::settle_slip_modes(double t, const double* y) {
+  constexpr int kMaxPasses = 8;  // each pass re-solves the force balance; a cycle would stop here
+  const std::vector<double> x = absolute_positions(y);
+  std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        for (int pass = 0; pass < kMaxPasses; ++pass) {
+          evaluate(t, y);
+          int switches = 0;
+          for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+            if (!Law::root_needs_velocities(modes_[s])) continue;
+            const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
+            const double g = law.friction_root(geo, y + layout_.history(s), modes_[s], balance_.pair_velocity(s, velocity_),
+                                               shear_rate_, settings_.model.contact);
+            if (!(g > 0)) continue;
+            std::array<double, kMaxContactHistory> h{};  // slip → stick leaves the history as it is
+            std::copy(y + layout_.history(s), y + layout_.history(s) + layout_.history_size(), h.begin());
+            modes_[s] = law.after_root(geo, h.data(), modes_[s], 0, 1, settings_.model.contact);
+            ++switches;
+          }
+          if (!switches) break;
+          invalidate();
+        }
+      },
+      settings_.model.law);
+}
+
 void Suspension::hold_modes(double t, const double* y) {
-  if (settings_.exact_events) return;  // already held between events
+  if (settings_.exact_events) {  // held between events; after a switch, the velocity-dependent ones settle
+    if (settle_slip_) settle_slip_modes(t, y);
+    settle_slip_ = false;
+    return;
+  }
   const std::vector<double> x = absolute_positions(y);
   const double max_gap = settings_.model.lubrication.max_gap;
   // The law's slip → stick decision reads the velocities of the last evaluation.
@@ -106,9 +145,13 @@ void Suspension::release_modes() {
   invalidate();
 }
 
-int Suspension::root_count() const { return settings_.exact_events ? static_cast<int>(2 * layout_.slots()) : 0; }
+int Suspension::root_count() const {
+  if (settings_.exact_events) return static_cast<int>(2 * layout_.slots());
+  return settings_.contact_roots ? static_cast<int>(layout_.slots()) : 0;
+}
 
 void Suspension::roots(double t, const double* y, double* g) {
+  if (!settings_.exact_events) return contact_roots(t, y, g);
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
@@ -118,14 +161,7 @@ void Suspension::roots(double t, const double* y, double* g) {
         const std::vector<double> x = absolute_positions(y);
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
           const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
-          // Hysteresis of kEventHysteresis (reduced units) on the gap root: contact starts at
-          // h = −εā and ends at h = +εā. Without it, right after a switch the new mode's gap
-          // root sat at round-off noise around 0 (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of
-          // strain after a separation): CVODE reported a spurious crossing there, then stopped
-          // with CV_ILL_INPUT "Root found at and very near t" (two-sphere collision test,
-          // tests/integrators). Now the new root starts 2ε away from zero. ε is far above the
-          // round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
-          constexpr double kEventHysteresis = 1e-10;
+          // The gap root with its hysteresis (kEventHysteresis above).
           g[2 * s] = geo.gap / geo.mean_radius() +
                      (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
           const Vec12T<double> v =
@@ -139,7 +175,26 @@ void Suspension::roots(double t, const double* y, double* g) {
       settings_.model.law);
 }
 
+// Step-through's contact roots: the gap of each pair held over the step, with the hysteresis
+// of exact events' (a contact starts at h = −εā and ends at +εā); stick/slip has none.
+void Suspension::contact_roots(double t, const double* y, double* g) {
+  const std::vector<double> x = absolute_positions(y);
+  for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
+    if (!held_ || modes_[s] == ContactMode::automatic) {
+      g[s] = 1.0;
+      continue;
+    }
+    const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
+    g[s] = geo.gap / geo.mean_radius() + (held_apart(modes_[s]) ? kEventHysteresis : -kEventHysteresis);
+  }
+}
+
 int Suspension::handle_roots(double t, double* y, const int* which) {
+  if (!settings_.exact_events) {  // contact roots: the restart's hold_modes decides the new modes
+    int switches = 0;
+    for (std::size_t s = 0; s < balance_.pairs().size(); ++s) switches += which[s] != 0;
+    return switches;
+  }
   int switches = 0;
   const std::vector<double> x = absolute_positions(y);
   std::visit(
@@ -154,7 +209,10 @@ int Suspension::handle_roots(double t, double* y, const int* which) {
         }
       },
       settings_.model.law);
-  if (switches) invalidate();
+  if (switches) {
+    invalidate();
+    settle_slip_ = true;
+  }
   return switches;
 }
 

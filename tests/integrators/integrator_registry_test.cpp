@@ -55,7 +55,7 @@ TEST(IntegratorRegistry, rows_have_unique_names_and_say_what_they_are) {
 TEST(IntegratorRegistry, every_row_builds_and_integrates_a_sheared_pair_through_contact) {
   for (const IntegratorRow& row : integrator_table()) {
     std::vector<std::string> modes = {"step-through"};
-    if (row.exact_events) modes.push_back("exact");
+    if (row.exact_events) modes.insert(modes.end(), {"contacts", "exact"});
     for (const std::string& events : modes) {
       SCOPED_TRACE(std::string(row.name) + ", events " + events);
       Integration run(approaching_pair(), case_from(sheared_pair_case(1.0), selecting(row, events)));
@@ -101,12 +101,15 @@ TEST(IntegratorRegistry, the_case_schema_enforces_what_each_row_supports) {
   const std::string toml = sheared_pair_case(1.0);
   for (const IntegratorRow& row : integrator_table()) {
     SCOPED_TRACE(std::string(row.name));
-    const std::string exact = input_error(toml, selecting(row, "exact"));
-    if (row.exact_events)
-      EXPECT_EQ(exact, "");
-    else
-      EXPECT_NE(exact.find("integrator.events = \"exact\" needs a method that locates events"), std::string::npos)
-          << exact;
+    for (const std::string events : {"exact", "contacts"}) {
+      const std::string located = input_error(toml, selecting(row, events));
+      if (row.exact_events)
+        EXPECT_EQ(located, "");
+      else
+        EXPECT_NE(located.find("integrator.events = \"" + events + "\" needs a method that locates events"),
+                  std::string::npos)
+            << located;
+    }
     const std::string without_dt = input_error(toml, {"integrator.method=" + std::string(row.name)});
     if (row.step_control == StepControl::dt)
       EXPECT_NE(without_dt.find("needs integrator.dt"), std::string::npos) << without_dt;

@@ -113,6 +113,24 @@ TEST(TwoSphereCollision, bdf_step_through_converges_to_the_reference) {
   EXPECT_LT(trajectory_difference(fine, reference()), 0.5 * trajectory_difference(coarse, reference()));
 }
 
+// Step-through with contact roots: a step ends where the contact starts and where it ends, so
+// neither lags; stick/slip still switches at step ends.
+TEST(TwoSphereCollision, bdf_contact_roots_converge_to_the_reference) {
+  const std::vector<std::string> roots = {"integrator.method=bdf", "integrator.events=contacts"};
+  auto with = [&](std::vector<std::string> o, const char* rtol, const char* atol) {
+    o.insert(o.end(), {std::string("integrator.rtol=") + rtol, std::string("integrator.atol=") + atol});
+    return run_collision(o);
+  };
+  const CollisionHistory coarse = with(roots, "1e-6", "1e-9"), fine = with(roots, "1e-8", "1e-11");
+  const CollisionHistory plain = with({"integrator.method=bdf"}, "1e-6", "1e-9");
+  expect_agreement(fine, "bdf contact roots rtol 1e-8", 1e-5, 3e-5);
+  const double d_coarse = trajectory_difference(coarse, reference()), d_fine = trajectory_difference(fine, reference());
+  const double d_plain = trajectory_difference(plain, reference());
+  fmt::print("contact roots: {:.3g} at rtol 1e-6, {:.3g} at 1e-8; plain step-through {:.3g} at 1e-6\n", d_coarse, d_fine, d_plain);
+  EXPECT_LT(d_fine, 0.5 * d_coarse);
+  EXPECT_LT(d_coarse, d_plain);
+}
+
 // Root finding on contact start/end and stick/slip, stop, switch, reinit.
 TEST(TwoSphereCollision, bdf_exact_events_agrees_with_the_reference) {
   expect_agreement(run_collision({"integrator.method=bdf", "integrator.rtol=1e-8", "integrator.atol=1e-11",

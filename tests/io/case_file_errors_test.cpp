@@ -124,7 +124,7 @@ TEST(CaseFile, enumerations_list_accepted_values) {
   EXPECT_EQ(enum_error("integrator", "method = \"rk4\""),
             "case.toml:8: integrator.method = \"rk4\" is not accepted (accepted: " + every_method() + ")");
   EXPECT_EQ(enum_error("integrator", "events = \"roughly\""),
-            "case.toml:8: integrator.events = \"roughly\" is not accepted (accepted: step-through, exact)");
+            "case.toml:8: integrator.events = \"roughly\" is not accepted (accepted: step-through, contacts, exact)");
   EXPECT_EQ(enum_error("integrator", "linear_solver = \"lu\""),
             "case.toml:8: integrator.linear_solver = \"lu\" is not accepted (accepted: cholmod, klu)");
   EXPECT_EQ(enum_error("integrator", "newton_solver = \"lu\""),

@@ -24,6 +24,7 @@ class CvodeBdf final : public SundialsStepper {
   void set_stop_time(double t_stop) override;
   int take_step(double t_out, double& t_reached) override;
   double last_step_size() const override;
+  void restart_in_place() override;
   const double* solution() const override { return y_vec_->data(); }
   bool roots_found(int flag, std::vector<int>& which) const override;
   void trace_step(double t_reached) const override;

@@ -106,6 +106,9 @@ class SundialsStepper : public SundialsIntegrator {
   // One internal step towards t_out: the flag of CVode/IDASolve, the time reached in t_reached.
   virtual int take_step(double t_out, double& t_reached) = 0;
   virtual double last_step_size() const = 0;
+  // Restarts at the current state with the current problem (no rebuild), from the last step's
+  // size; the default re-initializes.
+  virtual void restart_in_place() { reinitialize(); }
   // The differential unknowns after the step (y_.size() values).
   virtual const double* solution() const = 0;
   // True if `flag` says root functions crossed zero; then which[k] is ±1 for those found.

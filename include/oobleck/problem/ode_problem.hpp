@@ -89,6 +89,9 @@ class RootEvents {
   // `which[k]` is ±1 for roots found (CVodeGetRootInfo); may modify y. Returns the number
   // of switches made (0: spurious, continue without a restart).
   virtual int handle_roots(double t, double* y, const int* which) = 0;
+  // True if the switches leave the state's layout as it is: the integrator then restarts in
+  // place (the held modes from this state, no rebuild) instead of re-initializing the problem.
+  virtual bool switches_keep_layout() const { return false; }
 };
 
 // What happens between steps: restarts, held discrete states, projection, the step rule's query.

@@ -32,6 +32,9 @@ struct SuspensionSettings {
   SolverBackend newton_solver = SolverBackend::umfpack;
   NewtonMethod newton_method = NewtonMethod::gmres_symmetric;
   bool exact_events = false;
+  // Step-through with a root on the gap of every pair: a step ends where a contact starts or
+  // ends, and the integrator restarts there (integrator.events = "contacts").
+  bool contact_roots = false;
   double reference_rate = 1;       // Γ̇ (rate control) or σ̃ (stress control), case units
   double rhs_tolerance = 1e-8;     // PCG on a stale factor for the RHS solves (0: always refactor)
   double newton_tolerance = 1e-9;  // GMRES on a stale factor for the Newton solves (0: always refactor)
@@ -87,6 +90,8 @@ class Suspension final : public OdeProblem {
   int root_count() const override;
   void roots(double t, const double* y, double* g) override;
   int handle_roots(double t, double* y, const int* which) override;
+  bool switches_keep_layout() const override { return !settings_.exact_events; }  // contact roots: held modes only
+  void contact_roots(double t, const double* y, double* g);  // step-through's (settings.contact_roots)
   // StepHooks
   bool needs_restart(double t, const double* y) const override;
   void restart(double t, const double* y) override;
@@ -138,6 +143,9 @@ class Suspension final : public OdeProblem {
   std::uint8_t slot_state(std::size_t s) const;
   std::size_t contact_signature(bool with_sliding = true) const;
   void modes_from_geometry(double strain, const double* x, const double* histories);
+  // Exact events: sliding contacts whose slip root is already past zero at (t, y) stick (the
+  // velocities jump at every switch, so a crossing there is never located); to a fixed point.
+  void settle_slip_modes(double t, const double* y);
   std::vector<double> absolute_positions(const double* y) const;  // reference + displacement, 3n
   PairGeometry slot_geometry(std::size_t s, const double* x, double strain) const;
   // The history rows of ydot for law `law`; returns the largest speed its step rule counts.
@@ -205,6 +213,7 @@ class Suspension final : public OdeProblem {
   std::vector<double> positions_scratch_;
   // The last DAE residual point (refreshes of the DAE Newton matrix re-linearize there).
   bool held_ = false;
+  bool settle_slip_ = false;  // exact events: re-check the sliding contacts at the next hold_modes
   bool dae_mode_ = false;
   double dae_t_ = 0;
   std::vector<double> dae_y_, dae_u_;
