@@ -82,11 +82,13 @@ void SundialsStepper::advance(double t_out) {
       ++done_.root_events;
       if (events_->handle_roots(t_, y_.data(), which.data()) > 0) {
         // The contact state switched (and stretches may have jumped): start afresh.
-        if (events_->switches_keep_layout()) {
+        if (!events_->switches_keep_layout()) {
+          reinitialize();
+        } else if (t_ < t_out && steps_.needs_restart(t_, y_.data())) {
+          rebuild();  // the skin is used up: the pair list first (hold_modes follows in create)
+        } else {
           steps_.hold_modes(t_, y_.data());
           restart_in_place();
-        } else {
-          reinitialize();
         }
       }
       continue;

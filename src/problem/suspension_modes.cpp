@@ -93,6 +93,16 @@ void Suspension::settle_slip_modes(double t, const double* y) {
       settings_.model.law);
 }
 
+// With contact roots a held pair switches where its root does (h = ∓εā), so the root
+// functions stay continuous across step ends; otherwise at h = 0.
+bool Suspension::in_contact_for_hold(const PairGeometry& g, std::size_t s) const {
+  if (!settings_.contact_roots || !held_) return g.in_contact();
+  const double reduced = g.gap / g.mean_radius();
+  if (held_apart(modes_[s])) return reduced < -kEventHysteresis;
+  if (held_contact(modes_[s])) return reduced < kEventHysteresis;
+  return g.in_contact();
+}
+
 void Suspension::hold_modes(double t, const double* y) {
   if (settings_.exact_events) {  // held between events; after a switch, the velocity-dependent ones settle
     if (settle_slip_) settle_slip_modes(t, y);
@@ -112,7 +122,7 @@ void Suspension::hold_modes(double t, const double* y) {
           const PairGeometry g = slot_geometry(s, x.data(), strain_of(t, y));
           double* onset = onset_history_.data() + h * s;
           ContactMode m;
-          if (!g.in_contact()) {
+          if (!in_contact_for_hold(g, s)) {
             m = g.reduced_gap < max_gap ? ContactMode::held_apart_near : ContactMode::held_apart_far;
             std::fill(onset, onset + h, 0.0);  // apart: the state's history decays on t_n, unused
           } else {

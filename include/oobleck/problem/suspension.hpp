@@ -143,6 +143,7 @@ class Suspension final : public OdeProblem {
   std::uint8_t slot_state(std::size_t s) const;
   std::size_t contact_signature(bool with_sliding = true) const;
   void modes_from_geometry(double strain, const double* x, const double* histories);
+  bool in_contact_for_hold(const PairGeometry& g, std::size_t s) const;  // step-through's contact test
   // Exact events: sliding contacts whose slip root is already past zero at (t, y) stick (the
   // velocities jump at every switch, so a crossing there is never located); to a fixed point.
   void settle_slip_modes(double t, const double* y);
