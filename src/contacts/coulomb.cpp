@@ -14,7 +14,6 @@ Vec3 project_stretch(const PairGeometry& g, const Vec3& stretch, const ContactPa
 }
 
 namespace {
-constexpr double kFrictionHysteresis = 1e-10;  // as the gap roots' (problem/suspension_modes.cpp)
 // The rate of the stretch along itself before any sliding rule: < 0 winds it back.
 double outward_slip(const PairGeometry& g, const Vec3& xi, const Vec3& ts, const PairVelocityT<double>& v,
                     double shear_rate) {
@@ -66,7 +65,7 @@ double coulomb_friction_root(const PairGeometry& g, const double* stretch, Conta
       // starts positive: a stick starting on or beyond the cone was never released, and
       // held F_t above μ F_n (measured: η_r 0.4 % above the fixed-step limit, n = 256).
       return ts.norm() > 0 ? std::min(-outward_slip(g, xi, ts, velocity, shear_rate),
-                                      (p.cone(g.gap) - ts.norm()) / g.mean_radius() - kFrictionHysteresis)
+                                      (p.cone(g.gap) - ts.norm()) / g.mean_radius() - kEventHysteresis)
                            : 1.0;
     default:
       return 1.0;

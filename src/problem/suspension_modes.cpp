@@ -8,13 +8,7 @@
 
 namespace oobleck {
 
-// Hysteresis of the gap roots (reduced units): contact starts at h = −εā and ends at h = +εā.
-// Without it, right after a switch the new mode's gap root sat at round-off noise around 0
-// (e.g. g = 0, −4e-16, +7e-15 within 1e-11 of strain after a separation): CVODE reported a
-// spurious crossing there, then stopped with CV_ILL_INPUT "Root found at and very near t"
-// (two-sphere collision test, tests/integrators). Now the new root starts 2ε away from zero.
-// ε is far above the round-off of h/ā and far below any integration error (spring force jump kn ā² ε).
-constexpr double kEventHysteresis = 1e-10;
+// kEventHysteresis (contacts/contact_law.hpp) sets where the gap roots switch.
 
 std::vector<double> Suspension::absolute_positions(const double* y) const {
   std::vector<double> x(3 * radii_.size());
@@ -72,12 +66,13 @@ void Suspension::settle_slip_modes(double t, const double* y) {
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
+        const double strain = strain_of(t, y);
         for (int pass = 0; pass < kMaxPasses; ++pass) {
           evaluate(t, y);
           int switches = 0;
           for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
             if (!Law::root_needs_velocities(modes_[s])) continue;
-            const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
+            const PairGeometry geo = slot_geometry(s, x.data(), strain);
             const double g = law.friction_root(geo, y + layout_.history(s), modes_[s], balance_.pair_velocity(s, velocity_),
                                                shear_rate_, settings_.model.contact);
             if (!(g > 0)) continue;
@@ -171,7 +166,7 @@ void Suspension::roots(double t, const double* y, double* g) {
         const std::vector<double> x = absolute_positions(y);
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
           const PairGeometry geo = slot_geometry(s, x.data(), strain_of(t, y));
-          // The gap root with its hysteresis (kEventHysteresis above).
+          // The gap root with its hysteresis (kEventHysteresis, contacts/contact_law.hpp).
           g[2 * s] = geo.gap / geo.mean_radius() +
                      (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
           const Vec12T<double> v =

@@ -14,9 +14,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // Issue 9's dense packing (k_n = 1e5), shortened: explicit Euler at dt = 0.005 (180x the stiffest
-// contact's relaxation time) goes η_r 50, 68, 23, then −31 at strain 0.06 (measured). At dt = 0.02
-// the rows went negative only through held contacts that opened within a step and pulled; they
-// no longer pull (docs/numerics.md), and that run now stays dissipative, though erratic.
+// contact's relaxation time) is erratic, and where it first goes below η_r = 1 depends on the
+// round-off (strain 0.06 on one CPU, never within 0.2 on another when rows came every 4 steps).
+// With a row at every step it is caught at the 6th step (η_r −50; measured), before round-off
+// has grown. At dt = 0.02 the rows went negative only through held contacts that opened within
+// a step and pulled; they no longer pull (docs/numerics.md), and that run stays dissipative.
 const char* kDense = R"(name = "unstable"
 [system]
 n = 64
@@ -45,7 +47,8 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(UnstableRun, negative_dissipation_of_an_explicit_step_exits_3_without_the_blown_up_row) {
-  const auto [code, r] = run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.005"});
+  const auto [code, r] =
+      run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.005", "run.output_interval=0.005"});
   EXPECT_EQ(code, 3);
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "below the solvent's 1")) << r.diagnosis;

@@ -37,6 +37,13 @@ namespace oobleck {
 // beyond a cap of radius `cap` (so the spring slides along it). Zero displacement never is.
 inline bool on_cap(double norm, double cap) { return norm > 0 && norm >= cap; }
 
+// Hysteresis of every event root (reduced units): a contact starts at h = −εā and ends at
+// h = +εā, and a slip → stick root also needs the stretch inside the cone by εā. A new mode's
+// root then starts 2ε from zero, not at round-off noise around it (which made CVODE stop with
+// CV_ILL_INPUT "Root found at and very near t" in the two-sphere collision test). ε is far above
+// the round-off of h/ā and far below any integration error (spring force jump k_n ā² ε).
+inline constexpr double kEventHysteresis = 1e-10;
+
 struct ContactParameters {
   double kn = 1e4;                // normal stiffness: F_n = k_n ā (−h)
   double kt = 5e3;                // tangential stiffness: F_t = k_t ā ξ_t
