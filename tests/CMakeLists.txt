@@ -12,15 +12,20 @@ target_compile_definitions(oobleck_tests PRIVATE
   OOBLECK_BINARY="$<TARGET_FILE:oobleck>")
 add_dependencies(oobleck_tests oobleck)
 
+# OpenBLAS picks its kernels by CPU (CHOLMOD's supernodal factorizations call them), and the
+# goldens hold to 1e-12: written with one kernel set, they differ by up to 1e-3 under another
+# (chaotic cases amplify the round-off). Every test runs on the AVX2 set, which every x86-64 CPU
+# of the last decade has (tests/regression/golden_series_test.cpp).
+set(OOBLECK_TEST_ENV "OPENBLAS_CORETYPE=Haswell")
 # Tests whose name starts with "Physics" are long: they carry the "physics" label.
 gtest_discover_tests(oobleck_tests
   TEST_FILTER "-Physics*"
-  PROPERTIES LABELS unit
+  PROPERTIES LABELS unit ENVIRONMENT "${OOBLECK_TEST_ENV}"
   DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(oobleck_tests
   TEST_FILTER "Physics*"
   TEST_SUFFIX ".physics"
-  PROPERTIES LABELS physics
+  PROPERTIES LABELS physics ENVIRONMENT "${OOBLECK_TEST_ENV}"
   DISCOVERY_TIMEOUT 60)
 
 # The analysis scripts (analysis/, Python with Debian's numpy, h5py, matplotlib) make their figures.
@@ -31,6 +36,11 @@ add_test(NAME lfdem_compare_reads_lfdem_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/lfdem_compare_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis
                  ${PROJECT_SOURCE_DIR}/../shared/data/lfdem)
 set_tests_properties(lfdem_compare_reads_lfdem_outputs PROPERTIES LABELS unit TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# Every shipped case file (cases/, bench/) is accepted: grids plan their runs, single cases evaluate.
+add_test(NAME shipped_cases_are_accepted
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cases/shipped_cases_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR})
+set_tests_properties(shipped_cases_are_accepted PROPERTIES LABELS unit TIMEOUT 120)
 
 # The layer order, the 600-line file and 80-line function limits of docs/architecture.md: a new violation fails the suite.
 add_test(NAME architecture_layers_and_sizes

@@ -2,14 +2,18 @@
 // (every integrator, both rates, both event modes, stress control) equals the series stored
 // in tests/regression/golden/ before the redesign, to 1e-12 relative. A change of the
 // numbers is a change of behaviour: it must be deliberate, and the files rewritten with
-//   OOBLECK_WRITE_GOLDEN=1 build/tests/oobleck_tests --gtest_filter='*PhysicsGolden*'
+//   OPENBLAS_CORETYPE=Haswell OOBLECK_WRITE_GOLDEN=1 build/tests/oobleck_tests --gtest_filter='*PhysicsGolden*'
 // in the same commit, saying why. The n = 200 case needs ../shared/data (skipped without it).
+// OpenBLAS chooses its kernels by CPU and the round-off differs between them (up to 1e-3 in the
+// chaotic explicit cases: the files written on an AVX-512 machine failed on an AVX2 one), so
+// the goldens are of the Haswell (AVX2) kernels, which ctest selects (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
@@ -116,6 +120,9 @@ class PhysicsGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(PhysicsGolden, series_equal_the_stored_ones_to_1e_12) {
   const GoldenCase& c = GetParam();
+  const char* kernels = std::getenv("OPENBLAS_CORETYPE");
+  ASSERT_TRUE(kernels && std::string(kernels) == "Haswell")
+      << "the goldens are of OpenBLAS's Haswell kernels: run under ctest, or set OPENBLAS_CORETYPE=Haswell";
   const fs::path ours = oobleck::testing::source_dir() / "tests" / "regression" / "data" / c.file;
   const fs::path conf = fs::exists(ours) ? ours : oobleck::testing::lfdem_file(c.file);
   if (conf.empty()) GTEST_SKIP() << "../shared/data/lfdem is absent";
