@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Benchmark: BDF against the accurate predictor-corrector as the contacts stiffen (issue 9).
 #
-# What it shows: per thickened state and k_n (k_t = k_n/2), from the same start,
-#   - BDF at rtol 1e-3 (the default step-through) and a tight BDF reference (REFERENCE_RTOL);
-#   - oobleck's predictor-corrector (its default scheme, stability cap on) at the largest
-#     disp_max of DISP_MAXES (tried largest first) whose η_r error is <= TOLERANCE;
-# each with wall seconds per unit strain, steps per unit strain and its η_r error against the
-# reference: the relative error of the window mean of η_r (rows after the first), and in
-# brackets the largest relative deviation of a row. A predictor-corrector run stopped at
-# MAX_WALL gives a lower bound on its cost (">="; its error is not measured) and ends the search:
-# a smaller disp_max is never cheaper. Then the power-law exponents of wall and steps per unit
-# strain against k_n (least squares on log-log; the predictor-corrector's over its measured
-# points only) and the cost ratio predictor-corrector / BDF at each k_n.
+# What it shows: per thickened state and k_n (k_t = k_n/2), from the same start, BDF (the
+# default step-through) and oobleck's predictor-corrector (its default scheme, stability cap on),
+# each at equal accuracy: the largest rtol of RTOLS and the largest disp_max of DISP_MAXES (each
+# tried largest first) whose η_r error is <= TOLERANCE against the method's own tight reference
+# (BDF at REFERENCE_RTOL, the predictor-corrector at REFERENCE_DISP_MAX). Each against its own
+# limit, because the two limits differ by a model difference (the predictor-corrector projects
+# a sliding stretch onto the Coulomb cone at every step, BDF relaxes it onto the cone over t_n;
+# docs/numerics.md), printed as "limits differ". The η_r error is the relative error of the
+# window mean of η_r (rows after the first), in brackets the largest relative deviation of a
+# row. Wall seconds and steps are per unit strain. A run stopped at MAX_WALL gives a lower bound
+# on its cost (">=", error not measured) and ends its search (a smaller step is never cheaper).
+# Then the power-law exponents of wall and steps per unit strain against k_n (least squares on
+# log-log, measured points only) and the cost ratio predictor-corrector / BDF at each k_n.
 # States (STATES, default "n96 n256"):
 #   n96:  the quickstart system (n = 96, φ = 0.56, seed 1, μ = 1, Γ̇ = 1) sheared by BDF to strain
 #         0.3 at its k_n = 5e4 (made once into OUT/n96_preshear), window N96_WINDOW (0.01);
@@ -23,7 +25,8 @@
 # Usage: bench/stiffness_compare.sh [BUILD_DIR]
 #   Environment: OUT (default out/bench-stiffness-compare), JOBS (2: one process per core; the
 #   runs of one state and k_n go one after another), KNS (default "1e4 1e5 1e6 1e7 1e8 1e9"),
-#   DISP_MAXES ("1e-3 3e-4 1e-4 3e-5"), TOLERANCE (1e-3), REFERENCE_RTOL (1e-5), MAX_WALL
+#   RTOLS ("1e-3 1e-4"), DISP_MAXES ("1e-3 3e-4 1e-4 3e-5"), TOLERANCE (1e-3), REFERENCE_RTOL
+#   (1e-5), REFERENCE_DISP_MAX (1e-5), MAX_WALL
 #   (seconds per run, 600), STATES, N96_WINDOW, N256_WINDOW. Finished runs are reused: delete
 #   OUT to measure again. Measured: bench/README.md ("stiffness_compare.sh").
 set -euo pipefail
@@ -34,7 +37,9 @@ oobleck=$build/oobleck
 out=$(mkdir -p "${OUT:-out/bench-stiffness-compare}" && cd "${OUT:-out/bench-stiffness-compare}" && pwd)
 jobs=${JOBS:-2}
 kns=${KNS:-"1e4 1e5 1e6 1e7 1e8 1e9"}
+rtols=${RTOLS:-"1e-3 1e-4"}
 disp_maxes=${DISP_MAXES:-"1e-3 3e-4 1e-4 3e-5"}
+reference_disp_max=${REFERENCE_DISP_MAX:-1e-5}
 tolerance=${TOLERANCE:-1e-3}
 reference_rtol=${REFERENCE_RTOL:-1e-5}
 max_wall=${MAX_WALL:-600}
@@ -102,24 +107,34 @@ n = min(len(a), len(b))
 print(abs(a[1:n].mean() - b[1:n].mean()) / abs(b[1:n].mean()) if n > 1 and len(a) == len(b) else "nan")
 PY
 }
-state_kn() {  # state kn: reference, BDF, then the predictor-corrector search, one after another
+passes() {  # run reference: exit 0 if both finished and the run is within TOLERANCE of it
+  finished "$1" && finished "$2" &&
+    /usr/bin/python3 -c "import sys; sys.exit(0 if float('$(eta_error "$1" "$2")') <= $tolerance else 1)"
+}
+state_kn() {  # state kn: each method's search, its reference when needed, one run after another
   local state=$1 kn=$2 d=$out/$1/kn$2
   mkdir -p "$d"
   local k=(--set contact.kn="$kn" --set contact.kt="$(/usr/bin/python3 -c "print(repr(float('$kn') / 2))")")
-  run_one "$d/bdf-ref" "$out/$state.toml" "${k[@]}" --set integrator.rtol="$reference_rtol" \
-    --set integrator.atol="$(/usr/bin/python3 -c "print($reference_rtol * 1e-3)")"
-  run_one "$d/bdf" "$out/$state.toml" "${k[@]}"
-  finished "$d/bdf-ref" || return 0
-  for dm in $disp_maxes; do
-    run_one "$d/pc-$dm" "$out/$state.toml" "${k[@]}" --set integrator.method='"predictor-corrector"' \
-      --set integrator.disp_max="$dm"
+  local pc=(--set integrator.method='"predictor-corrector"')
+  for r in $rtols; do
+    run_one "$d/bdf-$r" "$out/$state.toml" "${k[@]}" --set integrator.rtol="$r" \
+      --set integrator.atol="$(/usr/bin/python3 -c "print(min($r * 1e-3, 1e-6))")"
+    stopped "$d/bdf-$r" && break
+    run_one "$d/bdf-ref" "$out/$state.toml" "${k[@]}" --set integrator.rtol="$reference_rtol" \
+      --set integrator.atol="$(/usr/bin/python3 -c "print($reference_rtol * 1e-3)")"
+    finished "$d/bdf-ref" || break
+    passes "$d/bdf-$r" "$d/bdf-ref" && break
+  done
+  for dm in $disp_maxes; do  # a stopped run bounds the cost: the reference is not needed
+    run_one "$d/pc-$dm" "$out/$state.toml" "${k[@]}" "${pc[@]}" --set integrator.disp_max="$dm"
     stopped "$d/pc-$dm" && break
-    finished "$d/pc-$dm" || continue
-    /usr/bin/python3 -c "import sys; sys.exit(0 if float('$(eta_error "$d/pc-$dm" "$d/bdf-ref")') <= $tolerance else 1)" && break
+    run_one "$d/pc-ref" "$out/$state.toml" "${k[@]}" "${pc[@]}" --set integrator.disp_max="$reference_disp_max"
+    finished "$d/pc-ref" || break
+    passes "$d/pc-$dm" "$d/pc-ref" && break
   done
 }
-export -f run_one finished stopped eta_error state_kn
-export out oobleck max_wall disp_maxes tolerance reference_rtol
+export -f run_one finished stopped eta_error passes state_kn
+export out oobleck max_wall rtols disp_maxes tolerance reference_rtol reference_disp_max
 
 for state in $states; do
   if [ "$state" = n96 ] && ! finished "$out/n96_preshear"; then
@@ -129,10 +144,10 @@ for state in $states; do
 done
 for state in $states; do for kn in $kns; do echo "state_kn $state $kn"; done; done | xargs -P "$jobs" -I{} bash -c '{}'
 
-/usr/bin/python3 - "$out" "$states" "$kns" "$disp_maxes" "$tolerance" <<'PY'
+/usr/bin/python3 - "$out" "$states" "$kns" "$rtols" "$disp_maxes" "$tolerance" <<'PY'
 import math, os, sys, h5py, numpy as np
-out, states, kns, disps, tol = sys.argv[1], sys.argv[2].split(), sys.argv[3].split(), sys.argv[4].split(), float(sys.argv[5])
-def load(path):  # rows, strain done, wall, steps, finished?, stopped at MAX_WALL?
+out, states, kns, rtols, disps, tol = sys.argv[1], *[a.split() for a in sys.argv[2:6]], float(sys.argv[6])
+def load(path):  # the run's rows, strain done, wall, steps; finished? stopped at MAX_WALL?
     try:
         f = h5py.File(f"{path}/run.h5", "r")
     except OSError:
@@ -144,42 +159,54 @@ def load(path):  # rows, strain done, wall, steps, finished?, stopped at MAX_WAL
                 done=f.attrs["status"] in ("finished", b"finished"), stopped=os.path.exists(f"{path}.wall"))
 def errors(r, ref):
     n = min(len(r["eta"]), len(ref["eta"]))
-    if not r["done"] or n < 2: return math.nan, math.nan
+    if not r["done"] or not ref["done"] or n < 2: return math.nan, math.nan
     a, b = r["eta"][1:n], ref["eta"][1:n]
     return abs(a.mean() - b.mean()) / abs(b.mean()), float(np.max(np.abs(a - b) / np.abs(b)))
+def choose(d, prefix, steps, ref):  # the largest step within tolerance: (step, run, note) or None
+    for x in steps:
+        r = load(f"{d}/{prefix}-{x}")
+        if r is None: continue
+        if r["stopped"]: return x, r, ">="
+        if not r["done"]: continue
+        if ref is None or not ref["done"]: return x, r, "unchecked "
+        if errors(r, ref)[0] <= tol: return x, r, ""
+    first = next((load(f"{d}/{prefix}-{x}") for x in steps if load(f"{d}/{prefix}-{x}")), None)
+    return (steps[0], first, "out ") if first and first["done"] else None  # none within: the largest, marked
+def cell(choice, ref):
+    if choice is None: return "none within tolerance | | | |", None
+    x, r, note = choice
+    flag = ""
+    per, spu = r["wall"] / max(r["strain"], 1e-300), r["steps"] / max(r["strain"], 1e-300)
+    if note == ">=": err = f"stopped at strain {r['strain']:.2g}"
+    elif note == "out ": err = "%.1e [%.1e], out of tolerance" % errors(r, ref); note = ""; flag = "†"
+    elif ref and ref["done"]: err = "%.1e [%.1e]" % errors(r, ref)
+    else: err = "reference stopped"
+    return f"{x} | {note}{per:.3g} | {note}{spu:.3g} | {err} |", (per, spu, note, flag)
 def fit(x, y):
-    if len(x) < 2: return math.nan
-    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0]) if len(x) > 1 else math.nan
 for state in states:
-    print(f"\n## {state}: per unit strain; η_r error against BDF rtol reference (window mean [largest row])")
-    print("| k_n | η_r ref | ref wall/strain | BDF wall/strain | BDF steps/strain | BDF error | PC disp_max | PC wall/strain | PC steps/strain | PC error | PC / BDF |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    bx, bw, bs, px, pw, ps = [], [], [], [], [], []
+    print(f"\n## {state}: per unit strain, each method at its largest step within {tol:g} of its own tight "
+          "reference (η_r error: window mean [largest row])")
+    print("| k_n | η_r (BDF ref) | limits differ | BDF rtol | BDF wall/strain | BDF steps/strain | BDF error "
+          "| PC disp_max | PC wall/strain | PC steps/strain | PC error | PC / BDF |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    fits = {"bdf": ([], [], [], []), "pc": ([], [], [], [])}
     for kn in kns:
         d = f"{out}/{state}/kn{kn}"
-        ref, bdf = load(f"{d}/bdf-ref"), load(f"{d}/bdf")
-        if not ref or not bdf or not ref["done"] or not bdf["done"]:
-            print(f"| {kn} | reference or BDF did not finish |"); continue
-        e, m = errors(bdf, ref)
-        bpu, bspu = bdf["wall"] / bdf["strain"], bdf["steps"] / bdf["strain"]
-        bx.append(float(kn)); bw.append(bpu); bs.append(bspu)
-        chosen, note = None, "none passed"
-        for dm in disps:
-            r = load(f"{d}/pc-{dm}")
-            if r is None: continue
-            if r["stopped"]:
-                chosen, note = (dm, r), ">="; break
-            pe, _ = errors(r, ref)
-            if pe <= tol: chosen, note = (dm, r), ""; break
-        row = f"| {kn} | {ref['eta'][1:].mean():.4g} | {ref['wall'] / ref['strain']:.3g} | {bpu:.3g} | {bspu:.3g} | {e:.1e} [{m:.1e}] |"
-        if chosen is None:
-            print(row + f" {note} | | | | |"); continue
-        dm, r = chosen
-        ppu, pspu = r["wall"] / max(r["strain"], 1e-300), r["steps"] / max(r["strain"], 1e-300)
-        pe, pm = errors(r, ref)
-        err = "stopped at " + f"strain {r['strain']:.2g}" if note else f"{pe:.1e} [{pm:.1e}]"
-        if not note: px.append(float(kn)); pw.append(ppu); ps.append(pspu)
-        print(row + f" {dm} | {note}{ppu:.3g} | {note}{pspu:.3g} | {err} | {note}{ppu / bpu:.3g} |")
-    print(f"\nexponents (d log / d log k_n): BDF wall {fit(bx, bw):.2f}, steps {fit(bx, bs):.2f}; "
-          f"predictor-corrector (measured points {', '.join(f'{x:g}' for x in px) or 'none'}) wall {fit(px, pw):.2f}, steps {fit(px, ps):.2f}")
+        bref, pref = load(f"{d}/bdf-ref"), load(f"{d}/pc-ref")
+        if not bref or not bref["done"]:
+            print(f"| {kn} | BDF reference did not finish | | | | | | | | | | |"); continue
+        diff = "%.1e" % errors(pref, bref)[0] if pref and pref["done"] else "–"
+        bcell, b = cell(choose(d, "bdf", rtols, bref), bref)
+        pcell, p = cell(choose(d, "pc", disps, pref), pref)
+        ratio = f"{p[2]}{p[0] / b[0]:.3g}{b[3]}{p[3]}" if b and p and not b[2] else "–"
+        for key, v in (("bdf", b), ("pc", p)):
+            if v and not v[2]:
+                fits[key][0].append(float(kn)); fits[key][1].append(v[0]); fits[key][2].append(v[1]); fits[key][3].append(v[3])
+        print(f"| {kn} | {bref['eta'][1:].mean():.4g} | {diff} | {bcell} {pcell} {ratio} |")
+    for key, name in (("bdf", "BDF"), ("pc", "predictor-corrector")):
+        x, w, st, marks = fits[key]
+        print(f"{name}: wall/strain ∝ k_n^{fit(x, w):.2f}, steps/strain ∝ k_n^{fit(x, st):.2f} "
+              f"(measured points k_n = {', '.join(f'{v:g}{m}' for v, m in zip(x, marks)) or 'none'})")
+    print("†: no step of the list was within tolerance of the method's own reference; its largest step is shown")
 PY
