@@ -144,9 +144,10 @@ for state in $states; do
 done
 for state in $states; do for kn in $kns; do echo "state_kn $state $kn"; done; done | xargs -P "$jobs" -I{} bash -c '{}'
 
-/usr/bin/python3 - "$out" "$states" "$kns" "$rtols" "$disp_maxes" "$tolerance" <<'PY'
+/usr/bin/python3 - "$out" "$states" "$kns" "$rtols" "$disp_maxes" "$tolerance" "$max_wall" <<'PY'
 import math, os, sys, h5py, numpy as np
 out, states, kns, rtols, disps, tol = sys.argv[1], *[a.split() for a in sys.argv[2:6]], float(sys.argv[6])
+max_wall = float(sys.argv[7])  # a stopped run whose checkpoint has no wall time: it ran this long
 def load(path):  # the run's rows, strain done, wall, steps; finished? stopped at MAX_WALL?
     try:
         f = h5py.File(f"{path}/run.h5", "r")
@@ -154,9 +155,14 @@ def load(path):  # the run's rows, strain done, wall, steps; finished? stopped a
         return None
     t = f["timeseries"]
     s = np.array(t["strain"])
-    return dict(eta=np.array(t["viscosity"]), strain=float(s[-1] - s[0]) if len(s) > 1 else 0.0,
-                wall=float(t["wall_seconds"][-1]), steps=int(t["steps"][-1]),
-                done=f.attrs["status"] in ("finished", b"finished"), stopped=os.path.exists(f"{path}.wall"))
+    r = dict(eta=np.array(t["viscosity"]), strain=float(s[-1] - s[0]) if len(s) > 1 else 0.0,
+             wall=float(t["wall_seconds"][-1]), steps=int(t["steps"][-1]),
+             done=f.attrs["status"] in ("finished", b"finished"), stopped=os.path.exists(f"{path}.wall"))
+    if r["stopped"] and "checkpoint" in f:  # stopped at MAX_WALL: its checkpoint is at the last step it took
+        c = f["checkpoint"]
+        r.update(strain=float(c.attrs["strain"]) - float(f.attrs["start_strain"]),
+                 wall=float(c["stats"].attrs["wall_seconds"]) or max_wall, steps=int(c["stats"].attrs["steps"]))
+    return r
 def errors(r, ref):
     n = min(len(r["eta"]), len(ref["eta"]))
     if not r["done"] or not ref["done"] or n < 2: return math.nan, math.nan
@@ -187,15 +193,15 @@ def fit(x, y):
 for state in states:
     print(f"\n## {state}: per unit strain, each method at its largest step within {tol:g} of its own tight "
           "reference (η_r error: window mean [largest row])")
-    print("| k_n | η_r (BDF ref) | limits differ | BDF rtol | BDF wall/strain | BDF steps/strain | BDF error "
+    print("| k_n | η_r (BDF ref) | limits differ | BDF ref wall/strain | BDF rtol | BDF wall/strain | BDF steps/strain | BDF error "
           "| PC disp_max | PC wall/strain | PC steps/strain | PC error | PC / BDF |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     fits = {"bdf": ([], [], [], []), "pc": ([], [], [], [])}
     for kn in kns:
         d = f"{out}/{state}/kn{kn}"
         bref, pref = load(f"{d}/bdf-ref"), load(f"{d}/pc-ref")
         if not bref or not bref["done"]:
-            print(f"| {kn} | BDF reference did not finish | | | | | | | | | | |"); continue
+            print(f"| {kn} | BDF reference did not finish | | | | | | | | | | | |"); continue
         diff = "%.1e" % errors(pref, bref)[0] if pref and pref["done"] else "–"
         bcell, b = cell(choose(d, "bdf", rtols, bref), bref)
         pcell, p = cell(choose(d, "pc", disps, pref), pref)
@@ -203,7 +209,7 @@ for state in states:
         for key, v in (("bdf", b), ("pc", p)):
             if v and not v[2]:
                 fits[key][0].append(float(kn)); fits[key][1].append(v[0]); fits[key][2].append(v[1]); fits[key][3].append(v[3])
-        print(f"| {kn} | {bref['eta'][1:].mean():.4g} | {diff} | {bcell} {pcell} {ratio} |")
+        print(f"| {kn} | {bref['eta'][1:].mean():.4g} | {diff} | {bref['wall'] / bref['strain']:.3g} | {bcell} {pcell} {ratio} |")
     for key, name in (("bdf", "BDF"), ("pc", "predictor-corrector")):
         x, w, st, marks = fits[key]
         print(f"{name}: wall/strain ∝ k_n^{fit(x, w):.2f}, steps/strain ∝ k_n^{fit(x, st):.2f} "

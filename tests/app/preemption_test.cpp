@@ -99,6 +99,7 @@ struct Method {
 const Method kMethods[] = {
     {"bdf", {}, kStepThroughTolerance},
     {"bdf_exact_events", {"integrator.events=exact"}, kExactEventsTolerance},
+    {"bdf_contact_roots", {"integrator.events=contacts"}, kStepThroughTolerance},
     {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}, kStepThroughTolerance},
     {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"},
      kStepThroughTolerance},

@@ -1,7 +1,7 @@
 // Every checkpoint is a true restart point: a run resumed from a checkpoint (after an ordinary
 // stop there, or after a stall past it restarted with a larger limit) writes, bit for bit,
-// the rows the uninterrupted run writes after that checkpoint, for every integrator and both
-// event modes; and the stall counters start afresh at each checkpoint.
+// the rows the uninterrupted run writes after that checkpoint, for every integrator and every
+// event mode; and the stall counters start afresh at each checkpoint.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,6 +90,7 @@ const Method kMethods[] = {
     {"bdf", {}},
     {"bdf_default_solves", {"integrator.rhs_tolerance=0", "integrator.newton_tolerance=0"}},
     {"bdf_exact_events", {"integrator.events=exact"}},
+    {"bdf_contact_roots", {"integrator.events=contacts"}},
     {"bdf_dae", {"integrator.method=bdf-dae"}},
     {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}},
     {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"}},
