@@ -6,8 +6,8 @@
 # (μ = 1, k_n = 1e5, k_t = 5e4, λ_D = 0.05) from strain 0 to STRAIN: the packing time, steps
 # per unit strain, ms per step, wall per unit strain and per particle, and the share of the wall
 # in each part of the cost breakdown (stats.cost: assembly, factorization and solve of the
-# force balance, setup, factorization and solve of the Newton systems; "other" is the rest:
-# pair lists, contact forces, CVODE itself), then the peak resident memory of the run (ru_maxrss
+# force balance, setup, factorization and solve of the Newton systems; nested, not a
+# partition: the Newton solves' GMRES iterations call the resistance solves), then the peak resident memory of the run (ru_maxrss
 # of the process) and the power-law exponent of each column against n (least squares on
 # log-log). A fresh packing is not thickened (few contacts at small strain): this measures
 # the code's scaling on one protocol for every n, not the thickened state's cost.
@@ -74,15 +74,14 @@ checkpoint_interval = 1e6
     w = s["wall_seconds"]
     shares = [cost[k] / w for k in parts]
     rows.append(dict(n=n, pack=pack, steps=s["steps"] / strain, ms=1e3 * w / s["steps"], wall=w / strain,
-                     per=w / strain / n * 1e3, shares=shares, other=1 - sum(shares), rss=rss_kib / 1024,
-                     contacts=d["contacts_per_particle"] if "contacts_per_particle" in d else math.nan))
+                     per=w / strain / n * 1e3, shares=shares, rss=rss_kib / 1024))
 print(f"strain 0 to {strain:g}, BDF rtol 1e-3, Γ̇ = 1, φ = 0.56")
 print("| n | packing s | steps / strain | ms / step | wall s / strain | ms / strain / particle | "
-      "assembly | factorization | solve | Newton setup | Newton factorization | Newton solve | other | peak RSS MiB |")
-print("|---|" + "---|" * 13)
+      "assembly | R factorization | R solves | Newton setup | Newton factorization | Newton solves | peak RSS MiB |")
+print("|---|" + "---|" * 12)
 for r in rows:
     print(f"| {r['n']} | {r['pack']:.1f} | {r['steps']:.3g} | {r['ms']:.3g} | {r['wall']:.3g} | {r['per']:.3g} | "
-          + " | ".join(f"{100 * x:.0f} %" for x in r["shares"]) + f" | {100 * r['other']:.0f} % | {r['rss']:.0f} |")
+          + " | ".join(f"{100 * x:.0f} %" for x in r["shares"]) + f" | {r['rss']:.0f} |")
 if len(rows) > 1:
     x = np.log([r["n"] for r in rows])
     slope = lambda key: np.polyfit(x, np.log([r[key] for r in rows]), 1)[0]
