@@ -26,10 +26,11 @@ out=${OUT:-out/bench-scaling}
 strain=${STRAIN:-0.01}
 mkdir -p "$out"
 
-/usr/bin/python3 - "$oobleck" "$out" "${NS:-256 512 1024 2048 4096}" "$strain" "${EXTRA:-}" <<'PY'
-import json, math, resource, shlex, subprocess, sys, time
+/usr/bin/python3 - "$oobleck" "$out" "${NS:-256 512 1024 2048 4096}" "$strain" "${EXTRA:-}" "$here" <<'PY'
+import json, shlex, subprocess, sys, time
 import numpy as np
 oobleck, out, ns, strain, extra = sys.argv[1], sys.argv[2], [int(n) for n in sys.argv[3].split()], float(sys.argv[4]), shlex.split(sys.argv[5])
+here = sys.argv[6]
 parts = ["assembly_seconds", "factorization_seconds", "solve_seconds", "newton_setup_seconds",
          "newton_factorization_seconds", "newton_solve_seconds"]
 rows = []
@@ -40,32 +41,24 @@ for n in ns:
                    stdout=subprocess.DEVNULL)
     pack = time.monotonic() - t0
     case = f"{out}/n{n}.toml"
+    # bench/dst512.toml's model and integrator on this packing; atol CVODE's default, as measured.
     open(case, "w").write(f"""name = "scaling_n{n}"
+base = "{here}/dst512.toml"
 [system]
 configuration = "{cfg}"
-[flow]
-shear_rate = 1.0
-[contact]
-kn = 1e5
-kt = 5e4
-mu = 1.0
-[repulsion]
-length = 0.05
 [integrator]
-method = "bdf"
-rtol = 1e-3
+atol = 1e-8
 [run]
 strain = {strain}
 output_interval = {strain / 10}
+snapshot_interval = 1e6
 checkpoint_interval = 1e6
 """)
     # The run under a small shell that reports its own peak RSS (ru_maxrss of its one child).
     probe = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]).returncode; "
              "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, r, file=sys.stderr)")
-    t0 = time.monotonic()
     p = subprocess.run(["/usr/bin/python3", "-c", probe, oobleck, "run", case, "--out", f"{out}/n{n}", "--force",
                         "--json", "--quiet", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wall = time.monotonic() - t0
     rss_kib, rc = (int(x) for x in p.stderr.strip().splitlines()[-1].split())
     if rc != 0:
         print(f"n = {n}: exit {rc}: {p.stderr.strip()[-400:]}"); continue

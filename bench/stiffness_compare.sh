@@ -15,10 +15,12 @@
 # Then the power-law exponents of wall and steps per unit strain against k_n (least squares on
 # log-log, measured points only) and the cost ratio predictor-corrector / BDF at each k_n.
 # States (STATES, default "n96 n256"):
-#   n96:  the quickstart system (n = 96, φ = 0.56, seed 1, μ = 1, Γ̇ = 1) sheared by BDF to strain
-#         0.3 at its k_n = 5e4 (made once into OUT/n96_preshear), window N96_WINDOW (0.01);
+#   n96:  cases/quickstart.toml (n = 96, φ = 0.56, seed 1, μ = 1, Γ̇ = 1, BDF rtol 1e-3, atol 1e-6)
+#         sheared to strain 0.3 at its k_n = 5e4 (made once into OUT/n96_preshear), then its
+#         model over a window of N96_WINDOW (0.01);
 #   n256: tests/regression/data/n256_thickened.dat (the LF_DEM n = 256, φ = 0.56 file sheared to
-#         strain 0.3 at k_n = 1e5), repulsion length 0.05, atol 1e-6, window N256_WINDOW (0.002).
+#         strain 0.3 at k_n = 1e5) with bench/dst512.toml's model (μ = 1, λ_D = 0.05, BDF rtol
+#         1e-3, atol 1e-6), window N256_WINDOW (0.002).
 # The contacts keep the pre-shear's overlaps at the start; raising k_n there is the protocol of
 # issue 9 (a stiffness-sensitivity run from one state).
 #
@@ -45,42 +47,14 @@ reference_rtol=${REFERENCE_RTOL:-1e-5}
 max_wall=${MAX_WALL:-600}
 states=${STATES:-"n96 n256"}
 
-cat > "$out/n96_preshear.toml" <<TOML
-name = "n96_preshear"
-[system]
-n = 96
-phi = 0.56
-seed = 1
-[flow]
-shear_rate = 1.0
-[contact]
-kn = 5e4
-mu = 1.0
-[integrator]
-method = "bdf"
-rtol = 1e-3
-atol = 1e-6
-[run]
-strain = 0.3
-output_interval = 0.01
-checkpoint_interval = 0.1
-TOML
-state_case() {  # state: its window's case file
-  if [ "$1" = n96 ]; then cfg=$out/n96_preshear/run.h5; atol=1e-6; rep=""; w=${N96_WINDOW:-0.01}
-  else cfg=$here/../tests/regression/data/n256_thickened.dat; atol=1e-6; rep=$'[repulsion]\nlength = 0.05'; w=${N256_WINDOW:-0.002}; fi
+state_case() {  # state: its window's case file, the state's own case (model, integrator) as base
+  if [ "$1" = n96 ]; then base=$here/../cases/quickstart.toml; cfg=$out/n96_preshear/run.h5; w=${N96_WINDOW:-0.01}
+  else base=$here/dst512.toml; cfg=$here/../tests/regression/data/n256_thickened.dat; w=${N256_WINDOW:-0.002}; fi
   cat > "$out/$1.toml" <<TOML
 name = "$1"
+base = "$base"
 [system]
 configuration = "$cfg"
-[flow]
-shear_rate = 1.0
-[contact]
-mu = 1.0
-$rep
-[integrator]
-method = "bdf"
-rtol = 1e-3
-atol = $atol
 [run]
 strain = $w
 output_interval = $(/usr/bin/python3 -c "print($w / 10)")
@@ -138,7 +112,7 @@ export out oobleck max_wall rtols disp_maxes tolerance reference_rtol reference_
 
 for state in $states; do
   if [ "$state" = n96 ] && ! finished "$out/n96_preshear"; then
-    "$oobleck" run "$out/n96_preshear.toml" --out "$out/n96_preshear" --force --quiet
+    "$oobleck" run "$here/../cases/quickstart.toml" --set run.strain=0.3 --out "$out/n96_preshear" --force --quiet
   fi
   state_case "$state"
 done
@@ -176,7 +150,7 @@ def choose(d, prefix, steps, ref):  # the largest step within tolerance: (step, 
         if not r["done"]: continue
         if ref is None or not ref["done"]: return x, r, "unchecked "
         if errors(r, ref)[0] <= tol: return x, r, ""
-    first = next((load(f"{d}/{prefix}-{x}") for x in steps if load(f"{d}/{prefix}-{x}")), None)
+    first = load(f"{d}/{prefix}-{steps[0]}")
     return (steps[0], first, "out ") if first and first["done"] else None  # none within: the largest, marked
 def cell(choice, ref):
     if choice is None: return "none within tolerance | | | |", None
