@@ -53,7 +53,7 @@ ETA_R_LABEL = r"relative viscosity $\eta_r = \eta/\eta_0$"
 # the averaged window drifts by more than 3 standard errors, or the largest overlap in it tops 5 %.
 DRIFT_FLAG_SIGMAS = 3.0
 OVERLAP_FLAG_FRACTION = 0.05
-FLAGGED_LABEL = "hollow: flagged (drift > 3σ or overlap > 5 % in the window)"
+FLAGGED_LABEL = "hollow: flagged (drift > 3σ or overlap > 5 % in the window, or unsettled)"
 # Report levels (the dataset attribute `report`) whose columns are averaged into table rows.
 AVERAGED_REPORTS = ("observable", "summary")
 
@@ -510,7 +510,7 @@ def run_row(run, skip_fraction=0.5, blocks=8):
     largest_cluster is also given divided by n as largest_cluster_fraction(_err). Then, as
     `oobleck info` and sweep.csv give them: viscosity_drift_sigmas (drift_sigmas of η_r),
     max_overlap_peak (the largest max_overlap in the window) and flags ("drift", "overlap",
-    both joined by ';', or "").
+    "unsettled" (stats unsettled_slips > 0), joined by ';', or "").
     """
     p = run.parameters
     row = {
@@ -536,6 +536,8 @@ def run_row(run, skip_fraction=0.5, blocks=8):
         flags.append("drift")
     if row["max_overlap_peak"] > OVERLAP_FLAG_FRACTION:
         flags.append("overlap")
+    if run.stats.get("unsettled_slips", 0) > 0:  # exact events' re-check hit its pass cap
+        flags.append("unsettled")
     row["flags"] = ";".join(flags)
     if run.n:
         row["largest_cluster_fraction"] = row["largest_cluster"] / run.n

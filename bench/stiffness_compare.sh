@@ -73,13 +73,8 @@ run_one() {  # dir overrides...: one run under MAX_WALL (a stopped run is kept, 
   timeout "$max_wall" "$oobleck" run "$@" --out "$dir" --force --quiet 2> "$dir.err" || rc=$?
   if [ "$rc" = 124 ]; then echo stopped > "$dir.wall"; elif [ "$rc" != 0 ]; then echo "stiffness_compare: $dir exit $rc" >&2; fi
 }
-eta_error() {  # run reference: the window-mean error of η_r against the reference
-  /usr/bin/python3 - "$1/run.h5" "$2/run.h5" <<'PY'
-import sys, h5py, numpy as np
-a, b = (np.array(h5py.File(p, "r")["timeseries/viscosity"]) for p in sys.argv[1:3])
-n = min(len(a), len(b))
-print(abs(a[1:n].mean() - b[1:n].mean()) / abs(b[1:n].mean()) if n > 1 and len(a) == len(b) else "nan")
-PY
+eta_error() {  # run reference: the window-mean error of η_r against the reference (bench/window_error.py)
+  /usr/bin/python3 "$here/window_error.py" "$1/run.h5" "$2/run.h5"
 }
 passes() {  # run reference: exit 0 if both finished and the run is within TOLERANCE of it
   finished "$1" && finished "$2" &&
@@ -108,7 +103,7 @@ state_kn() {  # state kn: each method's search, its reference when needed, one r
   done
 }
 export -f run_one finished stopped eta_error passes state_kn
-export out oobleck max_wall rtols disp_maxes tolerance reference_rtol reference_disp_max
+export here out oobleck max_wall rtols disp_maxes tolerance reference_rtol reference_disp_max
 
 for state in $states; do
   if [ "$state" = n96 ] && ! finished "$out/n96_preshear"; then
@@ -118,8 +113,10 @@ for state in $states; do
 done
 for state in $states; do for kn in $kns; do echo "state_kn $state $kn"; done; done | xargs -P "$jobs" -I{} bash -c '{}'
 
-/usr/bin/python3 - "$out" "$states" "$kns" "$rtols" "$disp_maxes" "$tolerance" "$max_wall" <<'PY'
+/usr/bin/python3 - "$out" "$states" "$kns" "$rtols" "$disp_maxes" "$tolerance" "$max_wall" "$here" <<'PY'
 import math, os, sys, h5py, numpy as np
+sys.path.insert(0, sys.argv[8])
+from window_error import window_errors
 out, states, kns, rtols, disps, tol = sys.argv[1], *[a.split() for a in sys.argv[2:6]], float(sys.argv[6])
 max_wall = float(sys.argv[7])  # a stopped run whose checkpoint has no wall time: it ran this long
 def load(path):  # the run's rows, strain done, wall, steps; finished? stopped at MAX_WALL?
@@ -138,10 +135,7 @@ def load(path):  # the run's rows, strain done, wall, steps; finished? stopped a
                  wall=float(c["stats"].attrs["wall_seconds"]) or max_wall, steps=int(c["stats"].attrs["steps"]))
     return r
 def errors(r, ref):
-    n = min(len(r["eta"]), len(ref["eta"]))
-    if not r["done"] or not ref["done"] or n < 2: return math.nan, math.nan
-    a, b = r["eta"][1:n], ref["eta"][1:n]
-    return abs(a.mean() - b.mean()) / abs(b.mean()), float(np.max(np.abs(a - b) / np.abs(b)))
+    return window_errors(r["eta"], ref["eta"]) if r["done"] and ref["done"] else (math.nan, math.nan)
 def choose(d, prefix, steps, ref):  # the largest step within tolerance: (step, run, note) or None
     for x in steps:
         r = load(f"{d}/{prefix}-{x}")

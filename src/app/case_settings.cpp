@@ -27,6 +27,7 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
   s.newton_tolerance = c.integrator.newton_tolerance;
   s.stretch_atol_scale = c.integrator.stretch_atol_scale;
   s.exact_stress_jacobian = c.integrator.stress_jacobian == "exact";
+  s.slip_settle_passes = c.integrator.slip_passes;
   return s;
 }
 

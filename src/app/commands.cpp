@@ -175,7 +175,11 @@ std::string steady_checks_line(const RunStatistics& s) {
                                                 s.max_overlap_peak > kOverlapFlagFraction
                                                     ? fmt::format(" (FLAGGED: above {:g}%)", 100 * kOverlapFlagFraction)
                                                     : "");
-  return "  " + drift + overlap + "\n";
+  const std::string unsettled =
+      s.stats.unsettled_slips > 0
+          ? fmt::format("; UNSETTLED: {} sliding-contact re-checks still switching at their last pass", s.stats.unsettled_slips)
+          : "";
+  return "  " + drift + overlap + unsettled + "\n";
 }
 
 }  // namespace

@@ -27,9 +27,11 @@
 namespace oobleck {
 
 namespace {
-// Where the time went: the force balance's and the Newton system's cost counters.
-IntegratorStats solver_costs(const Suspension& p) {
+// The problem's counters: where the time went (the force balance's and the Newton system's
+// cost counters) and the exact events' unsettled re-checks.
+IntegratorStats problem_counters(const Suspension& p) {
   IntegratorStats s;
+  s.unsettled_slips = p.unsettled_slips();
   const CostBreakdown& b = p.force_balance().costs();
   const CostBreakdown& n = p.newton_costs();
   s.assembly_seconds = b.assembly;
@@ -352,7 +354,7 @@ void Simulation::note_segment_progress() {
 IntegratorStats Simulation::current_stats() const {
   IntegratorStats s = base_stats_;
   s += integrator_->stats();
-  s += solver_costs(*problem_);
+  s += problem_counters(*problem_);
   return s;
 }
 

@@ -120,6 +120,7 @@ RunStatistics run_statistics(const RunRecord& r, double skip_fraction, int block
   if (r.series.has(eta)) s.viscosity_drift_sigmas = drift_sigmas(r.series.column(eta), strain, skip_fraction, blocks);
   if (s.viscosity_drift_sigmas > kDriftFlagSigmas) s.flags = "drift";
   if (s.max_overlap_peak > kOverlapFlagFraction) s.flags += s.flags.empty() ? "overlap" : ";overlap";
+  if (s.stats.unsettled_slips > 0) s.flags += s.flags.empty() ? "unsettled" : ";unsettled";
   return s;
 }
 

@@ -293,6 +293,11 @@ const std::vector<KeySpec>& specs() {
         "integrator", "max_newton_iterations", from_to(1, 20), note(adaptive + ": Newton iterations per step attempt"),
         [](auto& p) -> auto& { return p.integrator.max_newton_iterations; }));
     t.push_back(integer(
+        "integrator", "slip_passes", from_to(1, 100),
+        "events = exact: passes of the sliding contacts' re-check after a switch (each re-solves the force "
+        "balance); one still switching at its last pass is counted (stats unsettled_slips, flag unsettled)",
+        [](auto& p) -> auto& { return p.integrator.slip_passes; }));
+    t.push_back(integer(
         "integrator", "max_steps", above(0), "per run segment",
         [](auto& p) -> auto& { return p.integrator.max_steps; }));
     t.push_back(real(

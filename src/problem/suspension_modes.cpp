@@ -61,15 +61,15 @@ void Suspension::set_modes(const std::vector<std::pair<PairId, ContactMode>>& mo
 }
 
 void Suspension::settle_slip_modes(double t, const double* y) {
-  constexpr int kMaxPasses = 8;  // each pass re-solves the force balance; a cycle would stop here
   const std::vector<double> x = absolute_positions(y);
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         const double strain = strain_of(t, y);
-        for (int pass = 0; pass < kMaxPasses; ++pass) {
+        int switches = 0;
+        for (int pass = 0; pass < settings_.slip_settle_passes; ++pass) {
           evaluate(t, y);
-          int switches = 0;
+          switches = 0;
           for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
             if (!Law::root_needs_velocities(modes_[s])) continue;
             const PairGeometry geo = slot_geometry(s, x.data(), strain);
@@ -84,6 +84,7 @@ void Suspension::settle_slip_modes(double t, const double* y) {
           if (!switches) break;
           invalidate();
         }
+        if (switches) ++unsettled_slips_;  // a cycle: the last pass's switches are not re-checked
       },
       settings_.model.law);
 }

@@ -41,7 +41,7 @@ TEST(CaseFile, unknown_key_names_file_line_and_accepted_keys) {
   const std::string integrator = parse_error(minimal_with("integrator", "metod = \"bdf\""));
   EXPECT_EQ(integrator.rfind("case.toml:8: unknown key integrator.metod", 0), 0u) << integrator;
   EXPECT_NE(integrator.find("method, rtol, atol, stretch_atol_scale, events, scheme, stress_jacobian, dt, disp_max, skin, linear_solver, newton_solver, rhs_tolerance, "
-                            "newton_tolerance, max_order, max_newton_iterations, max_steps"),
+                            "newton_tolerance, max_order, max_newton_iterations, slip_passes, max_steps"),
             std::string::npos)
       << integrator;
 
@@ -93,6 +93,8 @@ TEST(CaseFile, out_of_range_names_the_accepted_range) {
             "case.toml:8: integrator.max_order = 6 is out of range (accepted: 1 to 5)");
   EXPECT_EQ(range_of("integrator", "rtol = 0.5"),
             "case.toml:8: integrator.rtol = 0.5 is out of range (accepted: > 1e-14 and <= 0.1)");
+  EXPECT_EQ(range_of("integrator", "slip_passes = 0"),
+            "case.toml:8: integrator.slip_passes = 0 is out of range (accepted: 1 to 100)");
   EXPECT_EQ(range_of("integrator", "max_steps = 0"),
             "case.toml:8: integrator.max_steps = 0 is out of range (accepted: > 0)");
   EXPECT_EQ(range_of("run", "strain = inf"), "case.toml:8: run.strain = inf is out of range (accepted: > 0)");

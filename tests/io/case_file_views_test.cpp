@@ -85,6 +85,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "integrator.newton_tolerance",
       "integrator.max_order",
       "integrator.max_newton_iterations",
+      "integrator.slip_passes",
       "integrator.max_steps",
       "integrator.min_step",
       "integrator.stall_seconds",

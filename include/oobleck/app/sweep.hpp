@@ -55,7 +55,9 @@ struct RunStatistics {
   std::map<std::string, SteadyMean> means;           // by time-series column (steady_columns())
   double max_overlap_peak = std::numeric_limits<double>::quiet_NaN();  // over the steady part
   double viscosity_drift_sigmas = std::numeric_limits<double>::quiet_NaN();  // drift_sigmas of η_r
-  std::string flags;  // "drift", "overlap", both joined by ';', or "" (kDriftFlagSigmas, kOverlapFlagFraction)
+  // "drift", "overlap", "unsettled" (exact events: stats.unsettled_slips > 0), joined by ';', or ""
+  // (kDriftFlagSigmas, kOverlapFlagFraction)
+  std::string flags;
   IntegratorStats stats;
 };
 RunStatistics run_statistics(const RunRecord& record, double skip_fraction = 0.5, int blocks = 8);

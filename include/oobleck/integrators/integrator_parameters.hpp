@@ -26,6 +26,9 @@ struct IntegratorParameters {
   double newton_tolerance = 1e-9;  // GMRES on the Newton matrix, preconditioned by a stale factor (0: factor every setup)
   int max_order = 5;               // bdf: 1..5
   int max_newton_iterations = 4;   // bdf, bdf-dae: per step attempt, 1..20
+  // exact events: passes of the sliding contacts' re-check after a switch, 1..100 (each re-solves
+  // the force balance; one still switching at the last pass is counted: stats unsettled_slips)
+  int slip_passes = 8;
   long max_steps = 100000000;      // per run segment, > 0
   // Stall floor on the mean step over StallGuard::kWindow steps, times max(1, |strain|), > 0.
   // 1e-11: measured smallest window means 3e-5 (quickstart, bdf) and 6e-6 (predictor-corrector,

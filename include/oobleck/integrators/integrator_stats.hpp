@@ -17,6 +17,7 @@ struct IntegratorStats {
   // Where the time went (filled from the problem by the run driver; seconds).
   double assembly_seconds = 0, factorization_seconds = 0, solve_seconds = 0;
   long factorizations = 0, pcg_iterations = 0;
+  long unsettled_slips = 0;  // the problem's (Suspension::unsettled_slips)
   double newton_setup_seconds = 0, newton_factorization_seconds = 0, newton_solve_seconds = 0;
   long newton_factorizations = 0, gmres_iterations = 0;
   IntegratorStats& operator+=(const IntegratorStats& o);  // every counter of the table
@@ -61,6 +62,8 @@ inline constexpr IntegratorCounter kIntegratorCounters[] = {
      .description = "integrator re-initializations (events, rebuilds, checkpoints)"},
     {.name = "rebuilds", .count = &IntegratorStats::rebuilds,
      .description = "integrator restarts at pair-list rebuilds and checkpoints"},
+    {.name = "unsettled_slips", .count = &IntegratorStats::unsettled_slips, .in_sweep = true,
+     .description = "exact events: sliding-contact re-checks still switching at their last pass (flag \"unsettled\")"},
     {.name = "wall_seconds", .seconds = &IntegratorStats::wall_seconds, .in_sweep = true,
      .description = "wall-clock time of the integration"},
     {.name = "assembly_seconds", .seconds = &IntegratorStats::assembly_seconds, .group = CounterGroup::cost,

@@ -42,6 +42,10 @@ struct SuspensionSettings {
   // Stress control: the Newton matrix includes ∂γ̇/∂y and ∂f/∂γ (a rank-two Woodbury update,
   // suspension_stress_newton.cpp); false (the default: bench/stress_jacobian.sh) freezes γ̇ at the setup's value.
   bool exact_stress_jacobian = false;
+  // Exact events: passes of the sliding contacts' re-check after a switch (each re-solves the
+  // force balance); a re-check still switching at the last pass is counted (unsettled_slips()).
+  // 8: measured enough on thickened states (tests/integrators/slip_settle_test.cpp).
+  int slip_settle_passes = 8;
 };
 
 // Everything measured at one state.
@@ -126,6 +130,9 @@ class Suspension final : public OdeProblem {
   const CostBreakdown& newton_costs() const { return newton_.costs(); }
   const NewtonSystem& newton_system() const { return newton_; }  // benchmarks
   long rebuilds() const { return rebuilds_; }
+  // Exact events: re-checks of the sliding contacts that were still switching at their last
+  // pass (settings.slip_settle_passes), so a contact may be held against the sign of its root.
+  long unsettled_slips() const { return unsettled_slips_; }
   const std::vector<ContactMode>& modes() const { return modes_; }
   // Held contact modes by pair id (exact events: every touching pair; step-through: the
   // stick/slip held over the step just taken), and their restoration after a resume.
@@ -211,6 +218,7 @@ class Suspension final : public OdeProblem {
   double lfdem_predictor_shear_rate_ = 1, lfdem_slip_speed_ = 0;
   std::size_t last_signature_ = 0;
   long rebuilds_ = 0;
+  long unsettled_slips_ = 0;
   std::vector<double> positions_scratch_;
   // The last DAE residual point (refreshes of the DAE Newton matrix re-linearize there).
   bool held_ = false;
