@@ -139,7 +139,7 @@ def plot_network(run, snapshot_index=-1):
 def plot_clusters(runs, rows, skip_fraction=0.5, blocks=8):
     """n_cc/n vs strain for every run (one colour per run, line style: μ), and, with two or
     more runs, the steady mean vs Γ̇ in a second panel, one colour per (φ, μ, k_n) group,
-    flagged runs (drift, overlap) as hollow markers."""
+    flagged runs (drift, overlap, unsettled) as hollow markers."""
     many = len(rows) >= 2
     fig, axes = plt.subplots(1, 2 if many else 1, figsize=(12 if many else 6.5, 4.5),
                              squeeze=False)

@@ -13,7 +13,8 @@ What it shows
     in Γ̇; a stress-controlled run that ended `jammed` is a cross at its last Γ̇.
     Hollow markers are runs flagged as `oobleck info` and sweep.csv flag them: η_r drifts
     between the halves of the averaged window by more than 3 standard errors, or the largest
-    overlap in the window exceeds 5 % of the mean radius; their means are not steady values.
+    overlap in the window exceeds 5 % of the mean radius, or exact events left a sliding re-check
+    unsettled (stats unsettled_slips); their means are not steady (or not converged) values.
 
 How to run
     /usr/bin/python3 analysis/flow_curve.py out/ --out figures/flow_curve
@@ -41,7 +42,7 @@ from oobleck_analysis import plt
 
 
 def draw_points(ax, x, y, flagged, colour):
-    """Filled markers for steady runs, hollow ones for runs flagged for drift or overlap."""
+    """Filled markers for steady runs, hollow ones for runs flagged (drift, overlap or unsettled)."""
     for mask, face in ((~flagged, colour), (flagged, "none")):
         if mask.any():
             ax.plot(x[mask], y[mask], linestyle="none", marker="o", markersize=5, color=colour,

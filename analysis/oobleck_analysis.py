@@ -335,7 +335,7 @@ def averaging_window_text(skip_fraction=0.5, blocks=8):
 
 
 def is_flagged(row):
-    """True when a table row (run_row) carries the drift or overlap flag."""
+    """True when a table row (run_row) carries a flag (drift, overlap or unsettled)."""
     return bool(row.get("flags"))
 
 

@@ -13,7 +13,7 @@ What it shows
     diamond, and the lowest DST interval of each φ is joined across φ into the DST line
     (red dashed). One panel per friction coefficient μ. With --axis stress the vertical
     axis is σ̃ = η_r Γ̇ instead. Hollow rings (in the colour of η_r) are runs flagged as
-    `oobleck info` and sweep.csv flag them (drift > 3σ or overlap > 5 % in the averaged window).
+    `oobleck info` and sweep.csv flag them (drift > 3σ or overlap > 5 % in the averaged window, or unsettled exact events).
 
 How to run
     /usr/bin/python3 analysis/phase_diagram.py out/ --out figures/phase_diagram

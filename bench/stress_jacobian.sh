@@ -11,9 +11,9 @@
 #               (tests/integrators/flow_control_test.cpp's stress case; contacts carry the stress);
 #   repulsive48: n = 48, φ = 0.5, seed 3, σ̃ = 0.01, k_n = 1e3, μ = 1, time 2
 #               (repulsion-dominated, tests/app/stress_control_time_test.cpp);
-#   scurve256:  cases/prl2013/s_curve_base.toml at σ̃ = 10 from tests/regression/data/n256_thickened.dat
-#               (LF_DEM's n = 256, φ = 0.56 file sheared to strain 0.3 at Γ̇ = 1), strain 0.01:
-#               the thickened branch of the S-curve.
+#   scurve256:  cases/prl2013/s_curve_base.toml's model at σ̃ = 10 with k_n = 1e5 and relaxation
+#               time 1e-3 (per σ̃) from tests/regression/data/n256_thickened.dat (LF_DEM's n = 256,
+#               φ = 0.56 file sheared to strain 0.3 at Γ̇ = 1), strain 0.01: a thickened stress point.
 #
 # Usage: bench/stress_jacobian.sh [BUILD_DIR]
 #   Environment: CASES (default "contacts48 repulsive48 scurve256"), OUT (default
@@ -72,6 +72,9 @@ base = "$here/../cases/prl2013/s_curve_base.toml"
 configuration = "$here/../tests/regression/data/n256_thickened.dat"
 [flow]
 stress = 10
+[contact]
+kn = 1e5                 # the model bench/README.md's numbers were measured with (the S-curve
+relaxation_time = 1e-3   # cases now set kn = 5e4/σ̃ and T·σ̃ per point)
 [run]
 strain = 0.01
 time = 1e6

@@ -84,7 +84,7 @@ void Suspension::settle_slip_modes(double t, const double* y) {
           if (!switches) break;
           invalidate();
         }
-        if (switches) ++unsettled_slips_;  // a cycle: the last pass's switches are not re-checked
+        if (switches) ++unsettled_slips_;  // the last pass's switches are not re-checked (possibly a cycle)
       },
       settings_.model.law);
 }

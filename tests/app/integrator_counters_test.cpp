@@ -46,7 +46,7 @@ TEST(IntegratorCounters, names_are_unique_and_the_interface_names_are_solver_cou
   for (const IntegratorCounter& c : kIntegratorCounters) EXPECT_TRUE(names.insert(c.name).second) << c.name;
   // docs/interface.md: the --json "stats" object.
   for (const char* name : {"steps", "rhs_evals", "newton_iters", "error_test_fails", "nonlinear_fails",
-                           "linear_setups", "events", "reinits", "wall_seconds"}) {
+                           "linear_setups", "events", "reinits", "rebuilds", "unsettled_slips", "wall_seconds"}) {
     const IntegratorCounter* c = find_counter(name);
     ASSERT_NE(c, nullptr) << name;
     EXPECT_EQ(c->group, CounterGroup::solver) << name;

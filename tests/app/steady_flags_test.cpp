@@ -1,6 +1,7 @@
 // The steadiness and overlap checks of a run: η_r's drift between the halves of the averaged
 // window in combined standard errors (flagged above 3σ) and a max overlap above 5 % of the mean
-// radius, in run_statistics, sweep.csv and `oobleck info`.
+// radius, in run_statistics, sweep.csv and `oobleck info`; and exact events' unsettled re-checks
+// (stats unsettled_slips > 0), there and in analysis/oobleck_analysis.py.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,4 +86,22 @@ TEST(SteadyFlags, a_drifting_overlapping_run_is_flagged_in_sweep_csv_and_info) {
   const CsvTable calm = sweep_table({RunPoint{"run", {}, {}}}, dir / "out");
   EXPECT_EQ(calm.cell(0, "flags"), "");
   EXPECT_LT(std::stod(calm.cell(0, "viscosity_drift_sigmas")), kDriftFlagSigmas);
+
+  // Steady, but exact events left sliding re-checks unsettled: flagged everywhere, Python too.
+  RunRecord r = read_run_file(run / "run.h5");
+  r.stats.unsettled_slips = 3;
+  write_run_file(run / "run.h5", r);
+  EXPECT_EQ(sweep_table({RunPoint{"run", {}, {}}}, dir / "out").cell(0, "flags"), "unsettled");
+  ASSERT_EQ(std::system((std::string(OOBLECK_BINARY) + " info " + (run / "run.h5").string() + " > " + out).c_str()), 0);
+  EXPECT_NE(oobleck::testing::read_text(out).find("UNSETTLED: 3 sliding-contact re-checks"), std::string::npos)
+      << oobleck::testing::read_text(out);
+  ASSERT_EQ(
+      std::system((std::string(OOBLECK_BINARY) + " info --json " + (run / "run.h5").string() + " > " + out).c_str()),
+      0);
+  EXPECT_EQ(nlohmann::json::parse(oobleck::testing::read_text(out)).at("checks").at("flags"), "unsettled");
+  const std::string python = "cd " + (oobleck::testing::source_dir() / "analysis").string() +
+                             " && /usr/bin/python3 -c 'import sys, oobleck_analysis as oa; "
+                             "sys.exit(oa.run_row(oa.open_run(sys.argv[1]))[\"flags\"] != \"unsettled\")' " +
+                             (run / "run.h5").string();
+  EXPECT_EQ(std::system(python.c_str()), 0) << python;
 }

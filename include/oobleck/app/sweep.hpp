@@ -55,7 +55,8 @@ struct RunStatistics {
   std::map<std::string, SteadyMean> means;           // by time-series column (steady_columns())
   double max_overlap_peak = std::numeric_limits<double>::quiet_NaN();  // over the steady part
   double viscosity_drift_sigmas = std::numeric_limits<double>::quiet_NaN();  // drift_sigmas of η_r
-  // "drift", "overlap", "unsettled" (exact events: stats.unsettled_slips > 0), joined by ';', or ""
+  // "drift", "overlap" (both over the averaged window), "unsettled" (exact events: stats.unsettled_slips
+  // > 0 over the whole run), joined by ';', or ""
   // (kDriftFlagSigmas, kOverlapFlagFraction)
   std::string flags;
   IntegratorStats stats;

@@ -44,7 +44,7 @@ struct SuspensionSettings {
   bool exact_stress_jacobian = false;
   // Exact events: passes of the sliding contacts' re-check after a switch (each re-solves the
   // force balance); a re-check still switching at the last pass is counted (unsettled_slips()).
-  // 8: measured enough on thickened states (tests/integrators/slip_settle_test.cpp).
+  // 8: settled every re-check on the one state measured (tests/integrators/slip_settle_test.cpp).
   int slip_settle_passes = 8;
 };
 
