@@ -62,11 +62,16 @@ wait "$reference"
 out=slurm-out/slurm/${job}_0.out
 cat "$out"
 grep -q "requeueing ${job}_0" "$out" || fail "the task did not requeue itself"
-grep -q "resume" slurm-out/$run/log.txt || fail "the requeued task did not resume the run"
 checkpoint=$(sed -n 's/.*checkpointed at strain \([0-9.eE+-]*\).*/\1/p' slurm-out/$run/log.txt | head -n 1)
 # Slurm may send the time limit's signal up to a minute early: before the run's first checkpoint
-# (the task then starts it again from the beginning, which must repeat the same rows too).
-if [ -z "$checkpoint" ] && grep -q "no checkpoint written" slurm-out/$run/log.txt; then checkpoint=0; fi
+# (seen: 0.1 s into the run). The requeued task then has nothing to resume and starts the run
+# again from the beginning, which must repeat the same rows too.
+if [ -z "$checkpoint" ] && grep -q "no checkpoint written" slurm-out/$run/log.txt; then
+  [ "$(grep -c "$run: start" "$out")" -ge 2 ] || fail "the requeued task did not start the run again"
+  checkpoint=0
+else
+  grep -q "resume" slurm-out/$run/log.txt || fail "the requeued task did not resume the run"
+fi
 [ -n "$checkpoint" ] || fail "no 'checkpointed at strain' in the run's log"
 /usr/bin/python3 "$here/compare_series.py" slurm-out/$run/run.h5 ref-out/$run/run.h5 "$checkpoint" 0.1 "$analysis"
 [ -f slurm-out/sweep.csv ] || fail "the resumed task, the last, wrote no sweep.csv"
