@@ -7,7 +7,8 @@ SuspensionSettings settings_from_case(const CaseParameters& c) {
   s.model.lubrication = {parse_lubrication_model(c.hydrodynamics.lubrication), c.hydrodynamics.regularization,
                          c.hydrodynamics.max_gap, c.hydrodynamics.cutoff_width, c.contact.dashpot_onset};
   s.model.stokes_drag = c.hydrodynamics.stokes_drag;
-  s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time};
+  s.model.contact = {c.contact.kn, c.contact.tangential_stiffness(), c.contact.mu, c.contact.relaxation_time,
+                     c.contact.sliding == "cone"};
   s.model.law = make_contact_law(c.contact.law, c.contact.law_values);
   s.reference_rate = c.flow.reference_rate();
   // F_R* in hydrodynamic units at the reference rate: 6πη0 a1² γ̇_ref = Γ̇_ref F_R*.

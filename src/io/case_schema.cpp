@@ -204,7 +204,7 @@ const std::vector<KeySpec>& specs() {
     std::vector<std::string_view> law_names;
     for (const ContactLawInfo& law : contact_laws()) law_names.push_back(law.name);
     t.push_back(choice(
-        "contact", "law", law_names, "contacts/contact_laws.hpp; the keys below kn..dashpot_onset are every law's",
+        "contact", "law", law_names, "contacts/contact_laws.hpp; the keys below kn..sliding are every law's",
         [](auto& p) -> auto& { return p.contact.law; }));
     t.push_back(real(
         "contact", "kn", above(0), "hydrodynamic units at the reference rate",
@@ -223,6 +223,11 @@ const std::vector<KeySpec>& specs() {
         "contact", "dashpot_onset", from_to(0, 0.1),
         "overlap (reduced gap) over which the squeeze passes from lubrication to the dashpot; 0: at h = 0",
         [](auto& p) -> auto& { return p.contact.dashpot_onset; }));
+    t.push_back(choice(
+        "contact", "sliding", {"cone", "relaxed"},
+        "cone: a sliding stretch stays on the Coulomb cone (the fixed steps' limit); relaxed: it relaxes onto the "
+        "cone over relaxation_time (a viscoplastic regularization, a different model: docs/model.md)",
+        [](auto& p) -> auto& { return p.contact.sliding; }));
     for (const ContactLawInfo& law : contact_laws())
       for (const LawKey& k : law.keys) t.push_back(law_key(law, k));
     t.push_back(real(

@@ -71,15 +71,19 @@ void Suspension::settle_slip_modes(double t, const double* y) {
           evaluate(t, y);
           switches = 0;
           for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
-            if (!Law::root_needs_velocities(modes_[s])) continue;
+            const ContactParameters& contact = settings_.model.contact;
+            if (!Law::root_needs_velocities(modes_[s], contact)) continue;
             const PairGeometry geo = slot_geometry(s, x.data(), strain);
-            const double g = law.friction_root(geo, y + layout_.history(s), modes_[s], balance_.pair_velocity(s, velocity_),
-                                               shear_rate_, settings_.model.contact);
-            if (!(g > 0)) continue;
-            std::array<double, kMaxContactHistory> h{};  // slip → stick leaves the history as it is
+            const double g = law.friction_root(geo, y + layout_.history(s), modes_[s],
+                                               balance_.pair_velocity(s, velocity_), shear_rate_, contact);
+            const int sign = g > 0 ? 1 : (g < 0 ? -1 : 0);
+            // Switching leaves the state as it is (a stretch starting to slide is on the cone
+            // to the integration error, and a sliding force is capped whatever its norm).
+            std::array<double, kMaxContactHistory> h{};
             std::copy(y + layout_.history(s), y + layout_.history(s) + layout_.history_size(), h.begin());
-            modes_[s] = law.after_root(geo, h.data(), modes_[s], 0, 1, settings_.model.contact);
-            ++switches;
+            const ContactMode after = law.after_root(geo, h.data(), modes_[s], 0, sign, contact);
+            switches += after != modes_[s];
+            modes_[s] = after;
           }
           if (!switches) break;
           invalidate();
@@ -162,7 +166,7 @@ void Suspension::roots(double t, const double* y, double* g) {
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         bool need_velocities = false;
-        for (auto m : modes_) need_velocities |= Law::root_needs_velocities(m);
+        for (auto m : modes_) need_velocities |= Law::root_needs_velocities(m, settings_.model.contact);
         if (need_velocities) evaluate(t, y);
         const std::vector<double> x = absolute_positions(y);
         for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
@@ -170,8 +174,8 @@ void Suspension::roots(double t, const double* y, double* g) {
           // The gap root with its hysteresis (kEventHysteresis, contacts/contact_law.hpp).
           g[2 * s] = geo.gap / geo.mean_radius() +
                      (modes_[s] == ContactMode::separated ? kEventHysteresis : -kEventHysteresis);
-          const Vec12T<double> v =
-              Law::root_needs_velocities(modes_[s]) ? balance_.pair_velocity(s, velocity_) : Vec12T<double>::Zero();
+          const bool moving = Law::root_needs_velocities(modes_[s], settings_.model.contact);
+          const Vec12T<double> v = moving ? balance_.pair_velocity(s, velocity_) : Vec12T<double>::Zero();
           g[2 * s + 1] =
               modes_[s] == ContactMode::separated
                   ? 1.0

@@ -1,5 +1,6 @@
 // One model for every event mode on a many-body frictional state: BDF step-through (and
-// step-through with contact roots) minus exact events must shrink as rtol tightens (issue 13).
+// step-through with contact roots) minus exact events must shrink as rtol tightens (issue 13),
+// and exact events and LF_DEM's fixed step converge to one limit (issue 24).
 // On a thickened packing (n = 64, φ = 0.58, Z ≈ 4). With the squeeze resistance handed over
 // smoothly at contact onset (`contact.dashpot_onset` = 0.01) plain step-through converges; with
 // LF_DEM's jump there (0) it places each contact start and end up to a step late at the wrong
@@ -71,6 +72,12 @@ std::vector<double> viscosity(const std::filesystem::path& window, double dashpo
   return run.record().series.column("viscosity");
 }
 
+std::vector<double> viscosity_with(const std::filesystem::path& window, const std::vector<std::string>& overrides) {
+  Simulation run(load_case(window, overrides), oobleck::testing::in_memory());
+  EXPECT_EQ(run.run(), 0);
+  return run.record().series.column("viscosity");
+}
+
 double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) d = std::max(d, std::abs(a[k] - b[k]) / std::abs(b[k]));
@@ -99,11 +106,12 @@ class PhysicsEventModes : public ::testing::Test {
 
 TEST_F(PhysicsEventModes, step_through_minus_exact_events_shrinks_with_rtol_on_a_thickened_packing) {
   const std::vector<double> exact = viscosity(window(), 0.01, "exact", 1e-8);
-  // Measured on bench/contact_onset.sh's state: 4.0e-5 at rtol 1e-4, 8.7e-6 at 1e-6 (2.0e-4 and
-  // 1.2e-4 with dashpot_onset = 0).
-  const double loose = max_relative_difference(viscosity(window(), 0.01, "step-through", 1e-4), exact);
+  // Measured on this state (the cone model): 7.2e-5 at rtol 1e-3, 1.7e-5 at 1e-4, 4.2e-6 at 1e-6,
+  // then 3-5e-6 down to 1e-8 (the reference itself is 1.6e-6 from exact events at 1e-9). With the
+  // relaxed model: 4.0e-5 at 1e-4, 8.7e-6 at 1e-6 (2.0e-4 and 1.2e-4 with dashpot_onset = 0).
+  const double loose = max_relative_difference(viscosity(window(), 0.01, "step-through", 1e-3), exact);
   const double tight = max_relative_difference(viscosity(window(), 0.01, "step-through", 1e-6), exact);
-  EXPECT_LT(tight, 0.3 * loose) << fmt::format("max |Δη_r|/η_r {:.3g} at rtol 1e-4, {:.3g} at 1e-6", loose, tight);
+  EXPECT_LT(tight, 0.3 * loose) << fmt::format("max |Δη_r|/η_r {:.3g} at rtol 1e-3, {:.3g} at 1e-6", loose, tight);
   EXPECT_LT(tight, 5e-5);
 }
 
@@ -116,4 +124,20 @@ TEST_F(PhysicsEventModes, contact_roots_minus_exact_events_shrinks_with_rtol_at_
   const double tight = max_relative_difference(viscosity(window(), 0, "contacts", 1e-5), exact);
   EXPECT_LT(tight, 0.3 * loose) << fmt::format("max |Δη_r|/η_r {:.3g} at rtol 1e-4, {:.3g} at 1e-5", loose, tight);
   EXPECT_LT(tight, 1e-5);
+}
+
+// One model, one limit (docs/model.md): exact events' tight run and LF_DEM's own fixed step at a
+// fine disp_max converge to the same η_r on this state; the relaxed sliding model, whose stretch
+// lags a moving cone by t_n, converges elsewhere. Measured (window 0.02): cone 3.8e-6 largest row
+// and 9.5e-7 in the mean; relaxed 4.8e-4 and 1.7e-5.
+TEST_F(PhysicsEventModes, exact_events_and_the_lfdem_fixed_step_share_one_limit_and_the_relaxed_model_does_not) {
+  const std::vector<std::string> exact = {"integrator.events=exact", "integrator.rtol=1e-7", "integrator.atol=1e-10"};
+  const std::vector<double> fixed_step = viscosity_with(
+      window(), {"integrator.method=predictor-corrector", "integrator.scheme=lfdem", "integrator.disp_max=1e-5"});
+  const double cone = max_relative_difference(viscosity_with(window(), exact), fixed_step);
+  std::vector<std::string> relaxed_exact = exact;
+  relaxed_exact.push_back("contact.sliding=relaxed");
+  const double relaxed = max_relative_difference(viscosity_with(window(), relaxed_exact), fixed_step);
+  EXPECT_LT(cone, 2e-5) << fmt::format("cone {:.3g}, relaxed {:.3g}", cone, relaxed);
+  EXPECT_GT(relaxed, 10 * cone) << fmt::format("cone {:.3g}, relaxed {:.3g}", cone, relaxed);
 }

@@ -69,7 +69,7 @@ TEST(CaseFile, flatten_lists_every_key_in_stable_order) {
       "contact.kt",
       "contact.mu",
       "contact.relaxation_time",
-      "contact.dashpot_onset",
+      "contact.dashpot_onset", "contact.sliding",
       "repulsion.length",
       "integrator.method",
       "integrator.rtol",

@@ -49,6 +49,10 @@ struct ContactParameters {
   double kt = 5e3;                // tangential stiffness: F_t = k_t ā ξ_t
   double mu = 1.0;                // Coulomb friction coefficient
   double relaxation_time = 1e-3;  // t_n: normal dashpot ζ_n = k_n ā t_n (strain units)
+  // How a sliding stretch keeps to the cone (contact.sliding): true, "cone", it moves with the
+  // cone (the sweeping process, the fixed steps' limit: docs/model.md); false, "relaxed", it
+  // relaxes onto it over t_n (a viscoplastic regularization: a different model, oobleck ≤ 0.x).
+  bool track_cone = true;
   double dashpot(double mean_radius) const { return kn * mean_radius * relaxation_time; }
   // Largest tangential stretch that sticks at this gap: μ F_n / (k_t ā).
   template <class T>
@@ -58,6 +62,13 @@ struct ContactParameters {
   // The Coulomb test: a tangential stretch of this norm at this gap is on or
   // beyond the cone, so the contact slides (|F_t| = k_t ā |ξ_t| ≥ μ F_n). Zero stretch sticks.
   bool on_cone(double tangential_stretch, double gap) const { return on_cap(tangential_stretch, cone(gap)); }
+  // dr/dt of the cone's radius: the gap h changes at n·(dr/dt), the relative velocity of j
+  // with respect to i. Zero for the relaxed model (its stretch does not follow the cone).
+  template <class T>
+  T cone_rate(const Vec3T<T>& normal, const Vec3T<T>& relative_velocity) const {
+    if (!track_cone || kt == 0) return T(0) * normal.x();  // k_t = 0: no tangential spring, nothing slides
+    return -mu * kn / kt * normal.dot(relative_velocity);
+  }
 };
 
 // One case key a law owns (section [contact]): its accepted interval and default.

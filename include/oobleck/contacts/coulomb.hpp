@@ -55,9 +55,11 @@ Vec3T<T> raw_stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, co
   return slip - n * n.dot(slip) - n * stretch.dot(normal_turn);
 }
 
-// Rate of the tangential stretch of a touching pair. While sliding, the outward part is
-// removed and any excess over the cone relaxes onto it in t_n, so the state stays
-// continuous (no jumps) and the stretch tracks the cone.
+// Rate of the tangential stretch of a touching pair. While sliding (the sweeping process,
+// docs/model.md), the stretch moves with the cone: its radial rate is the cone's ṙ, and the
+// slip rate λ = ξ̂·ξ̇_raw − ṙ ≥ 0 is removed. Any excess over the cone (integration drift, a
+// stuck step that overshot) relaxes onto it in t_n; on the cone that term is zero. The relaxed
+// model (track_cone false) has ṙ = 0: the stretch lags the cone by t_n.
 template <class T>
 Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const Vec3T<T>& relative_velocity,
                       const Vec3T<T>& surface_rotation, const ContactParameters& p,
@@ -69,11 +71,25 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
   const Vec3T<T> ts = stretch - n * n.dot(stretch);
   const T ts_norm = sqrt(ts.squaredNorm());
   T cone = p.cone(g.gap);
-  if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;  // a held contact opened within the step: no negative cone
+  T cone_speed = p.cone_rate<T>(n, relative_velocity);
+  if (held_open(mode, value_of(g.gap))) {  // a held contact opened within the step: no negative cone
+    cone = 0.0 * g.gap;
+    cone_speed = 0.0 * g.gap;
+  }
+  if (p.track_cone && value_of(cone) <= 0) {  // exact events: opening, h in (0, εā]: the cone is closed
+    cone = 0.0 * g.gap;
+    cone_speed = 0.0 * g.gap;
+  }
   if (held_sliding(mode) ? value_of(ts_norm) > 0 : p.on_cone(value_of(ts_norm), value_of(g.gap))) {
     const Vec3T<T> dir = ts / ts_norm;
     const T outward = rate.dot(dir);
-    if (held_sliding(mode) || value_of(outward) > 0) rate -= outward * dir;
+    // Held sliding: on the cone whatever λ's sign (the step end re-decides); automatic: only while λ > 0.
+    if (held_sliding(mode) || value_of(outward) > value_of(cone_speed)) {
+      rate -= outward * dir;
+      // ṙ ξ̂ on the cone, written ṙ ξ_t / max(|ξ_t|, r): smooth through ξ_t = 0, where a cone
+      // closing at separation brings the stretch (ṙ ξ̂ flipped with ξ̂ there, and BDF stalled).
+      if (value_of(cone) > 0) rate += cone_speed / (value_of(ts_norm) > value_of(cone) ? ts_norm : cone) * ts;
+    }
     rate -= (ts_norm - cone) / p.relaxation_time * dir;
   }
   return rate;
@@ -103,7 +119,7 @@ ContactMode coulomb_held_mode(const PairGeometry& g, const double* stretch, Cont
 // Exact events: the mode read off the state (start of a run or segment).
 ContactMode coulomb_mode_from_state(const PairGeometry& g, const double* stretch, const ContactParameters& p);
 // Exact events: the friction root (a sign change is a stick ↔ slip switch); `velocity`
-// is needed in `slip` only (root_needs_velocities).
+// is needed in `slip`, and in `stick` for the cone model (root_needs_velocities).
 double coulomb_friction_root(const PairGeometry& g, const double* stretch, ContactMode mode,
                              const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p);
 // Exact events: the mode after located roots (signs of the gap and friction roots),
@@ -123,7 +139,9 @@ struct CoulombStickSlip {
   ContactMode mode_from_state(const PairGeometry& g, const double* history, const ContactParameters& p) const {
     return coulomb_mode_from_state(g, history, p);
   }
-  static bool root_needs_velocities(ContactMode mode) { return mode == ContactMode::slip; }
+  static bool root_needs_velocities(ContactMode mode, const ContactParameters& p) {
+    return mode == ContactMode::slip || (p.track_cone && mode == ContactMode::stick);
+  }
   double friction_root(const PairGeometry& g, const double* history, ContactMode mode,
                        const PairVelocityT<double>& velocity, double shear_rate, const ContactParameters& p) const {
     return coulomb_friction_root(g, history, mode, velocity, shear_rate, p);

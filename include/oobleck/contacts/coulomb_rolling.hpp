@@ -9,7 +9,7 @@
 // for unequal radii LF_DEM's pair does not balance (T_i + T_j = (a_i − a_j) n × F_r),
 // while 2 a_ij, the arm of v_r, balances torque and makes the torques' power −F_r·v_r
 // (the spring's energy rate with the sign of a reaction). The cap is read off ζ at every
-// evaluation (no held rolling mode, no rolling event); ζ relaxes onto it in t_n.
+// evaluation (no held rolling mode, no rolling event); on the cap ζ moves with it.
 #pragma once
 
 #include <algorithm>
@@ -100,12 +100,21 @@ class CoulombRollingLaw : public CoulombStickSlip<6> {
     const Vec3T<T> zt = zeta - n * n.dot(zeta);
     const T zt_norm = sqrt(zt.squaredNorm());
     T cone = rolling_cone(g.gap, p);
+    // The cap moves with F_n as the sliding cone does (none for the relaxed model).
+    T cone_speed = (p.track_cone && kr > 0) ? T(-mu_r * p.kn / kr * n.dot(relative)) : T(0.0 * g.gap);
     // A held contact opened within the step: no negative cap.
-    if (held_open(mode, value_of(g.gap))) cone = 0.0 * g.gap;
-    if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: no outward growth
+    if (held_open(mode, value_of(g.gap)) || (p.track_cone && value_of(cone) <= 0)) {
+      cone = 0.0 * g.gap;
+      cone_speed = 0.0 * g.gap;
+    }
+    if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: it grows no faster than the cap
       const Vec3T<T> dir = zt / zt_norm;
       const T outward = rolling.dot(dir);
-      if (value_of(outward) > 0) rolling -= outward * dir;
+      if (value_of(outward) > value_of(cone_speed)) {
+        rolling -= outward * dir;
+        // ṙ_r ζ̂ as ṙ_r ζ_t / max(|ζ_t|, r_r), smooth through ζ_t = 0 (coulomb.hpp's stretch_rate).
+        if (value_of(cone) > 0) rolling += cone_speed / (value_of(zt_norm) > value_of(cone) ? zt_norm : cone) * zt;
+      }
       rolling -= (zt_norm - cone) / p.relaxation_time * dir;
     }
     r.template tail<3>() = rolling;

@@ -47,6 +47,7 @@ struct ContactCaseParameters {
   double mu = 1.0;                // ≥ 0
   double relaxation_time = 1e-3;  // normal dashpot, strain units at the reference rate, > 0
   double dashpot_onset = 0.0;     // overlap (reduced gap) over which lubrication hands over to the dashpot; 0: at h = 0
+  std::string sliding = "cone";   // cone: a sliding stretch moves with the cone; relaxed: relaxes onto it over t_n
   double tangential_stiffness() const { return kt.value_or(0.5 * kn); }
 };
 
