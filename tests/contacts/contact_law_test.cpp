@@ -1,6 +1,8 @@
 // Contact springs, the Coulomb cap, torques and the stretch rate of the contact law.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "oobleck/contacts/coulomb.hpp"
 
 using namespace oobleck;
@@ -90,6 +92,13 @@ TEST(ContactLaw, projection_puts_the_stretch_on_the_cone_and_drops_it_out_of_con
   EXPECT_EQ(project_stretch(apart, Vec3(0, 1, 0), p).norm(), 0.0);
 }
 
-TEST(ContactLaw, dashpot_coefficient_is_kn_mean_radius_relaxation_time) {
-  EXPECT_NEAR(params().dashpot(1.2), 1e4 * 1.2 * 1e-3, 1e-12);
+TEST(ContactLaw, dashpot_coefficient_is_lfdems_squeeze_geometry_times_4_kn_relaxation_time) {
+  // Equal spheres: k_n a t_n. Radii 1 and 1.4: 4 k_n t_n a_i g1(λ), g1 = 2λ²/(1+λ)³ (X^A's leading
+  // term, Jeffrey & Onishi 1984), = 8 k_n t_n a_i² a_j²/(a_i+a_j)³ = 1.1343 k_n t_n (LF_DEM's).
+  EXPECT_NEAR(params().dashpot(1.0, 1.0), 1e4 * 1.0 * 1e-3, 1e-12);
+  EXPECT_NEAR(params().dashpot(1.4, 1.4), 1e4 * 1.4 * 1e-3, 1e-12);
+  const double lambda = 1.4, g1 = 2 * lambda * lambda / std::pow(1 + lambda, 3);
+  EXPECT_NEAR(params().dashpot(1.0, 1.4), 4 * 1e4 * 1e-3 * 1.0 * g1, 1e-12);
+  EXPECT_NEAR(params().dashpot(1.4, 1.0), params().dashpot(1.0, 1.4), 1e-12);
+  EXPECT_NEAR(params().dashpot(1.0, 1.4), 1e4 * 1e-3 * 1.1342593, 1e-6);
 }

@@ -128,10 +128,11 @@ TEST_F(PhysicsEventModes, contact_roots_minus_exact_events_shrinks_with_rtol_at_
 
 // One model, one limit (docs/model.md): exact events' tight run and LF_DEM's own fixed step at a
 // fine disp_max converge to the same η_r on this state; the relaxed sliding model, whose stretch
-// lags a moving cone by t_n, converges elsewhere. Measured (window 0.02): cone 3.8e-6 largest row
-// and 9.5e-7 in the mean; relaxed 4.8e-4 and 1.7e-5.
+// lags a moving cone by t_n, converges elsewhere. Measured on the CLI's pre-shear of this state
+// (window 0.02, largest row): exact events at rtol 1e-7 2.1e-5, at 1e-8 2.9e-6 (the fixed step at
+// disp_max 3e-6 is 1.0e-6 from 1e-5); relaxed, 4.8e-4 (before LF_DEM's dashpot).
 TEST_F(PhysicsEventModes, exact_events_and_the_lfdem_fixed_step_share_one_limit_and_the_relaxed_model_does_not) {
-  const std::vector<std::string> exact = {"integrator.events=exact", "integrator.rtol=1e-7", "integrator.atol=1e-10"};
+  const std::vector<std::string> exact = {"integrator.events=exact", "integrator.rtol=1e-8", "integrator.atol=1e-11"};
   const std::vector<double> fixed_step = viscosity_with(
       window(), {"integrator.method=predictor-corrector", "integrator.scheme=lfdem", "integrator.disp_max=1e-5"});
   const double cone = max_relative_difference(viscosity_with(window(), exact), fixed_step);

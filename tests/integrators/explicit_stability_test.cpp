@@ -44,8 +44,10 @@ TEST(StiffestContact, a_stuck_pair_is_limited_by_its_tangential_spring_against_t
 }
 
 TEST(StiffestContact, without_a_tangential_spring_the_normal_spring_against_dashpot_and_drags_limits_by_hand) {
-  // k_n ā δ = (ζ_n + a_red) dδ/dt relaxed: τ = t_n + a_red/(k_n ā) (model.md's isolated-pair time).
-  const double time = 1e-3 + kReducedRadius / (1e4 * kMeanRadius);
+  // k_n ā δ = (ζ_n + a_red) dδ/dt relaxed: τ = (ζ_n + a_red)/(k_n ā) (model.md's isolated-pair
+  // time), ζ_n = 8 k_n t_n a_i²a_j²/(a_i+a_j)³ = 1.1343 k_n t_n here (LF_DEM's dashpot).
+  const double zeta = 8 * 1e4 * 1e-3 * 1.4 * 1.4 / (2.4 * 2.4 * 2.4);
+  const double time = (zeta + kReducedRadius) / (1e4 * kMeanRadius);
   const ContactRelaxation r = stiffest_after_one_evaluation({"hydrodynamics.lubrication=none", "contact.kt=0"});
   EXPECT_NEAR(r.time, time, 1e-12 * time);
   EXPECT_TRUE(contains(r.contact, "normal spring against the dashpot")) << r.contact;

@@ -29,30 +29,26 @@ Configuration pressed_pair() {
                      Vec3(10 + distance * std::cos(angle), 10, 10 + distance * std::sin(angle)));
 }
 
-// The signed tangential force (along ŷ × n: the pair stays in the flow-gradient plane) at each row.
-std::vector<double> tangential_series(const std::vector<std::string>& overrides) {
+// The line of centres r = x_j − x_i at each row: friction turns and slides the pair, so r
+// carries the sliding law, and unlike the stiff stuck spring's force it is well conditioned
+// at a stick/slip switch (a switch 1e-6 of strain apart moves F_t by percents, r by 1e-9).
+std::vector<Vec3> separation_series(const std::vector<std::string>& overrides) {
   Integration run(pressed_pair(), case_from(sheared_pair_case(0.1), overrides));
-  std::vector<double> rows;
+  std::vector<Vec3> rows;
   const int n = static_cast<int>(std::lround(kEndStrain / kRowInterval));
   for (int k = 1; k <= n; ++k) {
     run.integrator->advance(k * kRowInterval);
     run.observe();
-    const auto& terms = run.problem->force_balance().terms();
-    const auto& c = terms.at(0).contact;
-    rows.push_back(terms[0].touching ? c.tangential_force.dot(Vec3::UnitY().cross(terms[0].geometry.normal)) : 0.0);
+    rows.push_back(run.problem->force_balance().terms().at(0).geometry.r);
   }
   return rows;
 }
 
-// Largest row difference relative to the largest |F_t| of the reference, from strain 0.05:
-// step-through places the contact start (strain ≈ 0.025) up to a step late at the squeeze
-// resistance's jump, its known floor (docs/numerics.md), which the first touching row shows.
-double deviation(const std::vector<double>& a, const std::vector<double>& reference) {
-  double scale = 0, worst = 0;
-  for (double v : reference) scale = std::max(scale, std::abs(v));
-  for (std::size_t k = std::lround(0.05 / kRowInterval) - 1; k < a.size(); ++k)
-    worst = std::max(worst, std::abs(a[k] - reference[k]));
-  return worst / scale;
+// Largest row difference of r, in units of a1.
+double deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& reference) {
+  double worst = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k] - reference[k]).norm());
+  return worst;
 }
 
 const std::vector<std::string> kExact = {"integrator.method=bdf", "integrator.rtol=1e-9", "integrator.atol=1e-12",
@@ -61,7 +57,7 @@ const std::vector<std::string> kExact = {"integrator.method=bdf", "integrator.rt
 }  // namespace
 
 TEST(OneLimit, every_method_converges_to_the_fixed_steps_sliding_limit_on_a_pressed_pair) {
-  const std::vector<double> reference = tangential_series(kExact);
+  const std::vector<Vec3> reference = separation_series(kExact);
   struct Method {
     const char* what;
     std::vector<std::string> overrides;
@@ -78,9 +74,9 @@ TEST(OneLimit, every_method_converges_to_the_fixed_steps_sliding_limit_on_a_pres
       {"backward-euler", {"integrator.method=backward-euler", "integrator.dt=1e-5"}},
   };
   for (const Method& m : methods) {
-    const double d = deviation(tangential_series(m.overrides), reference);
+    const double d = deviation(separation_series(m.overrides), reference);
     RecordProperty(m.what, std::to_string(d));
     std::printf("%-28s %.3e\n", m.what, d);
-    EXPECT_LT(d, 3e-4) << m.what;  // measured 1.9e-6 (second order) to 1.4e-4 (first order, dt 1e-5)
+    EXPECT_LT(d, 5e-5) << m.what;  // measured 4e-8 (the second-order fixed steps) to 1.6e-5 (contact roots)
   }
 }

@@ -179,7 +179,8 @@ TEST(PhysicsTwoSphereCollision, backward_euler_converges_to_the_reference) {
 // 3-variable ODE written here from the model (docs/model.md) and integrated by RK4, with the
 // contact switch located by bisection. With 6πη0 = 1 a sphere moves at U = U∞ + F/a, so
 // ṙ = γ̇ r_z x̂ − (1/a_i + 1/a_j) F_i, and in contact F_i = −k_n ā(−h) n + ζ_n (n·ṙ) n − F_R n with
-// ζ_n = k_n ā t_n (the dashpot makes the normal part implicit: solved by hand below) and the
+// ζ_n = 8 k_n t_n a_i²a_j²/(a_i+a_j)³ (LF_DEM's; the dashpot makes the normal part implicit:
+// solved by hand below) and the
 // repulsion F_R = F_R* a*(e^{−h/λ_D}, 1 in overlap). Its range taper (at ξ > 0.45, where
 // F_R < 1e-8) is left out. Friction is left to the integrator comparisons above.
 namespace {
@@ -195,7 +196,7 @@ struct FrictionlessDragOnlyPair {
     const Vec3 n = r.normalized(), affine(r.z(), 0, 0);  // U∞(x_j) − U∞(x_i) at γ̇ = 1
     const double fr = repulsion * a_star * (h > 0 ? std::exp(-h / debye) : 1.0);
     if (!touching) return affine + m * fr * n;
-    const double fn = -kn * abar * h, zeta = kn * abar * tn;
+    const double fn = -kn * abar * h, zeta = 8 * kn * tn * ai * ai * aj * aj / std::pow(ai + aj, 3);
     const double approach = (affine.dot(n) + m * (fn + fr)) / (1 + m * zeta);  // n·ṙ
     return approach * n + (affine - n * affine.dot(n));
   }

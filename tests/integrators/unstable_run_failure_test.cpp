@@ -19,9 +19,8 @@ namespace {
 // With a row at every step it is caught at the 6th step (η_r −50; measured), before round-off
 // has grown. At dt = 0.02 the rows went negative only through held contacts that opened within
 // a step and pulled; they no longer pull (docs/numerics.md), and that run stays dissipative.
-// The run uses the relaxed sliding model, where this was measured: with the cone model the
-// same run stays erratic but positive longer (first below 1 at strain 0.14, measured), where
-// round-off has grown, so the exit path is pinned on the model whose blow-up is immediate.
+// Which run blows up at once depends on the model: measured again with LF_DEM's dashpot and the
+// cone model (the 6th step); with the previous dashpot the cone model's stayed positive to 0.14.
 const char* kDense = R"(name = "unstable"
 [system]
 n = 64
@@ -51,8 +50,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 
 TEST(UnstableRun, negative_dissipation_of_an_explicit_step_exits_3_without_the_blown_up_row) {
   const auto [code, r] =
-      run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.005", "run.output_interval=0.005",
-                                          "contact.sliding=relaxed"});
+      run_case("unstable_euler", kDense, {"integrator.method=euler", "integrator.dt=0.005", "run.output_interval=0.005"});
   EXPECT_EQ(code, 3);
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "below the solvent's 1")) << r.diagnosis;

@@ -48,12 +48,18 @@ struct ContactParameters {
   double kn = 1e4;                // normal stiffness: F_n = k_n ā (−h)
   double kt = 5e3;                // tangential stiffness: F_t = k_t ā ξ_t
   double mu = 1.0;                // Coulomb friction coefficient
-  double relaxation_time = 1e-3;  // t_n: normal dashpot ζ_n = k_n ā t_n (strain units)
+  double relaxation_time = 1e-3;  // t_n: normal dashpot ζ_n (below; k_n ā t_n for equal radii), strain units
   // How a sliding stretch keeps to the cone (contact.sliding): true, "cone", it moves with the
   // cone (the sweeping process, the fixed steps' limit: docs/model.md); false, "relaxed", it
   // relaxes onto it over t_n (a viscoplastic regularization: a different model, oobleck ≤ 0.x).
   bool track_cone = true;
-  double dashpot(double mean_radius) const { return kn * mean_radius * relaxation_time; }
+  // The normal dashpot ζ_n as in LF_DEM (ContactDashpot.cpp): 4 k_n t_n times the squeeze
+  // geometry a_i g1(λ) = 2a_i λ²/(1+λ)³ of Jeffrey–Onishi's X^A, λ = a_j/a_i, i.e.
+  // 8 k_n t_n a_i² a_j²/(a_i+a_j)³: k_n ā t_n for equal spheres, 0.945 of it at radii 1 and 1.4.
+  double dashpot(double ai, double aj) const {
+    const double sum = ai + aj;
+    return 8 * kn * relaxation_time * ai * ai * aj * aj / (sum * sum * sum);
+  }
   // Largest tangential stretch that sticks at this gap: μ F_n / (k_t ā).
   template <class T>
   T cone(const T& gap) const {

@@ -45,7 +45,7 @@ PairTermsT<T> evaluate_pair(const Vec3T<T>& r, const HistoryT<T, Law::history_si
   t.touching = touching(mode, gap);
   t.interacting = t.touching || in_range(mode, value_of(t.geometry.reduced_gap), m.lubrication.max_gap);
   if (!t.interacting) return t;
-  t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(t.geometry.mean_radius()), t.touching,
+  t.resistance = pair_resistance(t.geometry, m.lubrication, m.contact.dashpot(ai, aj), t.touching,
                                  mode == ContactMode::held_apart_near);
   t.contact = law.template force<T>(t.geometry, history, m.contact, mode);
   // The pair range (and its taper) is shared by every law, so leaving it is smooth.
