@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_base.hpp"
 #include "oobleck/io/output_directory.hpp"
@@ -396,6 +397,8 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
     } else if (key == "out") {
       if (!node.is_string()) fail(origin, line, "out must be a string (the output root)");
       g.out = grid_relative_path(node, folder);
+      // The output root goes into the sbatch script of --slurm, where a newline would end a line.
+      if (const auto bad = script_text_problem("out", g.out.string())) fail(origin, line, *bad);
     } else if (key == "set") {
       for (auto& [sk, sv] : settings(node, origin, "[set]")) g.set.emplace_back(sk, resolve_path_value(sk, sv, origin));
     } else if (key == "grid") {

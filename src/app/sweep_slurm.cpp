@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -11,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/job_pool.hpp"
+#include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
@@ -118,7 +119,7 @@ SlurmSettings merged_settings(const SweepCommand& c, const Grid& grid) {
 
 // sbatch --parsable SCRIPT; the job id it prints.
 std::string submit(const fs::path& script) {
-  const std::string command = "sbatch --parsable " + shell_quoted(script.string());
+  const std::string command = "sbatch --parsable " + script_word("the sbatch script's path", script.string());
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) throw InputError(fmt::format("cannot run `{}`", command));
   std::string out;
@@ -167,37 +168,71 @@ std::string slurm_array_spec(const std::vector<std::size_t>& indices, int thrott
   return spec;
 }
 
+namespace {
+
+// One #SBATCH line: `--option=value`, the value as one script_word. Slurm up to 20.11 reads "hetjob" or
+// "packjob" anywhere in the line as the start of another component of a heterogeneous job.
+std::string sbatch_directive(const std::string& option, std::string_view what, const std::string& value) {
+  std::string lower = value;
+  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (lower.find("hetjob") != std::string::npos || lower.find("packjob") != std::string::npos)
+    throw InputError(
+        fmt::format("{} \"{}\" holds \"hetjob\" or \"packjob\", which sbatch reads as the start of "
+                    "another job in #SBATCH --{} (accepted: a value without those words)",
+                    what, visible_text(value), option));
+  return fmt::format("#SBATCH --{}={}\n", option, script_word(what, value));
+}
+
+// The --output pattern ROOT/slurm/%A_%a.out. Slurm expands % in the whole path (%% is a % sign) and
+// takes a path with a backslash literally (%A_%a too: every task would share one file).
+std::string output_pattern(const fs::path& out) {
+  const std::string root = out.string();
+  if (root.find('\\') != std::string::npos)
+    throw InputError(
+        fmt::format("the output root \"{}\" (--out, or the grid's out) holds a backslash, which makes "
+                    "Slurm take its --output pattern literally (accepted: an output root without \\)",
+                    visible_text(root)));
+  std::string escaped;
+  for (const char c : root) escaped += c == '%' ? std::string("%%") : std::string(1, c);
+  return escaped + "/slurm/%A_%a.out";
+}
+
+}  // namespace
+
 std::string slurm_script(const Grid& grid, const SlurmSettings& s, const fs::path& root,
                          const std::vector<std::size_t>& indices, const fs::path& executable,
                          const std::vector<std::string>& task_options) {
+  // Every value below is a script_word (refused with a control character, else quoted for bash and sbatch) or
+  // a number: nothing a path or name holds can end a line or run.
   const fs::path out = fs::absolute(root).lexically_normal();
+  const std::string grid_file = script_word("the grid file's path", grid.file.string());
   std::string t = "#!/bin/bash\n";
-  t += fmt::format("# oobleck sweep {}: one Slurm array task per pending run ({} runs), written {} by\n", grid.name,
-                   indices.size(), now_text());
-  t += fmt::format("#   oobleck sweep {} --slurm\n", grid.file.string());
+  t += fmt::format("# oobleck sweep {}: one Slurm array task per pending run ({} runs), written {} by\n",
+                   script_word("the grid's name", grid.name), indices.size(), now_text());
+  t += fmt::format("#   oobleck sweep {} --slurm\n", grid_file);
   t += "# The array index is the grid point's place in the grid (`oobleck sweep GRID --dry-run` lists them in\n"
        "# order). After failures or time limits, `oobleck sweep GRID --slurm` again writes the script for\n"
        "# what is left; `oobleck sweep GRID --collect-only` tabulates what is there (docs/cluster.md).\n";
-  t += fmt::format("#SBATCH --job-name=oobleck-{}\n", grid.name);
+  t += sbatch_directive("job-name", "the grid's name", "oobleck-" + grid.name);
   t += fmt::format("#SBATCH --array={}\n", slurm_array_spec(indices, s.throttle));
-  t += fmt::format("#SBATCH --output={}\n", (out / "slurm" / "%A_%a.out").string());
+  t += sbatch_directive("output", "the output root (--out, or the grid's out)", output_pattern(out));
   t += "#SBATCH --open-mode=append\n";
   t += fmt::format("#SBATCH --cpus-per-task={}\n", s.cpus_per_task);
-  if (!s.time.empty()) t += fmt::format("#SBATCH --time={}\n", s.time);
-  if (!s.memory.empty()) t += fmt::format("#SBATCH --mem={}\n", s.memory);
-  if (!s.partition.empty()) t += fmt::format("#SBATCH --partition={}\n", s.partition);
-  if (!s.account.empty()) t += fmt::format("#SBATCH --account={}\n", s.account);
+  if (!s.time.empty()) t += sbatch_directive("time", "[slurm] time", s.time);
+  if (!s.memory.empty()) t += sbatch_directive("mem", "[slurm] mem", s.memory);
+  if (!s.partition.empty()) t += sbatch_directive("partition", "[slurm] partition", s.partition);
+  if (!s.account.empty()) t += sbatch_directive("account", "[slurm] account", s.account);
   // B: the signal goes to this shell, not to job steps (there are none: the task is a plain child).
   t += fmt::format("#SBATCH --signal=B:TERM@{}\n", s.signal_seconds);
   t += "#SBATCH --requeue\n";
   t += "set -u\n";
   t += "export OOBLECK_THREADS=${SLURM_CPUS_PER_TASK:-1}\n";
-  std::string command =
-      fmt::format("{} sweep {} --out {} --task \"$SLURM_ARRAY_TASK_ID\"", shell_quoted(executable.string()),
-                  shell_quoted(grid.file.string()), shell_quoted(out.string()));
+  std::string command = fmt::format("{} sweep {} --out {} --task \"$SLURM_ARRAY_TASK_ID\"",
+                                    script_word("the oobleck executable's path", executable.string()), grid_file,
+                                    script_word("the output root (--out, or the grid's out)", out.string()));
   for (const auto& o : task_options) {
     command += ' ';
-    command += shell_quoted(o);
+    command += script_word("a task option", o);
   }
   t += "# A time limit's signal, a preemption or `scancel --batch --signal=TERM` reaches this shell: pass it\n"
        "# on to the task, whose run writes its checkpoint and exits 130.\n";
@@ -246,8 +281,9 @@ int command_sweep_slurm(const SweepCommand& c, const Grid& grid, const std::vect
   if (c.rerun_changed) task_options.push_back("--rerun-changed");
   const fs::path exe = c.executable.empty() ? current_executable() : fs::absolute(c.executable);
   const fs::path script = root / "slurm" / (grid.name + ".sbatch");
+  const std::string text = slurm_script(grid, settings, root, pending, exe, task_options);  // refused: no folder
   fs::create_directories(script.parent_path());
-  write_file_atomically(script, slurm_script(grid, settings, root, pending, exe, task_options));
+  write_file_atomically(script, text);
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   info << fmt::format("sbatch script: {} (array {})\n", script.string(), slurm_array_spec(pending, settings.throttle));
   if (!c.submit) {

@@ -32,7 +32,11 @@ std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_
     safe = plain(c) || (c >= 0x80 && !c1_control);
   }
   if (safe) return std::nullopt;
-  std::string shown;  // the value as a TOML basic string, so control characters stay visible
+  return fmt::format("{} = \"{}\" is not a safe folder name (accepted: {})", key, visible_text(value), kFolderNameRule);
+}
+
+std::string visible_text(std::string_view value) {
+  std::string shown;
   for (const char ch : value) {
     const auto c = static_cast<unsigned char>(ch);
     if (ch == '"' || ch == '\\')
@@ -42,7 +46,7 @@ std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_
     else
       shown += ch;
   }
-  return fmt::format("{} = \"{}\" is not a safe folder name (accepted: {})", key, shown, kFolderNameRule);
+  return shown;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -22,6 +22,10 @@ inline constexpr std::string_view kFolderNameRule =
 // ("name = \"../x\" is not a safe folder name (accepted: ...)"); nullopt when it can.
 std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_view value);
 
+// `value` as the inside of a TOML basic string (" and \ escaped, control characters as \uXXXX),
+// so a message that quotes a user string stays one line and shows what the string holds.
+std::string visible_text(std::string_view value);
+
 // An exclusive flock on a lock file, taken at construction and held until destruction. The
 // file is opened O_CLOEXEC (worker processes do not inherit it), holds the holder's pid, and is
 // never removed (removing it would let two processes lock two different files). A second
