@@ -13,6 +13,7 @@
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/output_directory.hpp"
+#include "oobleck/io/run_record.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {
@@ -57,6 +58,7 @@ int command_run(const RunCommand& c) {
   const ExclusiveLock lock(run_lock_file(run_file), run_file.string());
   refuse_to_overwrite(run_file, c.force);  // again: another run may have finished it meanwhile
   remove_stale_temporaries_of(run_file);
+  require_own_snapshot_folder(run_file);
   const int code = sim.run();
   if (c.json) std::cout << run_summary(sim.record()).dump(2) << std::endl;
   return code;
@@ -68,6 +70,7 @@ int command_restart(const RestartCommand& c) {
   if (!fs::exists(c.run_file)) throw InputError(c.run_file, 0, "run file not found");
   const ExclusiveLock lock(run_lock_file(c.run_file), c.run_file.string());
   remove_stale_temporaries_of(c.run_file);
+  require_own_snapshot_folder(c.run_file);
   if (!c.strain && !c.time) {  // a finished (or jammed) run continued to its own end would only rewrite its file
     const RunRecord r = read_run_file(c.run_file);
     if (r.status == "finished" || r.status == "jammed") {

@@ -13,6 +13,7 @@
 #include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_base.hpp"
+#include "oobleck/io/input_file.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -431,11 +432,7 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
 }
 
 Grid load_grid(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, 0, "cannot open the grid file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_grid(text.str(), file);
+  return parse_grid(read_regular_file(file, "the grid file", kMaxCaseFileBytes), file);
 }
 
 std::vector<RunPoint> expand_grid(const Grid& g) {

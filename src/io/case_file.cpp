@@ -19,6 +19,7 @@
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/case_base.hpp"
 #include "oobleck/io/case_file_fit.hpp"
+#include "oobleck/io/input_file.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 
@@ -280,11 +281,7 @@ void read_base_keys(const toml::table& file, const fs::path& origin, GivenKeys& 
   if (!node) return;
   const fs::path base =
       base_file(node->value_exact<std::string>(), origin, line_of(file.find("base")->first.source()), chain);
-  std::ifstream in(base, std::ios::binary);
-  if (!in) fail(in_file(base, 0), fmt::format("cannot open the case file ({})", std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  read_keys_of(text.str(), base, given, chain);
+  read_keys_of(read_regular_file(base, "a base case file", kMaxCaseFileBytes), base, given, chain);
 }
 
 // Parses one file of a base chain and records every key it gives; unknown ones are reported
@@ -482,8 +479,10 @@ fs::path base_file(const std::optional<std::string>& value, const fs::path& file
   const fs::path folder = file.empty() ? fs::current_path() : fs::absolute(file).parent_path();
   const fs::path base = (written.is_absolute() ? written : folder / written).lexically_normal();
   std::error_code ec;
-  if (!fs::is_regular_file(base, ec))
-    throw InputError(file, line, fmt::format("base = {}: no such file", base.string()));
+  if (!fs::exists(base, ec)) throw InputError(file, line, fmt::format("base = {}: no such file", base.string()));
+  // A FIFO, a device or a huge file: refused here, at the line that names it, before it is opened.
+  if (const auto problem = unreadable_file_problem(base, "a base case file", kMaxCaseFileBytes))
+    throw InputError(file, line, fmt::format("base = {}: {}", base.string(), *problem));
   for (const fs::path& f : chain)
     if (!f.empty() && fs::equivalent(f, base, ec)) {
       std::string cycle;
@@ -551,13 +550,7 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
 }
 
 CaseParameters load_case(const fs::path& file, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (fs::is_directory(file, ec)) throw InputError(file, 0, "is a folder, not a case file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, 0, fmt::format("cannot open the case file ({})", std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_case(text.str(), file, overrides);
+  return parse_case(read_regular_file(file, "the case file", kMaxCaseFileBytes), file, overrides);
 }
 
 }  // namespace oobleck

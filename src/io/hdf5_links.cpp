@@ -1,6 +1,7 @@
 // External links of hdf5::Group (run.h5 → its snapshot files): apart from hdf5.cpp, which
 // holds the objects every file has.
 #include <string>
+#include <vector>
 
 #include "oobleck/io/hdf5.hpp"
 
@@ -29,6 +30,16 @@ std::string Group::external_link_file(const std::string& name) const {
   if (!two_strings || H5Lunpack_elink_val(value.data(), value.size(), &flags, &file, &object) < 0 || file == nullptr)
     fail("the external link '" + name + "' is malformed");
   return file;
+}
+
+std::vector<std::string> Group::external_links() const {
+  std::vector<std::string> links;
+  const auto visit = [](hid_t, const char* name, const H5L_info_t* info, void* data) -> herr_t {
+    if (info->type == H5L_TYPE_EXTERNAL) static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+    return 0;
+  };
+  if (H5Lvisit(id(), H5_INDEX_NAME, H5_ITER_INC, visit, &links) < 0) fail("cannot list the links");
+  return links;
 }
 
 }  // namespace oobleck::hdf5

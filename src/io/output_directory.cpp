@@ -177,7 +177,8 @@ void write_file_atomically(const fs::path& file, std::string_view bytes) {
                             fmt::format("cannot write {} ({}; {} is as it was)", file.string(),
                                         space_report(file, bytes.size()), file.string()));
   };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // O_NOFOLLOW: a link put where the temporary goes must not redirect the write into another file.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) fail(errno);
   int error = write_durably(fd, bytes);
   if (::close(fd) != 0 && error == 0) error = errno;

@@ -1,5 +1,7 @@
 #include "oobleck/io/run_record.hpp"
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,19 +10,16 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <string_view>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <variant>
-
-#include <fmt/format.h>
-
-#include <toml++/toml.h>
 
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/io/input_file.hpp"
 #include "oobleck/util/errors.hpp"
+#include "snapshot_files.hpp"
 
 namespace oobleck {
 
@@ -306,37 +305,15 @@ void write_snapshot(hdf5::Group& g, const Snapshot& s) {
   write_particle_motion(g, s);
 }
 
-// "<stem>_snapshots/<k>.h5": how run.h5 links snapshot k, relative to its own folder.
-std::string snapshot_link(const fs::path& run_file, std::size_t k) {
-  return snapshot_folder(run_file).filename().string() + "/" + std::to_string(k) + ".h5";
-}
-
 // Snapshot k in its own file, written once, all or nothing, before the run file links it.
 void write_snapshot_file(const fs::path& run_file, std::uint64_t run_id, std::size_t k, const Snapshot& s) {
-  const fs::path folder = snapshot_folder(run_file);
-  if (std::error_code ec; !fs::create_directories(folder, ec) && ec)
-    throw hdf5::Error(folder, "/", "cannot create the snapshot folder: " + ec.message());
-  hdf5::File f = hdf5::File::create_in_memory(run_file.parent_path() / snapshot_link(run_file, k));
+  hdf5::File f = new_snapshot_file(run_file, k);
   f.write_attribute("format", "oobleck-snapshot-1");
   f.write_attribute("run_id", static_cast<std::int64_t>(run_id));
   f.write_attribute("index", static_cast<std::int64_t>(k));
   hdf5::Group g = f.group("snapshot");
   write_snapshot(g, s);
-  f.save_atomically();
-}
-
-// After a run's first save: files <k>.h5 with k ≥ count are no run's (an earlier run in this
-// folder, or snapshots after the checkpoint a restart resumed from), nor are <k>.h5.tmp<pid>.
-void remove_unlinked_snapshot_files(const fs::path& run_file, std::size_t count) {
-  std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(snapshot_folder(run_file), ec)) {
-    const std::string name = entry.path().filename().string();
-    std::size_t k = 0;
-    const auto [end, error] = std::from_chars(name.data(), name.data() + name.size(), k);
-    const std::string_view rest(end, static_cast<std::size_t>(name.data() + name.size() - end));
-    const bool temporary = rest.size() > 7 && rest.substr(0, 7) == ".h5.tmp";
-    if (error == std::errc{} && ((rest == ".h5" && k >= count) || temporary)) fs::remove(entry.path(), ec);
-  }
+  save_snapshot_file(run_file, f);
 }
 
 // /snapshots/<k>: strain, time, the configuration of the run's n particles and its contacts.
@@ -371,19 +348,10 @@ Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   return s;
 }
 
-// A snapshot file's name as run.h5 links it: "<folder>/<k>.h5", one folder beside the run file
-// (no absolute path, no "..": a crafted link must not reach elsewhere).
-bool is_snapshot_link(const std::string& target, std::size_t k) {
-  const std::size_t slash = target.find('/');
-  if (slash == std::string::npos || slash == 0 || target.find('/', slash + 1) != std::string::npos) return false;
-  const std::string folder = target.substr(0, slash);
-  return folder != "." && folder != ".." && target.substr(slash + 1) == std::to_string(k) + ".h5";
-}
-
 // <folder>/<k>.h5 beside the run file: format, the run it belongs to and its index checked.
 Snapshot read_snapshot_file(const fs::path& run_file, const std::string& target, std::size_t k, std::uint64_t run_id,
                             std::size_t n) {
-  hdf5::File f = hdf5::File::open_read_only(run_file.parent_path() / target);
+  hdf5::File f = open_snapshot_file(run_file, target);
   if (!f.has_attribute("format") || f.read_attribute_string("format") != "oobleck-snapshot-1")
     corrupt(f, "", "not an oobleck snapshot file (format attribute 'oobleck-snapshot-1' missing)");
   f.refuse_variable_length_strings();
@@ -554,6 +522,10 @@ RunRecord read_run_file(const fs::path& path) {
     hdf5::File f = hdf5::File::open_read_only(file);
     if (!f.has_attribute("format") || f.read_attribute_string("format") != "oobleck-run-1")
       throw InputError(file, 0, "not an oobleck run file (format attribute 'oobleck-run-1' missing)");
+    // Only /snapshots/<k> may link another file (read by read_snapshots' own checks): any other would be followed.
+    for (const std::string& link : f.external_links())
+      if (link.rfind("snapshots/", 0) != 0 || link.find('/', 10) != std::string::npos)
+        corrupt(f, link, "is an external link to another file (only /snapshots/<k> link their snapshot files)");
     // Files since fixed-length strings have no variable-length one: one found is corruption.
     if (f.has_fixed_length_string_attribute("format")) f.refuse_variable_length_strings();
     r.version = f.read_attribute_string("version");

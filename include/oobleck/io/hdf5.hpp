@@ -152,6 +152,9 @@ class Group : public Object {
   void link_external(const std::string& name, const std::string& file, const std::string& object);
   // The target file of the external link `name` as stored; empty for any other kind of link.
   std::string external_link_file(const std::string& name) const;
+  // The paths (relative to this group) of every external link at or below it, in name order;
+  // hard links are followed, no link is (HDF5's H5Lvisit).
+  std::vector<std::string> external_links() const;
 
   Dataset write(const std::string& name, const std::vector<double>& values);
   Dataset write(const std::string& name, const std::vector<Vec3>& rows);  // n × 3

@@ -105,6 +105,10 @@ struct RunRecord {
 
 // The folder beside a run file that holds its snapshot files (run.h5 → run_snapshots/).
 std::filesystem::path snapshot_folder(const std::filesystem::path& run_file);
+// Throws InputError naming the folder when it exists but is a symbolic link or not a folder:
+// snapshot files are written, deleted and read only in the run's own folder (a link to another
+// run's would overwrite its files and then delete them as unlinked).
+void require_own_snapshot_folder(const std::filesystem::path& run_file);
 
 // Saves a run as it grows. Each snapshot is written once to its own file (all or nothing,
 // before the run file links it); every save rewrites only run.h5 (parameters, series,
