@@ -320,7 +320,9 @@ double Simulation::wall_seconds() const { return options_.wall_clock ? options_.
 
 bool Simulation::wall_checkpoint_due() const {
   const std::optional<double>& every = record_.parameters.run.checkpoint_wall;
-  return every && wall_seconds() - last_checkpoint_wall_ >= *every;
+  // A step since the last one: else a due checkpoint that is not taken (at the run's start) is due again before
+  // the integrator steps, and the run never leaves strain 0.
+  return every && integrator_->time() > last_wall_checkpoint_at_ && wall_seconds() - last_checkpoint_wall_ >= *every;
 }
 
 // The state reached between two events is checkpointed without re-initializing the integrator
@@ -331,11 +333,13 @@ void Simulation::advance_between_events(double target) {
       integrator_->advance(target);
       return;
     } catch (const CheckpointDue&) {
-      last_checkpoint_wall_ = wall_seconds();
       const double t = integrator_->time();
-      if (!checkpoint_at_step_allowed(t)) continue;
-      record_.checkpoint = checkpoint_here(t);
-      save();
+      last_wall_checkpoint_at_ = t;
+      if (checkpoint_at_step_allowed(t)) {
+        record_.checkpoint = checkpoint_here(t);
+        save();
+      }
+      last_checkpoint_wall_ = wall_seconds();  // after the write: checkpoint_wall of stepping between two
     }
   }
 }
@@ -437,6 +441,7 @@ void Simulation::start_segment() {
   segment_start_strain_ = integrator_->time();
   segment_start_shear_ = problem_->strain_of(integrator_->time(), integrator_->state().data());
   last_checkpoint_wall_ = wall_seconds();
+  last_wall_checkpoint_at_ = integrator_->time();
   if (record_.provenance) record_.provenance->segments.push_back(begin_segment(segment_start_shear_ - record_.start_strain));
 }
 

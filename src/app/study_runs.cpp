@@ -54,6 +54,7 @@ StudyContext prepare_study(const StudyOptions& o, const std::string& kind) {
   StudyContext c;
   c.kind = kind;
   if (o.case_file.empty()) throw InputError("a case file is needed");
+  check_steady_options(o.skip_fraction, o.blocks);
   c.parameters = load_case(o.case_file, o.overrides);
   c.overrides = o.overrides;
   c.strain = o.strain.value_or(c.parameters.run.strain);

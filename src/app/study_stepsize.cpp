@@ -118,8 +118,7 @@ void check_stepsize_study(const StepsizeStudy& s) {
   if (s.reference_rtol && s.reference_finest) throw InputError("--reference-rtol and --reference-finest exclude each other");
   if (!(s.departure_threshold > 0)) throw InputError("--threshold must be > 0");
   if (!(s.departure_sustain >= 0)) throw InputError("--sustain must be >= 0");
-  if (s.options.skip_fraction < 0 || s.options.skip_fraction >= 1)
-    throw InputError("--skip-fraction must be in [0, 1)");
+  check_steady_options(s.options.skip_fraction, s.options.blocks);
 }
 
 StepsizePlan plan_stepsize(const StepsizeStudy& s, const StudyContext& c) {

@@ -328,7 +328,21 @@ CsvTable write_sweep_table(const std::vector<RunPoint>& points, const fs::path& 
   return table;
 }
 
+void check_steady_options(double skip_fraction, int blocks) {
+  if (!(skip_fraction >= 0 && skip_fraction < 1))
+    throw InputError(
+        fmt::format("--skip-fraction = {} is out of range (accepted: 0 <= fraction < 1, the share of the "
+                    "strain range dropped as transient)",
+                    skip_fraction));
+  if (blocks < 2 || blocks > kMaxBlocks)
+    throw InputError(
+        fmt::format("--blocks = {} is out of range (accepted: a whole number 2 to {}, the block means "
+                    "an error bar is taken from)",
+                    blocks, kMaxBlocks));
+}
+
 int command_sweep(const SweepCommand& c) {
+  check_steady_options(c.skip_fraction, c.blocks);
   const Grid grid = load_grid(c.grid_file);
   const std::vector<RunPoint> points = expand_grid(grid);
   const fs::path root = !c.out_root.empty() ? c.out_root : !grid.out.empty() ? grid.out : fs::path("out") / grid.name;

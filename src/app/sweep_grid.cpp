@@ -93,6 +93,9 @@ double round_significant(double v, int digits) {
   return std::stod(fmt::format("{:.{}g}", v, digits));
 }
 
+// Most values one generator may make: an axis of a sweep, each value a run (or more).
+constexpr long kMaxAxisValues = 10000;
+
 // [grid] values: a list, one scalar, or a generator {from, to, per_decade | count, spacing, digits}.
 std::vector<std::string> axis_values(const std::string& key, const toml::node& node, const fs::path& file) {
   std::vector<std::string> out;
@@ -129,15 +132,22 @@ std::vector<std::string> axis_values(const std::string& key, const toml::node& n
       if (!(from > 0 && to > 0 && *per_decade >= 1))
         fail(file, line, fmt::format("{}: per_decade needs from, to > 0 and per_decade >= 1", key));
       const double decades = std::log10(to / from);
+      // Bounded before anything is allocated: count = 1e9 reserved gigabytes before failing.
+      if (!(std::abs(decades) * *per_decade < kMaxAxisValues))
+        fail(file, line,
+             fmt::format("{}: per_decade = {} from {} to {} gives {} values (accepted: at most {} per axis)", key,
+                         *per_decade, from, to, std::abs(decades) * *per_decade + 1, kMaxAxisValues));
       const long steps = std::lround(std::abs(decades) * *per_decade);
       if (std::abs(std::abs(decades) * *per_decade - static_cast<double>(steps)) > 1e-6)
         fail(file, line, fmt::format("{}: from and to must be a whole number of 1/per_decade decades apart", key));
       for (long k = 0; k <= steps; ++k)
         out.push_back(toml_value_text(round_significant(from * std::pow(10.0, decades * k / std::max(1L, steps)), digits)));
     } else {
+      if (!(*count >= 1 && *count <= kMaxAxisValues) || std::abs(*count - std::round(*count)) > 1e-9)
+        fail(file, line,
+             fmt::format("{}.count = {} is out of range (accepted: a whole number 1 to {})", key, *count,
+                         kMaxAxisValues));
       const long n = std::lround(*count);
-      if (n < 1 || std::abs(*count - static_cast<double>(n)) > 1e-9)
-        fail(file, line, fmt::format("{}.count must be a whole number >= 1", key));
       if (spacing == "log" && !(from > 0 && to > 0)) fail(file, line, fmt::format("{}: log spacing needs from, to > 0", key));
       for (long k = 0; k < n; ++k) {
         const double f = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);

@@ -40,8 +40,9 @@ const std::vector<SlurmKey>& slurm_keys() {
        [](SlurmSettings& s, const std::string& v) { s.partition = v; }},
       {"account", R"([A-Za-z0-9_.-]{1,128})", "an account name (A-Z a-z 0-9 _ . -)",
        [](SlurmSettings& s, const std::string& v) { s.account = v; }},
-      {"time", R"([0-9]+(:[0-9]+){0,2}|[0-9]+-[0-9]+(:[0-9]+){0,2})",
-       "an sbatch time limit: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S",
+      // At most 9 digits a field: the seconds then fit a long (stol overflowed, exit 3 without file:line).
+      {"time", R"([0-9]{1,9}(:[0-9]{1,9}){0,2}|[0-9]{1,9}-[0-9]{1,9}(:[0-9]{1,9}){0,2})",
+       "an sbatch time limit: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S, of at most 365 days",
        [](SlurmSettings& s, const std::string& v) { s.time = v; }},
       {"mem", R"([0-9]+[KMGT]?)", "an sbatch memory per node: megabytes, or a whole number with K, M, G or T",
        [](SlurmSettings& s, const std::string& v) { s.memory = v; }},
@@ -66,7 +67,9 @@ std::string key_names() {
   return s;
 }
 
-// An sbatch time limit in seconds (the text matched slurm_keys()'s "time" pattern).
+constexpr long kMaxTimeLimitSeconds = 365L * 86400;  // "time": longer than any partition's limit
+
+// An sbatch time limit in seconds (the text matched slurm_keys()'s "time" pattern: fields of at most 9 digits).
 long time_limit_seconds(const std::string& text) {
   long days = 0;
   std::string rest = text;
@@ -150,6 +153,7 @@ void apply_slurm_setting(SlurmSettings& s, const std::string& key, const std::st
     throw InputError(file, line, fmt::format("{}: unknown Slurm key (accepted: {})", shown, key_names()));
   bool ok = std::regex_match(text, std::regex(it->pattern));
   if (ok && it->min < it->max) ok = std::stol(text) >= it->min && std::stol(text) <= it->max;
+  if (ok && name == "time") ok = time_limit_seconds(text) <= kMaxTimeLimitSeconds;
   if (!ok)
     throw InputError(file, line, fmt::format("{} = \"{}\" is out of range (accepted: {})", shown, text, it->accepted));
   it->store(s, text);

@@ -335,8 +335,10 @@ const std::vector<KeySpec>& specs() {
                                                       "; default 0.1, under stress control 10"),
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
     KeySpec checkpoint_wall = real(
-        "run", "checkpoint_wall", above(0),
-        "wall seconds between extra checkpoints at the step reached; absent: none",
+        // >= 1 s: each checkpoint rewrites run.h5 (1e-9 was accepted, and checkpointed at strain 0 forever).
+        "run", "checkpoint_wall", at_least(1),
+        "wall seconds between extra checkpoints at the step reached (counted from the end of the last one's write, "
+        "and at least one step apart); absent: none",
         [](auto& p) -> auto& { return p.run.checkpoint_wall; });
     checkpoint_wall.given = [](const CaseParameters& p) { return p.run.checkpoint_wall.has_value(); };
     t.push_back(checkpoint_wall);

@@ -198,6 +198,35 @@ TEST(Preemption, checkpoint_wall_must_be_positive) {
   EXPECT_FALSE(parse_case(kDenseCase, "case.toml").run.checkpoint_wall.has_value());
 }
 
+// Found by the hostile pass: run.checkpoint_wall = 1e-9 was accepted (> 0) and the run checkpointed at
+// strain 0 forever: the checkpoint due at the first step is not taken there, and was due again at once.
+TEST(Preemption, checkpoint_wall_below_a_second_is_refused_and_a_due_checkpoint_waits_for_a_step) {
+  for (const char* bad : {"run.checkpoint_wall=1e-9", "run.checkpoint_wall=0.5"}) {
+    try {
+      parse_case(kDenseCase, "case.toml", {bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("run.checkpoint_wall = "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("(accepted: >= 1"), std::string::npos) << e.what();
+    }
+  }
+  // A clock that jumps 10 s at every reading (a stopped or swapped-out process) makes every poll due.
+  const fs::path dir = oobleck::testing::temp_dir("wall_every_poll");
+  SimulationOptions o = options_in(dir);
+  double clock = 0;
+  long polls = 0;
+  o.wall_clock = [&] { return clock += 10; };
+  o.between_steps = [&] {
+    if (++polls > 200000) request_interrupt();  // stuck (the run would never end): stop it
+  };
+  const fs::path case_file = oobleck::testing::write_smooth_case(dir);
+  Simulation s(load_case(case_file, {"run.checkpoint_wall=1", "run.strain=0.02"}), o);
+  EXPECT_EQ(s.run(), 0) << polls << " polls";
+  clear_interrupt();
+  EXPECT_EQ(s.record().status, "finished");
+  EXPECT_NEAR(s.record().series.column("strain").back(), 0.02, 1e-12);
+}
+
 TEST(Preemption, kill_term_on_the_binary_checkpoints_there_and_restart_records_a_second_segment) {
   const fs::path dir = oobleck::testing::temp_dir("preemption_kill_term");
   const fs::path case_file = dir / "case.toml";

@@ -5,18 +5,13 @@
 // time and memory limit, so a reader that would hang or fill memory fails the test instead.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <fstream>
-#include <functional>
-#include <thread>
 
 #include "app/app_test_cases.hpp"
+#include "bounded_outcome.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
@@ -28,49 +23,6 @@ namespace fs = std::filesystem;
 using namespace oobleck;
 
 namespace {
-
-// What `load` does in a child process given 5 s and 512 MiB more address space than it has:
-// "input error: MESSAGE", "read", "hang" (killed after 5 s), or "died" (another exception, a signal).
-std::string outcome(const std::function<void()>& load) {
-  int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) return "no pipe";
-  const pid_t child = ::fork();
-  if (child == 0) {
-    ::close(pipe_fds[0]);
-    long pages = 0;
-    std::ifstream("/proc/self/statm") >> pages;
-    const rlim_t bytes = static_cast<rlim_t>(pages) * ::sysconf(_SC_PAGESIZE) + (rlim_t{512} << 20);
-    const rlimit limit{bytes, bytes};
-    ::setrlimit(RLIMIT_AS, &limit);
-    std::string result = "read";
-    try {
-      load();
-    } catch (const InputError& e) {
-      result = std::string("input error: ") + e.what();
-    } catch (...) {
-      result = "died";
-    }
-    if (::write(pipe_fds[1], result.data(), result.size()) < 0) ::_exit(2);
-    ::_exit(0);
-  }
-  ::close(pipe_fds[1]);
-  int status = 0;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (::waitpid(child, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > end) {
-      ::kill(child, SIGKILL);
-      ::waitpid(child, &status, 0);
-      ::close(pipe_fds[0]);
-      return "hang";
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  std::string result;
-  char buffer[4096];
-  for (ssize_t got; (got = ::read(pipe_fds[0], buffer, sizeof buffer)) > 0;) result.append(buffer, got);
-  ::close(pipe_fds[0]);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? result : "died";
-}
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -126,25 +78,25 @@ TEST(SpecialFiles, a_fifo_device_folder_or_huge_file_as_case_base_or_grid_is_exi
     const fs::path file = dir / (special_name(kind) + ".toml");
     make_special(file, kind);
     const std::string name = file.filename().string();
-    const std::string direct = outcome([&] { load_case(file); });
+    const std::string direct = oobleck::testing::bounded_outcome([&] { load_case(file); });
     EXPECT_TRUE(contains(direct, "input error: " + file.string() + ": ")) << name << ": " << direct;
-    const std::string grid = outcome([&] { load_grid(file); });
+    const std::string grid = oobleck::testing::bounded_outcome([&] { load_grid(file); });
     EXPECT_TRUE(contains(grid, "input error: " + file.string() + ": ")) << name << ": " << grid;
     // As a base: refused at the line that names it.
     const fs::path with_base = dir / ("on_" + name);
     std::ofstream(with_base) << "# a case\nbase = \"" << name << "\"\n";
-    const std::string base = outcome([&] { load_case(with_base); });
+    const std::string base = oobleck::testing::bounded_outcome([&] { load_case(with_base); });
     EXPECT_TRUE(contains(base, "input error: " + with_base.string() + ":2: base = ")) << name << ": " << base;
     const fs::path grid_on_base = dir / ("grid_on_" + name);
     std::ofstream(grid_on_base) << "base = \"" << name << "\"\n[grid]\n\"flow.shear_rate\" = [1]\n";
-    const std::string grid_base = outcome([&] { load_grid(grid_on_base); });
+    const std::string grid_base = oobleck::testing::bounded_outcome([&] { load_grid(grid_on_base); });
     EXPECT_TRUE(contains(grid_base, "input error: " + grid_on_base.string() + ":1: base = "))
         << name << ": " << grid_base;
   }
   // What each is called: the FIFO and the device "not a regular file", the sparse file its size against the cap.
-  const std::string fifo = outcome([&] { load_case(dir / "fifo.toml"); });
+  const std::string fifo = oobleck::testing::bounded_outcome([&] { load_case(dir / "fifo.toml"); });
   EXPECT_TRUE(contains(fifo, "is not a regular file (a FIFO), not the case file")) << fifo;
-  const std::string sparse = outcome([&] { load_case(dir / "sparse.toml"); });
+  const std::string sparse = oobleck::testing::bounded_outcome([&] { load_case(dir / "sparse.toml"); });
   EXPECT_TRUE(contains(sparse, "holds 68719476736 bytes, more than the case file may (16777216 bytes)")) << sparse;
 }
 
@@ -155,13 +107,13 @@ TEST(SpecialFiles, a_run_or_snapshot_file_that_is_a_fifo_or_device_is_exit_2_at_
     const std::string name = special_name(kind);
     const fs::path special = dir / (name + ".h5");
     make_special(special, kind);
-    const std::string as_run = outcome([&] { read_run_file(special); });
+    const std::string as_run = oobleck::testing::bounded_outcome([&] { read_run_file(special); });
     EXPECT_TRUE(contains(as_run, "input error: " + special.string())) << name << ": " << as_run;
     // The same kind of file where a snapshot file should be (snapshot 0 of a copy of the run).
     const fs::path copy = copy_run(run, dir / ("copy_" + name));
     fs::remove(copy / "run_snapshots" / "0.h5");
     make_special(copy / "run_snapshots" / "0.h5", kind);
-    const std::string as_snapshot = outcome([&] { read_run_file(copy / "run.h5"); });
+    const std::string as_snapshot = oobleck::testing::bounded_outcome([&] { read_run_file(copy / "run.h5"); });
     EXPECT_TRUE(contains(as_snapshot, "input error: " + (copy / "run.h5").string() +
                                           ": unreadable run file: "
                                           "'/snapshots/0': "))
@@ -178,7 +130,7 @@ TEST(SpecialFiles, a_snapshot_file_with_an_external_link_or_a_linked_snapshot_fo
     hdf5::File f = hdf5::File::open_read_write(linked / "run_snapshots" / "0.h5");
     f.link_external("snapshot", (run / "run_snapshots" / "1.h5").string(), "/snapshot");
   }
-  const std::string e = outcome([&] { read_run_file(linked / "run.h5"); });
+  const std::string e = oobleck::testing::bounded_outcome([&] { read_run_file(linked / "run.h5"); });
   EXPECT_TRUE(contains(e, "'/snapshots/0': is an external link to another file")) << e;
   // The same in the run file itself, for /initial.
   const fs::path initial = copy_run(run, dir / "initial");
@@ -186,7 +138,7 @@ TEST(SpecialFiles, a_snapshot_file_with_an_external_link_or_a_linked_snapshot_fo
     hdf5::File f = hdf5::File::open_read_write(initial / "run.h5");
     f.link_external("initial", (run / "run_snapshots" / "1.h5").string(), "/snapshot");
   }
-  const std::string i = outcome([&] { read_run_file(initial / "run.h5"); });
+  const std::string i = oobleck::testing::bounded_outcome([&] { read_run_file(initial / "run.h5"); });
   EXPECT_TRUE(contains(i, "'/initial': is an external link to another file")) << i;
   // A snapshot folder that is a link (to the run's own files, here) is refused when read, and a run
   // file is not written through it.
@@ -194,10 +146,10 @@ TEST(SpecialFiles, a_snapshot_file_with_an_external_link_or_a_linked_snapshot_fo
   fs::create_directories(through);
   fs::copy_file(run / "run.h5", through / "run.h5");
   fs::create_directory_symlink(run / "run_snapshots", through / "run_snapshots");
-  const std::string l = outcome([&] { read_run_file(through / "run.h5"); });
+  const std::string l = oobleck::testing::bounded_outcome([&] { read_run_file(through / "run.h5"); });
   EXPECT_TRUE(contains(l, "its folder is a symbolic link")) << l;
   const RunRecord record = read_run_file(run / "run.h5");
-  const std::string w = outcome([&] { write_run_file(through / "run.h5", record); });
+  const std::string w = oobleck::testing::bounded_outcome([&] { write_run_file(through / "run.h5", record); });
   EXPECT_TRUE(contains(w, "run_snapshots: the run's snapshot folder is a symbolic link")) << w;
 }
 

@@ -85,6 +85,7 @@ class Simulation {
   IntegratorStats base_stats_;  // counters from before a resume
   double wall_start_ = 0, last_progress_ = -1e9;
   double last_checkpoint_wall_ = 0;  // wall_seconds() at the last checkpoint written (run.checkpoint_wall)
+  double last_wall_checkpoint_at_ = 0;  // integrator time of the last wall checkpoint (or one not taken there)
   double segment_start_strain_ = 0;  // t where this run or restart began stepping (the ETA's origin)
   double segment_start_shear_ = 0;   // its strain (stress control, where t is time)
   long next_output_ = 0, next_snapshot_ = 0, next_checkpoint_ = 0;

@@ -63,6 +63,12 @@ struct RunStatistics {
 };
 RunStatistics run_statistics(const RunRecord& record, double skip_fraction = 0.5, int blocks = 8);
 
+// Throws InputError naming --skip-fraction or --blocks and the accepted range unless
+// 0 ≤ skip_fraction < 1 and 2 ≤ blocks ≤ kMaxBlocks (NaN refused): 1 or more drops every row,
+// and fewer than 2 blocks give no error bar. What sweep and every study check first.
+inline constexpr int kMaxBlocks = 1000000;
+void check_steady_options(double skip_fraction, int blocks);
+
 // ---- CSV tables -----------------------------------------------------------------------------
 
 // Rows of named cells; columns in first-seen order. Numbers are written in their shortest exact
