@@ -208,6 +208,7 @@ std::string slurm_script(const Grid& grid, const SlurmSettings& s, const fs::pat
                          const std::vector<std::string>& task_options) {
   // Every value below is a script_word (refused with a control character, else quoted for bash and sbatch) or
   // a number: nothing a path or name holds can end a line or run.
+  if (root.empty()) throw InputError("the output root is empty (accepted: a folder's path)");  // fs::absolute throws
   const fs::path out = fs::absolute(root).lexically_normal();
   const std::string grid_file = script_word("the grid file's path", grid.file.string());
   std::string t = "#!/bin/bash\n";

@@ -5,5 +5,6 @@ foreach(src ${OOBLECK_FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE oobleck_core oobleck_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)  # tests/app/sbatch_reader.hpp
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
