@@ -66,12 +66,12 @@ void Suspension::settle_slip_modes(double t, const double* y) {
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         const double strain = strain_of(t, y);
+        const ContactParameters& contact = settings_.model.contact;
         int switches = 0;
         for (int pass = 0; pass < settings_.slip_settle_passes; ++pass) {
           evaluate(t, y);
           switches = 0;
           for (std::size_t s = 0; s < balance_.pairs().size(); ++s) {
-            const ContactParameters& contact = settings_.model.contact;
             if (!Law::root_needs_velocities(modes_[s], contact)) continue;
             const PairGeometry geo = slot_geometry(s, x.data(), strain);
             const double g = law.friction_root(geo, y + layout_.history(s), modes_[s],

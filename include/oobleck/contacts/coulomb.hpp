@@ -55,6 +55,24 @@ Vec3T<T> raw_stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, co
   return slip - n * n.dot(slip) - n * stretch.dot(normal_turn);
 }
 
+// The rate of a capped displacement (the stretch, a rolling displacement) on its cap: its
+// tangential part `d` of norm `norm`, the cap's radius `cap` moving at `cap_speed`. While it rides
+// the cap (`held`, or its rate along itself outruns the cap's) that rate becomes the cap's,
+// written ṙ d / max(|d|, r): smooth through d = 0, where a cap closing at separation brings the
+// displacement (ṙ d̂ flipped with d̂ there, and BDF stalled). Any excess over the cap relaxes in
+// `relaxation_time`.
+template <class T>
+void ride_moving_cap(Vec3T<T>& rate, const Vec3T<T>& d, const T& norm, const T& cap, const T& cap_speed,
+                     double relaxation_time, bool held) {
+  const Vec3T<T> dir = d / norm;
+  const T outward = rate.dot(dir);
+  if (held || value_of(outward) > value_of(cap_speed)) {
+    rate -= outward * dir;
+    if (value_of(cap) > 0) rate += cap_speed / (value_of(norm) > value_of(cap) ? norm : cap) * d;
+  }
+  rate -= (norm - cap) / relaxation_time * dir;
+}
+
 // Rate of the tangential stretch of a touching pair. While sliding (the sweeping process,
 // docs/model.md), the stretch moves with the cone: its radial rate is the cone's ṙ, and the
 // slip rate λ = ξ̂·ξ̇_raw − ṙ ≥ 0 is removed. Any excess over the cone (integration drift, a
@@ -72,26 +90,14 @@ Vec3T<T> stretch_rate(const PairGeometryT<T>& g, const Vec3T<T>& stretch, const 
   const T ts_norm = sqrt(ts.squaredNorm());
   T cone = p.cone(g.gap);
   T cone_speed = p.cone_rate<T>(n, relative_velocity);
-  if (held_open(mode, value_of(g.gap))) {  // a held contact opened within the step: no negative cone
+  // No negative cone: a held contact opened within the step, or (exact events) one opening, h in (0, εā].
+  if (held_open(mode, value_of(g.gap)) || (p.track_cone && value_of(cone) <= 0)) {
     cone = 0.0 * g.gap;
     cone_speed = 0.0 * g.gap;
   }
-  if (p.track_cone && value_of(cone) <= 0) {  // exact events: opening, h in (0, εā]: the cone is closed
-    cone = 0.0 * g.gap;
-    cone_speed = 0.0 * g.gap;
-  }
-  if (held_sliding(mode) ? value_of(ts_norm) > 0 : p.on_cone(value_of(ts_norm), value_of(g.gap))) {
-    const Vec3T<T> dir = ts / ts_norm;
-    const T outward = rate.dot(dir);
-    // Held sliding: on the cone whatever λ's sign (the step end re-decides); automatic: only while λ > 0.
-    if (held_sliding(mode) || value_of(outward) > value_of(cone_speed)) {
-      rate -= outward * dir;
-      // ṙ ξ̂ on the cone, written ṙ ξ_t / max(|ξ_t|, r): smooth through ξ_t = 0, where a cone
-      // closing at separation brings the stretch (ṙ ξ̂ flipped with ξ̂ there, and BDF stalled).
-      if (value_of(cone) > 0) rate += cone_speed / (value_of(ts_norm) > value_of(cone) ? ts_norm : cone) * ts;
-    }
-    rate -= (ts_norm - cone) / p.relaxation_time * dir;
-  }
+  // Held sliding rides the cone whatever λ's sign (the step end re-decides); automatic: only while λ > 0.
+  if (held_sliding(mode) ? value_of(ts_norm) > 0 : p.on_cone(value_of(ts_norm), value_of(g.gap)))
+    ride_moving_cap<T>(rate, ts, ts_norm, cone, cone_speed, p.relaxation_time, held_sliding(mode));
   return rate;
 }
 

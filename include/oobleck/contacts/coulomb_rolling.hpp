@@ -107,16 +107,9 @@ class CoulombRollingLaw : public CoulombStickSlip<6> {
       cone = 0.0 * g.gap;
       cone_speed = 0.0 * g.gap;
     }
-    if (on_cap(value_of(zt_norm), value_of(cone))) {  // on the cap: it grows no faster than the cap
-      const Vec3T<T> dir = zt / zt_norm;
-      const T outward = rolling.dot(dir);
-      if (value_of(outward) > value_of(cone_speed)) {
-        rolling -= outward * dir;
-        // ṙ_r ζ̂ as ṙ_r ζ_t / max(|ζ_t|, r_r), smooth through ζ_t = 0 (coulomb.hpp's stretch_rate).
-        if (value_of(cone) > 0) rolling += cone_speed / (value_of(zt_norm) > value_of(cone) ? zt_norm : cone) * zt;
-      }
-      rolling -= (zt_norm - cone) / p.relaxation_time * dir;
-    }
+    // On the cap it grows no faster than the cap (the sliding stretch's rule, coulomb.hpp).
+    if (on_cap(value_of(zt_norm), value_of(cone)))
+      ride_moving_cap<T>(rolling, zt, zt_norm, cone, cone_speed, p.relaxation_time, false);
     r.template tail<3>() = rolling;
     return r;
   }
