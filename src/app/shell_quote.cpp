@@ -10,9 +10,7 @@ namespace oobleck {
 std::optional<std::string> script_text_problem(std::string_view what, std::string_view value) {
   for (std::size_t k = 0; k < value.size(); ++k) {
     const auto c = static_cast<unsigned char>(value[k]);
-    // C1 controls in UTF-8 (U+0080-U+009F, bytes C2 80..9F): terminals act on them as on C0 ones.
-    const bool c1_control = c == 0xC2 && k + 1 < value.size() && static_cast<unsigned char>(value[k + 1]) < 0xA0;
-    if (c < 0x20 || c == 0x7F || c1_control)
+    if (c < 0x20 || c == 0x7F || c1_control_at(value, k))
       return fmt::format("{} \"{}\" has a control character, which a generated script cannot hold (accepted: {})", what,
                          visible_text(value), kScriptTextRule);
   }
@@ -21,9 +19,7 @@ std::optional<std::string> script_text_problem(std::string_view what, std::strin
 
 std::string script_word(std::string_view what, std::string_view value) {
   if (const auto problem = script_text_problem(what, value)) throw InputError(*problem);
-  if (!value.empty() &&
-      value.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-          std::string_view::npos)
+  if (!value.empty() && value.find_first_not_of(kShellPlainCharacters) == std::string_view::npos)
     return std::string(value);
   std::string out = "\"";
   for (const char c : value) {

@@ -28,8 +28,7 @@ std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_
   for (std::size_t k = 0; safe && k < value.size(); ++k) {
     const auto c = static_cast<unsigned char>(value[k]);
     // Non-ASCII: UTF-8 bytes (the case and grid readers check the encoding), except the C1 controls U+0080..U+009F.
-    const bool c1_control = c == 0xC2 && k + 1 < value.size() && static_cast<unsigned char>(value[k + 1]) < 0xA0;
-    safe = plain(c) || (c >= 0x80 && !c1_control);
+    safe = plain(c) || (c >= 0x80 && !c1_control_at(value, k));
   }
   if (safe) return std::nullopt;
   return fmt::format("{} = \"{}\" is not a safe folder name (accepted: {})", key, visible_text(value), kFolderNameRule);

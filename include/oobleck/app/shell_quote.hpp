@@ -8,12 +8,14 @@
 
 namespace oobleck {
 
+// The characters a word may hold to stand unquoted, for both forms below.
+inline constexpr std::string_view kShellPlainCharacters =
+    "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%";
+
 // One word for a POSIX shell: as it is when it holds only safe characters, else in single
 // quotes. For text shown to a user; a script takes script_word.
 inline std::string shell_quoted(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./:,@%") ==
-                        std::string::npos)
-    return s;
+  if (!s.empty() && s.find_first_not_of(kShellPlainCharacters) == std::string::npos) return s;
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";

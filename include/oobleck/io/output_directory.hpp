@@ -22,6 +22,13 @@ inline constexpr std::string_view kFolderNameRule =
 // ("name = \"../x\" is not a safe folder name (accepted: ...)"); nullopt when it can.
 std::optional<std::string> unsafe_folder_name(std::string_view key, std::string_view value);
 
+// Whether value[k] starts a C1 control character in UTF-8 (U+0080-U+009F: bytes C2 80..9F),
+// which terminals act on as on the C0 ones.
+inline bool c1_control_at(std::string_view value, std::size_t k) {
+  return static_cast<unsigned char>(value[k]) == 0xC2 && k + 1 < value.size() &&
+         static_cast<unsigned char>(value[k + 1]) < 0xA0;
+}
+
 // `value` as the inside of a TOML basic string (" and \ escaped, control characters as \uXXXX),
 // so a message that quotes a user string stays one line and shows what the string holds.
 std::string visible_text(std::string_view value);
