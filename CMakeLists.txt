@@ -13,7 +13,7 @@ endif()
 option(OOBLECK_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(OOBLECK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OOBLECK_BUILD_BENCH "Build the benchmarks in bench/" ON)
-option(OOBLECK_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; address and undefined sanitizers)" OFF)
+option(OOBLECK_FUZZ "Also build the libFuzzer harnesses of tests/fuzz (with OOBLECK_SANITIZE, clang)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
   COMPONENTS cvode ida kinsol nvecserial sunmatrixsparse sunlinsolklu sunlinsolpcg sunlinsolspgmr)
@@ -38,17 +38,13 @@ target_link_libraries(oobleck_suitesparse INTERFACE ${SUITESPARSE_LIBRARIES})
 add_library(oobleck_warnings INTERFACE)
 target_compile_options(oobleck_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(OOBLECK_SANITIZE)
-  target_compile_options(oobleck_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(oobleck_warnings INTERFACE -fsanitize=address,undefined)
-endif()
-if(OOBLECK_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "OOBLECK_FUZZ needs clang (libFuzzer): use the 'fuzz' preset")
-  endif()
-  # Undefined behaviour aborts (no recovery), so the fuzzer sees it as a crash.
-  target_compile_options(oobleck_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+  # Undefined behaviour aborts (no recovery): a test fails, and the fuzzer sees a crash.
+  target_compile_options(oobleck_warnings INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(oobleck_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(OOBLECK_FUZZ AND NOT (OOBLECK_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+  message(FATAL_ERROR "OOBLECK_FUZZ needs clang (libFuzzer) and OOBLECK_SANITIZE: use the 'sanitize' preset")
 endif()
 
 # The physics and numerics library: everything but main().
@@ -64,6 +60,13 @@ target_link_libraries(oobleck_core
          ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX
   PRIVATE oobleck_warnings)
 target_include_directories(oobleck_core SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+if(OOBLECK_FUZZ)
+  # Coverage for the fuzzer where the harnesses read and write (io/, app/, util/), so that the one
+  # sanitizer tree serves the tests and the fuzzer: the physics layers' hot loops stay uninstrumented.
+  set(OOBLECK_FUZZED_SOURCES ${OOBLECK_SOURCES})
+  list(FILTER OOBLECK_FUZZED_SOURCES INCLUDE REGEX ".*/src/(io|app|util)/.*")
+  set_source_files_properties(${OOBLECK_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 
 # Provenance (src/util/build_info.cpp): the commit, build type and compiler are written at
 # every build into one small generated header that only build_info.cpp includes, rewritten only
