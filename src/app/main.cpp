@@ -305,6 +305,8 @@ int run_parsed_command(CommandLine& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First: a SIGTERM during start-up (CLI parsing, solver set-up) killed us with 143, not 130.
+  install_interrupt_handlers();
   CLI::App app{"oobleck: dense frictional suspensions in simple shear (Seto, Mari, Morris & Denn 2013)"};
   app.set_version_flag("--version", OOBLECK_VERSION);
   app.require_subcommand(1);
@@ -320,7 +322,10 @@ int main(int argc, char** argv) {
   }
   cap_solver_threads(solver_threads());
   set_command_line(argc, argv);  // what every run file's provenance records
-  install_interrupt_handlers();
+  if (interrupt_requested()) {  // before the command began: nothing was written
+    std::fprintf(stderr, "oobleck: interrupted before the command started; nothing was written\n");
+    return 130;
+  }
   try {
     return run_parsed_command(cli);
   } catch (const InputError& e) {

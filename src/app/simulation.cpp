@@ -407,7 +407,7 @@ void Simulation::progress(double t, bool final) {
 
 int Simulation::run() {
   try {
-    return advance_to_end();
+    return advance_recording_failures();
   } catch (const hdf5::Error& e) {
     // Disk full, a size limit, an I/O error: nothing more can be saved; the file on disk is the
     // last one written whole (write_run_file replaces it all or nothing).
@@ -460,15 +460,6 @@ int Simulation::advance_to_end() {
   const double tol = 1e-9 * std::max(rp.output_interval, 1e-6);
   const auto where = [&] { return run_point(*problem_, *integrator_, stress); };
   std::string stop;  // stress control: "strain" (run.strain reached) or why it is jammed
-  const auto record_failure = [&](const char* what) {
-    const IntegratorStats st = integrator_->stats();
-    record_.status = "failed";
-    record_.diagnosis = fmt::format("{} ({}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", what,
-                                    where(), st.steps, st.rhs_evals, st.error_test_fails, st.nonlinear_fails);
-    save();
-    if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
-    return 3;
-  };
   try {
     if (record_.series.rows() == 0 && next_output_ == 0) {
       record_row(t0);
@@ -526,69 +517,30 @@ int Simulation::advance_to_end() {
   }
 }
 
-namespace {
+int Simulation::record_failure(const std::string& what) {
+  const IntegratorStats st = integrator_->stats();
+  const bool stress = record_.parameters.flow.control == FlowControl::stress;
+  record_.status = "failed";
+  record_.diagnosis = fmt::format("{} ({}; steps {}, rhs {}, error-test fails {}, nonlinear fails {})", what,
+                                  run_point(*problem_, *integrator_, stress), st.steps, st.rhs_evals,
+                                  st.error_test_fails, st.nonlinear_fails);
+  save();
+  if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
+  return 3;
+}
 
-// The --json "stats" object: every counter of the table, the cost breakdown under "cost".
-nlohmann::json stats_json(const IntegratorStats& s) {
-  nlohmann::json j, cost;
-  for (const IntegratorCounter& c : kIntegratorCounters) {
-    nlohmann::json& into = c.group == CounterGroup::cost ? cost : j;
-    if (c.count) into[std::string(c.name)] = s.*c.count;
-    else into[std::string(c.name)] = s.*c.seconds;
+// Any other exception once the run has begun (UMFPACK's numeric failure left the file `running`).
+int Simulation::advance_recording_failures() {
+  try {
+    return advance_to_end();
+  } catch (const hdf5::Error&) {
+    throw;  // the file itself cannot be written: run() says which checkpoint is kept
+  } catch (const InputError& e) {
+    record_failure(e.what());  // the file says why it stopped; the exit code stays "bad input"
+    throw;
+  } catch (const std::exception& e) {
+    return record_failure(e.what());
   }
-  j["cost"] = cost;
-  return j;
-}
-
-// `key` is a dotted path ("viscosity_components.solvent").
-nlohmann::json& at_key(nlohmann::json& j, std::string_view key) {
-  std::string pointer = "/" + std::string(key);
-  std::replace(pointer.begin(), pointer.end(), '.', '/');
-  return j[nlohmann::json::json_pointer(pointer)];
-}
-
-}  // namespace
-
-nlohmann::json run_summary(const RunRecord& r) {
-  nlohmann::json j;
-  const TimeSeries& ts = r.series;
-  j["n"] = r.initial.size();
-  j["phi"] = r.initial.volume_fraction();
-  j["status"] = r.status;
-  if (!r.diagnosis.empty()) j["diagnosis"] = r.diagnosis;
-  if (ts.rows() == 0) return j;
-  const double strain = ts.column("strain").back();
-  j["strain"] = strain - r.start_strain;
-  nlohmann::json mean;
-  const double half = r.start_strain + 0.5 * (strain - r.start_strain);
-  for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary)) {
-    if (!ts.has(*q)) continue;  // a file from a version without this quantity
-    at_key(j, q->summary_key()) = ts.column(*q).back();
-    at_key(mean, q->summary_key()) = ts.mean_since(*q, half);
-  }
-  mean["from_strain"] = half - r.start_strain;
-  j["mean"] = mean;
-  j["stats"] = stats_json(r.stats);
-  return j;
-}
-
-nlohmann::json observation_summary(const Observation& o, double reference_rate, FlowControl control,
-                                   const ContactClusters& clusters) {
-  const IntegratorStats no_steps;
-  const QuantitySample sample{o, reference_rate, clusters, no_steps};
-  nlohmann::json j;
-  for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary))
-    at_key(j, q->summary_key()) = q->value(sample);
-  j["strain"] = o.strain;
-  j["n"] = o.particles;
-  j["phi"] = o.phi;
-  j["control"] = control == FlowControl::rate ? "rate" : "stress";
-  const Mat3 total = o.stress.total() / solvent_viscosity / o.shear_rate;
-  j["stress_tensor"] = {{total(0, 0), total(0, 1), total(0, 2)}, {total(1, 0), total(1, 1), total(1, 2)},
-                        {total(2, 0), total(2, 1), total(2, 2)}};
-  j["stress_eigenvalues"] = o.rheology.total_eigenvalues;
-  j["contact_stress_eigenvalues"] = o.rheology.contact_eigenvalues;
-  return j;
 }
 
 }  // namespace oobleck

@@ -483,6 +483,11 @@ fs::path base_file(const std::optional<std::string>& value, const fs::path& file
   // A FIFO, a device or a huge file: refused here, at the line that names it, before it is opened.
   if (const auto problem = unreadable_file_problem(base, "a base case file", kMaxCaseFileBytes))
     throw InputError(file, line, fmt::format("base = {}: {}", base.string(), *problem));
+  if (chain.size() > kMaxBaseDepth)  // the cycle test below is then at most kMaxBaseDepth comparisons
+    throw InputError(file, line,
+                     fmt::format("base = {}: the chain of bases is deeper than {} files (accepted: a case file and "
+                                 "at most {} bases below it)",
+                                 toml_string(written.string()), kMaxBaseDepth, kMaxBaseDepth));
   for (const fs::path& f : chain)
     if (!f.empty() && fs::equivalent(f, base, ec)) {
       std::string cycle;

@@ -46,6 +46,8 @@ constexpr double kMaxFlowScale = 1e12;
 // The smallest: below it the repulsion outweighs the drag by more than 1e12 and the velocities
 // it drives are at round-off (shear_rate 5e-324 gave non-finite velocities, exit 3).
 constexpr double kMinFlowScale = 1e-12;
+// The shortest run.*_interval (strain, or time under stress control): a million events per unit.
+constexpr double kMinEventInterval = 1e-6;
 
 Bounds above(double lo) { return {lo, std::nullopt, true, false}; }
 Bounds at_least(double lo) { return {lo, std::nullopt, false, false}; }
@@ -329,14 +331,17 @@ const std::vector<KeySpec>& specs() {
              [](auto& p) -> auto& { return p.run.time; }),
         [](const CaseParameters& p) { return std::isfinite(p.run.time); }));
     const std::string interval = " between {} (strain; stress control: time in units eta0/sigma)";
+    // >= 1e-6: 1e-310 (and 1e-12) were accepted and failed as a solver stall or CVODE's "tstop
+    // behind t" (exit 3); the loop places events to 1e-9 x max(interval, 1e-6), steps below min_step stall.
+    const Bounds event_interval = at_least(kMinEventInterval);
     t.push_back(real(
-        "run", "output_interval", above(0), note(fmt::format(fmt::runtime(interval), "time-series rows")),
+        "run", "output_interval", event_interval, note(fmt::format(fmt::runtime(interval), "time-series rows")),
         [](auto& p) -> auto& { return p.run.output_interval; }));
     t.push_back(real(
-        "run", "snapshot_interval", above(0), note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
+        "run", "snapshot_interval", event_interval, note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
         [](auto& p) -> auto& { return p.run.snapshot_interval; }));
     t.push_back(real(
-        "run", "checkpoint_interval", above(0), note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints") +
+        "run", "checkpoint_interval", event_interval, note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints") +
                                                       "; default 0.1, under stress control 10"),
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
     KeySpec checkpoint_wall = real(

@@ -1,5 +1,7 @@
 #include "oobleck/util/interrupt.hpp"
 
+#include <signal.h>
+
 #include <csignal>
 #include <utility>
 
@@ -17,6 +19,12 @@ std::function<bool()>& step_poll() {
 void install_interrupt_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // A signal blocked by whoever started us (and pending since) would never arrive: take it now.
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &stops, nullptr);
 }
 bool interrupt_requested() { return stop_flag != 0; }
 void request_interrupt() { stop_flag = 1; }

@@ -2,6 +2,7 @@
 // that gives them, and the grid files' errors (not a string, no such file) plus cycles, at file:line.
 #include "oobleck/io/case_base.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -77,4 +78,24 @@ TEST(CaseBase, errors_name_the_file_and_line_as_in_grid_files) {
   EXPECT_EQ(
       error_of(dir / "uses_bad.toml").rfind((dir / "bad_base.toml").string() + ":2: unknown key flow.shear_rat", 0), 0u)
       << error_of(dir / "uses_bad.toml");
+}
+
+// Found on main: a chain of 20 000 bases took over a minute (each level compared its base with
+// every file above it). A chain is now at most kMaxBaseDepth bases; one deeper is exit 2 at the
+// line of the first base past the cap, before it is read.
+TEST(CaseBase, a_chain_of_bases_deeper_than_the_cap_is_an_error_at_the_line_past_it) {
+  const fs::path dir = oobleck::testing::temp_dir("case_base_depth");
+  write_file(dir / "base_0.toml", "[system]\nn = 8\nphi = 0.3\n[flow]\nshear_rate = 2.0\n");
+  const std::size_t files = 2000;
+  for (std::size_t k = 1; k < files; ++k)
+    write_file(dir / fmt::format("base_{}.toml", k), fmt::format("base = \"base_{}.toml\"\n", k - 1));
+  const fs::path top = dir / fmt::format("base_{}.toml", files - 1);
+  const std::string e = error_of(top);
+  const std::string past = fmt::format("base_{}.toml:1: base = \"base_{}.toml\": the chain of bases is deeper than {} "
+                                       "files (accepted: a case file and at most {} bases below it)",
+                                       files - 1 - kMaxBaseDepth, files - 2 - kMaxBaseDepth, kMaxBaseDepth,
+                                       kMaxBaseDepth);
+  EXPECT_NE(e.find(past), std::string::npos) << e;
+  // A chain of exactly the cap reads.
+  EXPECT_DOUBLE_EQ(load_case(dir / fmt::format("base_{}.toml", kMaxBaseDepth)).flow.shear_rate, 2.0);
 }

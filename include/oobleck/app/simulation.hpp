@@ -73,7 +73,9 @@ class Simulation {
   double wall_seconds() const;
   void note_segment_progress();  // this segment's end strain, wall time and status in the provenance
   void start_segment();
-  int advance_to_end();  // run() without the handling of a failed save
+  int advance_to_end();  // run() without the handling of a failed save or of unexpected exceptions
+  int advance_recording_failures();  // advance_to_end, recording any exception but a failed save
+  int record_failure(const std::string& what);  // status failed, the diagnosis, saved: exit code 3
   void save();
   IntegratorStats current_stats() const;
   void progress(double t, bool final);
