@@ -28,6 +28,9 @@ fs::path run_directory(const fs::path& out, const fs::path& case_dir, const std:
 
 namespace {
 
+// Indented JSON; a byte that is not UTF-8 (a path in an older file) shows as U+FFFD, not an exit 3.
+std::string json_text(const nlohmann::json& j) { return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 void refuse_to_overwrite(const fs::path& run_file, bool force) {
   if (fs::exists(run_file) && !force)
     throw InputError(fmt::format("{} exists: pass --force to overwrite it, or `oobleck restart {}` to continue it",
@@ -48,6 +51,8 @@ int command_run(const RunCommand& c) {
   const fs::path dir = run_directory(c.out_dir, p.output.dir, p.name);
   const fs::path run_file = dir / "run.h5";
   refuse_to_overwrite(run_file, c.force);
+  // Restart reads the run file's path back through the case's TOML text: refuse one it cannot hold.
+  path_override("system.configuration", fs::absolute(run_file), "the run file");
   // Validation and set-up happen before anything is written.
   SimulationOptions o;
   o.run_file = run_file;
@@ -60,7 +65,7 @@ int command_run(const RunCommand& c) {
   remove_stale_temporaries_of(run_file);
   require_own_snapshot_folder(run_file);
   const int code = sim.run();
-  if (c.json) std::cout << run_summary(sim.record()).dump(2) << std::endl;
+  if (c.json) std::cout << json_text(run_summary(sim.record())) << std::endl;
   return code;
 }
 
@@ -83,14 +88,14 @@ int command_restart(const RestartCommand& c) {
       if (c.json) {
         nlohmann::json j = run_summary(r);
         j["note"] = note;
-        std::cout << j.dump(2) << std::endl;
+        std::cout << json_text(j) << std::endl;
       }
       return 0;
     }
   }
   auto sim = Simulation::resume(c.run_file, c.strain, o, c.overrides, c.time);
   const int code = sim->run();
-  if (c.json) std::cout << run_summary(sim->record()).dump(2) << std::endl;
+  if (c.json) std::cout << json_text(run_summary(sim->record())) << std::endl;
   return code;
 }
 
@@ -109,7 +114,7 @@ int command_evaluate(const EvaluateCommand& c) {
   }();
   const nlohmann::json j = observation_summary(o, settings.reference_rate, settings.control, observed_clusters(s));
   if (c.json) {
-    std::cout << j.dump(2) << std::endl;
+    std::cout << json_text(j) << std::endl;
     return 0;
   }
   const auto& r = o.rheology;
@@ -194,7 +199,7 @@ int command_info(const InfoCommand& c) {
   j["checks"] = steady_checks(steady);
   j["provenance"] = provenance_json(r.provenance);
   if (c.json) {
-    std::cout << j.dump(2) << std::endl;
+    std::cout << json_text(j) << std::endl;
     return 0;
   }
   std::cout << fmt::format("{}: {} ({}), n = {}, phi = {:.4f}\n", c.run_file.string(), r.parameters.name.empty() ? "run" : r.parameters.name,

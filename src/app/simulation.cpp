@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/geometry/packing.hpp"
+#include "oobleck/io/case_file.hpp"
 #include "oobleck/io/case_file_fit.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
@@ -180,7 +181,7 @@ std::unique_ptr<Simulation> Simulation::resume(const fs::path& run_file, std::op
   if (!r.checkpoint) throw InputError(run_file, 0, "the run has no checkpoint to restart from");
   // The stored case names its original configuration; the run file holds it too.
   std::vector<std::string> sets = overrides;
-  sets.push_back("system.configuration=" + fs::absolute(run_file).string());
+  sets.push_back(path_override("system.configuration", fs::absolute(run_file), "the run file"));
   r.parameters = parse_case(r.case_toml, run_file, sets);
   if (!overrides.empty()) r.case_toml = to_toml(r.parameters);
   if (strain) {

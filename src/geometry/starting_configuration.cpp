@@ -9,21 +9,32 @@
 
 namespace oobleck {
 
-std::optional<StartingProblem> starting_problem(const Configuration& c) {
+std::optional<StartingProblem> position_problem(const Configuration& c, std::size_t i) {
   const Vec3 lengths = c.box.lengths();
+  for (int d = 0; d < 3; ++d) {
+    const double x = c.positions[i][d], side = lengths[d];
+    if (!(x >= -kMaxBoxExcursion * side && x < (1 + kMaxBoxExcursion) * side))
+      return StartingProblem{i, fmt::format("position {} = {:.6g} is too far outside the box (accepted: {:g} ≤ {} < {:g}, "
+                                            "within {:g} box length of [0, {:g}); the run wraps it into the box)",
+                                            "xyz"[d], x, -kMaxBoxExcursion * side, "xyz"[d],
+                                            (1 + kMaxBoxExcursion) * side, kMaxBoxExcursion, side)};
+  }
+  return std::nullopt;
+}
+
+std::optional<StartingProblem> position_problem(const Configuration& c) {
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (auto problem = position_problem(c, i)) return problem;
+  return std::nullopt;
+}
+
+std::optional<StartingProblem> starting_problem(const Configuration& c) {
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (!(c.radii[i] >= kMinStartRadius && c.radii[i] <= kMaxStartRadius))
       return StartingProblem{i, fmt::format("radius a = {:.6g} is out of range (accepted: {:g} to {:g}, in units of the "
                                             "small radius a1 = 1)",
                                             c.radii[i], kMinStartRadius, kMaxStartRadius)};
-    for (int d = 0; d < 3; ++d) {
-      const double x = c.positions[i][d], side = lengths[d];
-      if (!(x >= -kMaxBoxExcursion * side && x < (1 + kMaxBoxExcursion) * side))
-        return StartingProblem{i, fmt::format("position {} = {:.6g} is too far outside the box (accepted: {:g} ≤ {} < {:g}, "
-                                              "within {:g} box length of [0, {:g}); the run wraps it into the box)",
-                                              "xyz"[d], x, -kMaxBoxExcursion * side, "xyz"[d],
-                                              (1 + kMaxBoxExcursion) * side, kMaxBoxExcursion, side)};
-    }
+    if (auto problem = position_problem(c, i)) return problem;
   }
   if (!(std::abs(c.strain) <= kMaxStartStrain))
     return StartingProblem{0, fmt::format("Lees-Edwards strain disp / lz = {:.6g} is out of range (accepted: |strain| ≤ {:g})",

@@ -22,6 +22,7 @@
 #include "oobleck/io/input_file.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
+#include "oobleck/util/utf8.hpp"
 
 namespace oobleck {
 namespace {
@@ -226,26 +227,6 @@ std::vector<std::string> alternatives_of(const std::string& dotted) {
   if (dotted == "system.configuration") return {"system.n", "system.phi"};
   if (dotted == "system.n" || dotted == "system.phi") return {"system.configuration"};
   return {};
-}
-
-// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF), as TOML requires.
-bool valid_utf8(std::string_view s) {
-  std::size_t k = 0;
-  while (k < s.size()) {
-    const auto c = static_cast<unsigned char>(s[k]);
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-    if (extra < 0 || k + extra >= s.size() + (extra == 0 ? 1 : 0)) return false;
-    unsigned long code = extra == 0 ? c : c & (0x3F >> extra);
-    for (int e = 1; e <= extra; ++e) {
-      const auto t = static_cast<unsigned char>(s[k + e]);
-      if ((t >> 6) != 0x2) return false;
-      code = (code << 6) | (t & 0x3F);
-    }
-    static constexpr unsigned long smallest[] = {0, 0x80, 0x800, 0x10000};
-    if (code < smallest[extra] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
-    k += static_cast<std::size_t>(extra) + 1;
-  }
-  return true;
 }
 
 // Resolves a relative path against the folder of the file that gives it (a base's own values
@@ -552,6 +533,14 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   if (auto bad = unsafe_folder_name("name", p.name))
     fail(given.has("name") ? given.where_of("name") : in_file(origin, 0), *bad);
   return p;
+}
+
+std::string path_override(std::string_view dotted, const fs::path& path, std::string_view what) {
+  if (!valid_utf8(path.string()))
+    throw InputError(fmt::format("{} {} is not UTF-8 text: run.h5 keeps its case as TOML text, which cannot hold "
+                                 "it, and restart could not read the run back (accepted: a path of UTF-8 text)",
+                                 what, utf8_escaped(path.string())));
+  return fmt::format("{}={}", dotted, toml_string(path.string()));
 }
 
 CaseParameters load_case(const fs::path& file, const std::vector<std::string>& overrides) {

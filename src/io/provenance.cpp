@@ -9,13 +9,13 @@
 #include <fmt/format.h>
 
 #include "oobleck/io/hdf5.hpp"
+#include "oobleck/util/utf8.hpp"
 
 namespace oobleck {
 
 namespace {
 
-// Longest text a provenance attribute may hold: a command line with many --set, a host name.
-constexpr std::size_t kMaxText = 1 << 16;
+constexpr std::size_t kMaxText = kMaxProvenanceText;
 constexpr std::size_t kMaxSegments = 1 << 16;
 
 std::string& stored_command_line() {
@@ -23,10 +23,28 @@ std::string& stored_command_line() {
   return line;
 }
 
+// bash's $'...' with \xNN for each byte that is not UTF-8: the text stays UTF-8 (info --json
+// of a run in a non-UTF-8 folder failed with exit 3) and the shell still reads the same bytes.
+std::string ansi_c_quoted(const std::string& word) {
+  std::string out = "$'";
+  for (std::size_t k = 0; k < word.size();) {
+    const std::size_t length = utf8_character_length(word, k);
+    if (length == 0) {
+      out += fmt::format("\\x{:02X}", static_cast<unsigned char>(word[k++]));
+      continue;
+    }
+    if (word[k] == '\\' || word[k] == '\'') out += '\\';
+    out.append(word, k, length);
+    k += length;
+  }
+  return out + "'";
+}
+
 std::string shell_quoted(const std::string& word) {
   if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,/:@%") ==
                            std::string::npos)
     return word;
+  if (!valid_utf8(word)) return ansi_c_quoted(word);
   std::string out = "'";
   for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
@@ -68,9 +86,9 @@ double number_attribute(const hdf5::Group& g, const std::string& name, double lo
 }
 
 void write_segment(hdf5::Group& g, const RunSegment& s) {
-  g.write_attribute("command", s.command);
-  g.write_attribute("host", s.host);
-  g.write_attribute("commit", s.commit);
+  g.write_attribute("command", storable_provenance_text(s.command));
+  g.write_attribute("host", storable_provenance_text(s.host));
+  g.write_attribute("commit", storable_provenance_text(s.commit));
   g.write_attribute("start_strain", s.start_strain);
   g.write_attribute("end_strain", s.end_strain);
   g.write_attribute("started", s.started);
@@ -100,6 +118,16 @@ RunSegment read_segment(const hdf5::Group& g) {
 }
 
 }  // namespace
+
+std::string storable_provenance_text(const std::string& text) {
+  if (text.size() <= kMaxText && text.find('\0') == std::string::npos) return text;
+  std::string kept = text.substr(0, text.find('\0'));
+  if (kept.size() <= kMaxText) return kept;
+  const std::string note = fmt::format(" ... [{} more bytes not stored]", kept.size());
+  std::size_t end = kMaxText - note.size();  // the note's count is an upper bound: it fits
+  while (end > 0 && (static_cast<unsigned char>(kept[end]) >> 6) == 0x2) --end;  // not inside a character
+  return kept.substr(0, end) + fmt::format(" ... [{} more bytes not stored]", kept.size() - end);
+}
 
 void set_command_line(int argc, const char* const* argv) {
   std::string line;
@@ -146,8 +174,8 @@ void write_provenance(hdf5::Group& g, const Provenance& p) {
   g.write_attribute("hdf5", p.build.hdf5);
   g.write_attribute("eigen", p.build.eigen);
   // The run as a whole, for readers of the file that do not walk the segments.
-  g.write_attribute("command", p.segments.empty() ? std::string() : p.first().command);
-  g.write_attribute("host", p.segments.empty() ? std::string() : p.first().host);
+  g.write_attribute("command", p.segments.empty() ? std::string() : storable_provenance_text(p.first().command));
+  g.write_attribute("host", p.segments.empty() ? std::string() : storable_provenance_text(p.first().host));
   g.write_attribute("started", p.segments.empty() ? std::string() : p.first().started);
   g.write_attribute("ended", p.segments.empty() ? std::string() : p.last().ended);
   g.write_attribute("segment_count", static_cast<std::int64_t>(p.segments.size()));

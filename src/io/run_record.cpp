@@ -15,6 +15,7 @@
 #include <string_view>
 #include <variant>
 
+#include "oobleck/geometry/starting_configuration.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/io/input_file.hpp"
@@ -87,6 +88,12 @@ namespace {
 [[noreturn]] void corrupt(const hdf5::Object& where, const std::string& name, const std::string& what) {
   const std::string object = name.empty() ? where.path() : (where.path() == "/" ? "" : where.path()) + "/" + name;
   throw hdf5::Error(where.file_path(), object, what);
+}
+
+// Positions within the box's reach, as every run writes them (wrapped): 1e300 exported as 0.
+void require_near_box(const hdf5::Group& g, const Configuration& c) {
+  if (const auto problem = position_problem(c))
+    corrupt(g, "positions", fmt::format("particle {}: {}", problem->particle, problem->reason));
 }
 
 double finite_attribute(const hdf5::Object& g, const std::string& name) {
@@ -324,6 +331,7 @@ Snapshot read_snapshot(const hdf5::Group& g, std::size_t n) {
   s.configuration = read_configuration(g);
   if (s.configuration.size() != n)
     corrupt(g, "positions", fmt::format("holds {} particles, the run has {}", s.configuration.size(), n));
+  require_near_box(g, s.configuration);
   const hdf5::Group cg = g.open_group("contacts");
   const auto pi = cg.read_int32s("i"), pj = cg.read_int32s("j"), sl = cg.read_int32s("sliding");
   const auto fn = cg.read_doubles("normal_force");
@@ -433,6 +441,7 @@ Checkpoint read_checkpoint(const hdf5::Group& g, const RunRecord& r) {
   c.configuration = read_configuration(g);
   const std::size_t n = c.configuration.size();
   if (n != r.initial.size()) corrupt(g, "positions", fmt::format("holds {} particles, the run has {}", n, r.initial.size()));
+  require_near_box(g, c.configuration);
   c.history = read_history(g, n);
   const auto mids = pair_ids(g, "mode_pair_ids", n);
   const auto modes = g.read_int32s("modes");

@@ -29,6 +29,10 @@ struct StartingProblem {
   std::string reason;  // what is wrong and the accepted range
 };
 std::optional<StartingProblem> starting_problem(const Configuration& configuration);
+// The first position beyond kMaxBoxExcursion (of particle i, or of any): the limit a run file's
+// configurations meet too (they are written wrapped; a snapshot's 1e300 was exported as 0).
+std::optional<StartingProblem> position_problem(const Configuration& configuration, std::size_t i);
+std::optional<StartingProblem> position_problem(const Configuration& configuration);
 
 // The deepest overlap between two particles (minimum image at the configuration's strain).
 struct DeepestOverlap {

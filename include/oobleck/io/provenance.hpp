@@ -4,6 +4,7 @@
 // Not the build description itself (util/build_info.hpp) nor the physics of the run (run_record.hpp).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,13 @@ struct Provenance {
   const RunSegment& first() const { return segments.front(); }
   const RunSegment& last() const { return segments.back(); }
 };
+
+// The longest text a provenance attribute holds, for the writer and the reader alike (a command
+// line of 73 000 characters of --set was written whole, then refused by read_provenance).
+inline constexpr std::size_t kMaxProvenanceText = std::size_t{1} << 16;
+// `text` as stored: up to its first NUL, and when longer than kMaxProvenanceText, its head (whole
+// UTF-8 characters) and " ... [N more bytes not stored]" within the limit.
+std::string storable_provenance_text(const std::string& text);
 
 // This process's command line, set once by main (empty when none was set: a test, a library use).
 void set_command_line(int argc, const char* const* argv);
