@@ -13,6 +13,7 @@
 #include "oobleck/app/shell_quote.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_base.hpp"
+#include "oobleck/io/case_file.hpp"
 #include "oobleck/io/input_file.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
@@ -47,7 +48,11 @@ std::string value_text(const toml::node& node, const fs::path& file, const std::
   if (const auto* v = node.as_integer()) return fmt::format("{}", v->get());
   if (const auto* v = node.as_floating_point()) return toml_value_text(v->get());
   if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
-  if (const auto* v = node.as_string()) return toml_quoted(v->get());
+  if (const auto* v = node.as_string()) {
+    // A control character did not read back as a --set value: toml++'s error, exit 3, no file:line.
+    if (const auto bad = script_text_problem(key, v->get())) fail(file, line_of(node.source()), *bad);
+    return toml_quoted(v->get());
+  }
   fail(file, line_of(node.source()), fmt::format("{}: expected a number, a string or a boolean", key));
 }
 
@@ -165,6 +170,22 @@ std::vector<std::string> axis_values(const std::string& key, const toml::node& n
   return out;
 }
 
+void require_case_key(const std::string& key, const fs::path& file, long line, const std::string& what) {
+  if (!is_case_key(key))
+    fail(file, line, fmt::format("{}: {} is not a case key, so it would never apply (accepted: a dotted case key, "
+                                 "e.g. flow.shear_rate)", what, key));
+}
+
+// A condition on an unknown key, a NaN bound or an empty window never held, and said nothing.
+void check_condition_can_hold(const GridCondition& c, const fs::path& file, long line) {
+  require_case_key(c.key, file, line, "a condition");
+  if ((c.min && std::isnan(*c.min)) || (c.max && std::isnan(*c.max)))
+    fail(file, line, fmt::format("{}: a bound is NaN, so the condition never holds (accepted: numbers)", c.key));
+  if (c.min && c.max && *c.min > *c.max)
+    fail(file, line, fmt::format("{}: min = {} above max = {} is an empty window (accepted: min <= max)", c.key,
+                                 toml_value_text(*c.min), toml_value_text(*c.max)));
+}
+
 std::vector<GridCondition> conditions(const toml::node& node, const fs::path& file, const std::string& what) {
   std::vector<GridCondition> out;
   walk(as_table(node, file, what), "", {"min", "max", "values"}, [&](const std::string& key, const toml::node& n, long line) {
@@ -189,6 +210,7 @@ std::vector<GridCondition> conditions(const toml::node& node, const fs::path& fi
       c.values.push_back(value_text(n, file, key));
     }
     if (c.values.empty() && !c.min && !c.max) fail(file, line, fmt::format("{}: an empty condition", key));
+    check_condition_can_hold(c, file, line);
     out.push_back(std::move(c));
   });
   return out;
@@ -321,6 +343,7 @@ void read_grid_rules(const toml::node& node, const fs::path& origin, long line, 
 GridVariant read_grid_variant(const toml::key& vk, const toml::node& vn, const fs::path& origin) {
   GridVariant v;
   v.name = std::string(vk.str());
+  v.line = line_of(vk.source());
   if (const auto bad = unsafe_folder_name("[variant." + v.name + "] name", v.name)) fail(origin, line_of(vk.source()), *bad);
   for (auto&& [fk, fv] : as_table(vn, origin, "[variant." + v.name + "]")) {
     const std::string name(fk.str());
@@ -372,6 +395,37 @@ void read_slurm_table(const toml::node& node, const fs::path& origin, Grid& g) {
     else if (const auto* i = v.as_integer()) text = fmt::format("{}", i->get());
     else text = value_text(v, origin, "[slurm] " + key);  // a float or boolean: refused with the key's range
     apply_slurm_setting(g.slurm, key, text, origin, line);
+  }
+}
+
+// The runs a grid expands to, bounded before expand_grid walks them (10 000 x 10 000 values
+// would resolve a case 1e8 times).
+constexpr double kMaxGridPoints = 100000;
+
+void check_grid_size(const Grid& g, const fs::path& origin) {
+  double points = static_cast<double>(std::max<std::size_t>(1, g.variants.size()));
+  for (const GridAxis& a : g.axes) points *= static_cast<double>(a.values.size());
+  if (points > kMaxGridPoints)
+    fail(origin, 0, fmt::format("[grid]: the axes{} give {:g} runs (accepted: at most {:g})",
+                                g.variants.empty() ? "" : " and variants", points, kMaxGridPoints));
+}
+
+// A rule or variant that changes an axis key ran another value than sweep.csv's column showed.
+void check_axes_untouched(const Grid& g, const fs::path& origin) {
+  const auto refuse_axis = [&](const std::string& key, long line, const std::string& what) {
+    for (const GridAxis& a : g.axes)
+      if (a.key == key)
+        fail(origin, line, fmt::format("{} changes {}, a [grid] axis: sweep.csv would show the grid's value, not the "
+                                       "one that ran (accepted: keys that are not [grid] axes)", what, key));
+  };
+  for (const GridRule& r : g.rules)
+    for (const auto& [k, v] : r.set) {
+      require_case_key(k, origin, r.line, "[[rule]] set");
+      refuse_axis(k, r.line, "[[rule]] set");
+    }
+  for (const GridVariant& v : g.variants) {
+    for (const auto& [k, value] : v.set) refuse_axis(k, v.line, fmt::format("[variant.{}] set", v.name));
+    for (const auto& [k, factor] : v.scale) refuse_axis(k, v.line, fmt::format("[variant.{}] scale", v.name));
   }
 }
 
@@ -438,6 +492,8 @@ Grid parse_grid(const std::string& toml_text, const fs::path& origin) {
   std::set<std::string> keys;
   for (const auto& a : g.axes)
     if (!keys.insert(a.key).second) fail(origin, 0, fmt::format("[grid]: {} is given twice", a.key));
+  check_grid_size(g, origin);
+  check_axes_untouched(g, origin);
   return g;
 }
 

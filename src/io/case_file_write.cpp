@@ -1,4 +1,4 @@
-// The case as text: flatten()'s key list and to_toml()'s complete, commented case file, both
+// The case as text: is_case_key, flatten()'s key list and to_toml()'s complete, commented case file, both
 // read from the KeySpec table of case_schema.cpp. Not the reader (case_file.cpp).
 #include "oobleck/io/case_file.hpp"
 
@@ -9,6 +9,12 @@
 namespace oobleck {
 
 using namespace case_schema;
+
+bool is_case_key(std::string_view dotted) {
+  const auto dot = dotted.find('.');
+  if (dot == std::string_view::npos) return find_spec("", dotted) != nullptr;
+  return find_spec(dotted.substr(0, dot), dotted.substr(dot + 1)) != nullptr;
+}
 
 std::vector<std::pair<std::string, ParameterValue>> flatten(const CaseParameters& parameters) {
   std::vector<std::pair<std::string, ParameterValue>> out;

@@ -110,6 +110,7 @@ struct GridVariant {  // one more copy of the grid, with changes; `where` limits
   std::vector<GridCondition> where;
   std::vector<std::pair<std::string, std::string>> set;
   std::vector<std::pair<std::string, double>> scale;  // key → factor on its resolved value
+  long line = 0;                                      // of its [variant.NAME] header
 };
 
 struct GridAxis {

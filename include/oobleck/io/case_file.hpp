@@ -51,6 +51,9 @@ std::vector<std::pair<std::string, ParameterValue>> flatten(const CaseParameters
 // parameters (same flatten(), same optional-ness of kt and dt: absent ones are comments).
 std::string to_toml(const CaseParameters& parameters);
 
+// Whether `dotted` ("flow.shear_rate", "name", a contact law's "contact.kr") is a key of the case schema.
+bool is_case_key(std::string_view dotted);
+
 // `--set KEY="PATH"` with the path as a TOML string, so it reads back byte for byte (restart sets
 // system.configuration to its run file: a bare path with a trailing space or quotes did not).
 // InputError naming `what` and the path when it is not UTF-8 text, which a case cannot hold.
