@@ -99,7 +99,7 @@ TEST(CaseFile, out_of_range_names_the_accepted_range) {
             "case.toml:8: integrator.max_steps = 0 is out of range (accepted: > 0)");
   EXPECT_EQ(range_of("run", "strain = inf"), "case.toml:8: run.strain = inf is out of range (accepted: > 0)");
   EXPECT_EQ(range_of("run", "output_interval = nan"),
-            "case.toml:8: run.output_interval = nan is out of range (accepted: > 0)");
+            "case.toml:8: run.output_interval = nan is out of range (accepted: >= 1e-06)");
   EXPECT_EQ(parse_error("[system]\nn = 1\nphi = 0.3\n[flow]\nshear_rate = 1\n"),
             "case.toml:2: system.n = 1 is out of range (accepted: 2 to 100000)");
   EXPECT_EQ(parse_error("[system]\nn = 3000000000\nphi = 0.3\n[flow]\nshear_rate = 1\n"),

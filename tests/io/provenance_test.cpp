@@ -108,7 +108,6 @@ TEST(Provenance, a_provenance_the_file_contradicts_is_refused_naming_the_object)
       {"status", [](Provenance& p) { p.segments[0].status = "paused"; }, "/provenance/segments/0"},
       {"strain range", [](Provenance& p) { p.segments[0].end_strain = -1; }, "/provenance/segments/0"},
       {"wall seconds", [](Provenance& p) { p.segments[0].wall_seconds = std::nan(""); }, "/provenance/segments/0"},
-      {"text length", [](Provenance& p) { p.segments[0].host = std::string(70000, 'h'); }, "/provenance/segments/0"},
       {"no segments", [](Provenance& p) { p.segments.clear(); }, "/provenance"},
   };
   for (const Edit& e : edits) {
@@ -132,4 +131,13 @@ TEST(Provenance, a_provenance_the_file_contradicts_is_refused_naming_the_object)
     f.open_group("provenance").write_attribute("host", "elsewhere");
   }
   EXPECT_NE(read_error(file).find("'/provenance'"), std::string::npos) << read_error(file);
+  // A text longer than the limit: the writer shortens it (storable_provenance_text), so only an
+  // edit of the file itself can hold one, and the reader refuses it.
+  write_run_file(file, good);
+  {
+    hdf5::File f = hdf5::File::open_read_write(file);
+    f.open_group("provenance/segments/0").write_attribute("host", std::string(kMaxProvenanceText + 1, 'h'));
+  }
+  EXPECT_NE(read_error(file).find("'/provenance/segments/0': attribute 'host' holds 65537 characters"), std::string::npos)
+      << read_error(file);
 }
