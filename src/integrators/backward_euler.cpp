@@ -91,6 +91,8 @@ void BackwardEuler::step(double dt, int halvings) {
   for (const bool predicted : {true, false}) {
     for (std::size_t k = 0; k < ny; ++k) w[k] = predicted ? y_[k] - dt * ry[k] : y_[k];
     std::copy(u_.begin(), u_.end(), w + ny);
+    solve_residuals_ = 0;
+    last_residual_finite_ = true;
     flag = KINSol(mem_.get(), w_->get(), KIN_LINESEARCH, uscale_->get(), fscale_->get());
     long more = 0;
     require(KINGetNumNonlinSolvIters(mem_.get(), &more), "KINGetNumNonlinSolvIters");  // per KINSol call
@@ -105,6 +107,10 @@ void BackwardEuler::step(double dt, int halvings) {
   // rotated 0.6° behind the converged path at strain 0.9 with dt = 1e-4, converging like
   // dt^0.7; now 0.002°, first order, like explicit Euler.
   iterations_done_ += iterations;
+  // A callback stopped the solve (a stop signal, the evaluation budget, a failed evaluation):
+  // the step did not happen, so the time goes back to its start (the state never left it),
+  // where an interrupted run's checkpoint is written.
+  if (pending_) t_ -= dt;
   rethrow_pending();
   if (flag < 0 && halvings < kMaxHalvings) {
     // Newton did not converge: the step is redone as two half steps (counted as a
@@ -159,6 +165,15 @@ void BackwardEuler::advance(double t_out) {
 int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
   auto* self = static_cast<BackwardEuler*>(self_ptr);
   return self->guarded([&] {
+    // Inside the solve, not only between steps: one KINSol call can take long (it spun for
+    // 40 minutes past SIGTERM before the budget below existed).
+    if (interrupt_requested()) throw Interrupted();
+    if (++self->solve_residuals_ > kMaxResidualsPerSolve)
+      throw SolverError(fmt::format(
+          "KINSOL made {} residual evaluations in one solve without converging or giving up, in the step from strain "
+          "{:.6g} to {:.6g} (the last residual was {}): its line search did not end (a non-finite or underflowed step "
+          "length; are the contact parameters, e.g. contact.relaxation_time, of a sane size?)",
+          kMaxResidualsPerSolve, self->t_ - self->dt_, self->t_, self->last_residual_finite_ ? "finite" : "not finite"));
     const std::size_t ny = self->y_.size();
     const double* w = N_VGetArrayPointer(wv);
     double* g = N_VGetArrayPointer(gv);
@@ -167,12 +182,15 @@ int BackwardEuler::residual_callback(N_Vector wv, N_Vector gv, void* self_ptr) {
     self->dae_.dae_residual(self->t_, w, yp.data(), w + ny, g, g + ny);
     for (std::size_t k = 0; k < ny; ++k) g[k] *= self->dt_;
     ++self->done_.rhs_evals;
+    const std::size_t n = ny + self->u_.size();
+    self->last_residual_finite_ = std::all_of(g, g + n, [](double v) { return std::isfinite(v); });
   });
 }
 
 int BackwardEuler::jacobian_callback(N_Vector wv, N_Vector, SUNMatrix, void* self_ptr, N_Vector, N_Vector) {
   auto* self = static_cast<BackwardEuler*>(self_ptr);
   return self->guarded([&] {
+    if (interrupt_requested()) throw Interrupted();
     const double* w = N_VGetArrayPointer(wv);
     self->dae_.dae_setup(self->t_, w, w + self->y_.size(), self->dt_);
     ++self->setups_done_;

@@ -48,6 +48,12 @@ constexpr double kMaxFlowScale = 1e12;
 constexpr double kMinFlowScale = 1e-12;
 // The shortest run.*_interval (strain, or time under stress control): a million events per unit.
 constexpr double kMinEventInterval = 1e-6;
+// The longest contact.relaxation_time (strain units at the reference rate): it is T·Γ̇ for a
+// dashpot time T, so this is T = 1 (a dashpot as slow as the flow itself, no contact model
+// any more) at the largest reference rate kMaxFlowScale. Far above it the dashpot ζ_n ∝ k_n t_n
+// overflowed: 1e100 and 1e300 gave non-finite residuals, and backward Euler's KINSOL line
+// search spun without end on them.
+constexpr double kMaxRelaxationTime = kMaxFlowScale;
 
 Bounds above(double lo) { return {lo, std::nullopt, true, false}; }
 Bounds at_least(double lo) { return {lo, std::nullopt, false, false}; }
@@ -219,7 +225,7 @@ const std::vector<KeySpec>& specs() {
     t.push_back(real(
         "contact", "mu", at_least(0), "Coulomb friction coefficient", [](auto& p) -> auto& { return p.contact.mu; }));
     t.push_back(real(
-        "contact", "relaxation_time", above(0), "normal dashpot, strain units",
+        "contact", "relaxation_time", above_up_to(0, kMaxRelaxationTime), "normal dashpot, strain units",
         [](auto& p) -> auto& { return p.contact.relaxation_time; }));
     t.push_back(real(
         "contact", "dashpot_onset", from_to(0, 0.1),

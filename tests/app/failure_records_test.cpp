@@ -11,7 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "app_test_cases.hpp"
+#include "bounded_outcome.hpp"
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/run_record.hpp"
@@ -76,6 +79,43 @@ TEST(FailureRecords, a_linear_solver_failure_marks_the_run_failed_with_its_diagn
   const RunRecord r = read_run_file(out / "run.h5");
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "UMFPACK")) << r.diagnosis;
+}
+
+// Found on hardening2: backward Euler at contact.relaxation_time = 1e300 (a dense case) ran
+// for 40 minutes past SIGTERM. The dashpot overflowed, the residual went non-finite, and KINSOL
+// 6.4's line search (no cap of its own: it ends when the step length drops below rlmin, never
+// for a NaN or underflowed one) spun inside one KINSol call, where neither the stop flag nor the
+// stall guard was looked at. The key now ends at 1e12 (exit 2 naming the range) ...
+TEST(FailureRecords, a_relaxation_time_beyond_1e12_is_exit_2_naming_the_range) {
+  const fs::path dir = oobleck::testing::temp_dir("failure_records_relaxation_range");
+  std::ofstream(dir / "dense.toml") << oobleck::testing::dense_frictional_case("dense");
+  for (const std::string bad : {"1e300", "1e100", "1.1e12", "0"}) {
+    const std::string e = case_error(dir / "dense.toml", {"contact.relaxation_time=" + bad});
+    EXPECT_TRUE(contains(e, "contact.relaxation_time = ") && contains(e, "(accepted: > 0 and <= 1000000000000"))
+        << e;
+  }
+  EXPECT_EQ(case_error(dir / "dense.toml", {"contact.relaxation_time=1e12"}), "no error");
+}
+
+// ... and the loop itself is bounded: the same parameters set past the reader (as a library
+// caller can) end in 0.4 s as a solver failure with a checkpoint and a diagnosis, not a hang
+// (the old code: "hang", killed after 5 s).
+TEST(FailureRecords, a_kinsol_solve_that_never_ends_is_a_solver_failure_not_a_hang) {
+  const fs::path dir = oobleck::testing::temp_dir("failure_records_kinsol_spin");
+  std::ofstream(dir / "dense.toml") << oobleck::testing::dense_frictional_case("dense");
+  CaseParameters p = load_case(dir / "dense.toml", {"integrator.method=backward-euler", "integrator.dt=1e-3"});
+  p.contact.relaxation_time = 1e300;
+  const std::string outcome = oobleck::testing::bounded_outcome([&] {
+    SimulationOptions o;
+    o.run_file = dir / "run.h5";
+    o.progress = false;
+    const int code = Simulation(p, o).run();
+    const RunRecord r = read_run_file(dir / "run.h5");
+    // The way out of the child: an InputError's message is the outcome.
+    throw InputError(fmt::format("exit {}, {}, checkpoint {}: {}", code, r.status, r.checkpoint.has_value(), r.diagnosis));
+  });
+  EXPECT_TRUE(contains(outcome, "input error: exit 3, failed, checkpoint true: ")) << outcome;
+  EXPECT_TRUE(contains(outcome, "residual evaluations in one solve")) << outcome;
 }
 
 // Any other exception escaping a step (here from the between-steps hook) is recorded the same way.

@@ -22,6 +22,13 @@ class BackwardEuler final : public SundialsIntegrator {
   void create() override;
   void destroy() override;
   static constexpr int kMaxHalvings = 6;  // a failed step is retried as halves, at most this deep
+  // Residual evaluations one KINSol call may make (50 Newton iterations of ~20 each is far
+  // above what a converging solve needs). KINSOL 6.4's line search has no cap of its own: its
+  // backtracking loop ends only when the step length falls below rlmin, and a step length
+  // that underflows to 0 or becomes NaN (a residual overflowing at relaxation_time 1e300, a
+  // Newton direction with inf/NaN) never does, so KINSol spun for good. Past this budget the
+  // solve is a solver failure (exit 3 with a diagnosis).
+  static constexpr long kMaxResidualsPerSolve = 1000;
   void step(double dt, int halvings = 0);
   void settle();  // Coulomb projection after a step, then the velocities of the projected state
   static int residual_callback(N_Vector w, N_Vector g, void* self);
@@ -33,6 +40,8 @@ class BackwardEuler final : public SundialsIntegrator {
   double t_out_ = 0;  // the strain advance() is heading for (the stall check's end)
   std::vector<double> u_, y_old_;
   long iterations_done_ = 0, setups_done_ = 0;
+  long solve_residuals_ = 0;       // residual evaluations of the current KINSol call
+  bool last_residual_finite_ = true;  // for the diagnosis when the budget runs out
 };
 
 }  // namespace oobleck
