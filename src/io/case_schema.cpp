@@ -46,6 +46,14 @@ constexpr double kMaxFlowScale = 1e12;
 // The smallest: below it the repulsion outweighs the drag by more than 1e12 and the velocities
 // it drives are at round-off (shear_rate 5e-324 gave non-finite velocities, exit 3).
 constexpr double kMinFlowScale = 1e-12;
+// The shortest run.*_interval (strain, or time under stress control): a million events per unit.
+constexpr double kMinEventInterval = 1e-6;
+// The longest contact.relaxation_time (strain units at the reference rate): it is T·Γ̇ for a
+// dashpot time T, so this is T = 1 (a dashpot as slow as the flow itself, no contact model
+// any more) at the largest reference rate kMaxFlowScale. Far above it the dashpot ζ_n ∝ k_n t_n
+// overflowed: 1e100 and 1e300 gave non-finite residuals, and backward Euler's KINSOL line
+// search spun without end on them.
+constexpr double kMaxRelaxationTime = kMaxFlowScale;
 
 Bounds above(double lo) { return {lo, std::nullopt, true, false}; }
 Bounds at_least(double lo) { return {lo, std::nullopt, false, false}; }
@@ -217,7 +225,7 @@ const std::vector<KeySpec>& specs() {
     t.push_back(real(
         "contact", "mu", at_least(0), "Coulomb friction coefficient", [](auto& p) -> auto& { return p.contact.mu; }));
     t.push_back(real(
-        "contact", "relaxation_time", above(0), "normal dashpot, strain units",
+        "contact", "relaxation_time", above_up_to(0, kMaxRelaxationTime), "normal dashpot, strain units",
         [](auto& p) -> auto& { return p.contact.relaxation_time; }));
     t.push_back(real(
         "contact", "dashpot_onset", from_to(0, 0.1),
@@ -329,14 +337,17 @@ const std::vector<KeySpec>& specs() {
              [](auto& p) -> auto& { return p.run.time; }),
         [](const CaseParameters& p) { return std::isfinite(p.run.time); }));
     const std::string interval = " between {} (strain; stress control: time in units eta0/sigma)";
+    // >= 1e-6: 1e-310 (and 1e-12) were accepted and failed as a solver stall or CVODE's "tstop
+    // behind t" (exit 3); the loop places events to 1e-9 x max(interval, 1e-6), steps below min_step stall.
+    const Bounds event_interval = at_least(kMinEventInterval);
     t.push_back(real(
-        "run", "output_interval", above(0), note(fmt::format(fmt::runtime(interval), "time-series rows")),
+        "run", "output_interval", event_interval, note(fmt::format(fmt::runtime(interval), "time-series rows")),
         [](auto& p) -> auto& { return p.run.output_interval; }));
     t.push_back(real(
-        "run", "snapshot_interval", above(0), note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
+        "run", "snapshot_interval", event_interval, note(fmt::format(fmt::runtime(interval), "configuration snapshots")),
         [](auto& p) -> auto& { return p.run.snapshot_interval; }));
     t.push_back(real(
-        "run", "checkpoint_interval", above(0), note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints") +
+        "run", "checkpoint_interval", event_interval, note(fmt::format(fmt::runtime(interval), "exact-restart checkpoints") +
                                                       "; default 0.1, under stress control 10"),
         [](auto& p) -> auto& { return p.run.checkpoint_interval; }));
     KeySpec checkpoint_wall = real(
