@@ -501,12 +501,40 @@ Grid load_grid(const fs::path& file) {
   return parse_grid(read_regular_file(file, "the grid file", kMaxCaseFileBytes), file);
 }
 
+namespace {
+
+std::string condition_keys(const std::vector<GridCondition>& where) {
+  std::vector<std::string> keys;
+  for (const GridCondition& c : where) keys.push_back(c.key);
+  return fmt::format("{}", fmt::join(keys, ", "));
+}
+
+// A rule or variant whose `where` holds at no point did nothing, and a sweep that silently
+// ignores it reports runs the user did not mean (issue 27: such rules said nothing).
+void refuse_unused(const Grid& g, const std::vector<bool>& rule_applied, const std::vector<bool>& variant_kept) {
+  for (std::size_t k = 0; k < g.rules.size(); ++k)
+    if (!rule_applied[k])
+      throw InputError(g.file, g.rules[k].line,
+                       fmt::format("[[rule]] applies to no grid point: its where ({}) holds at none of them; "
+                                   "fix the condition or remove the rule",
+                                   condition_keys(g.rules[k].where)));
+  for (std::size_t k = 0; k < g.variants.size(); ++k)
+    if (!variant_kept[k])
+      throw InputError(g.file, g.variants[k].line,
+                       fmt::format("[variant.{}] keeps no grid point: its where ({}) holds at none of them; "
+                                   "fix the condition or remove the variant",
+                                   g.variants[k].name, condition_keys(g.variants[k].where)));
+}
+
+}  // namespace
+
 std::vector<RunPoint> expand_grid(const Grid& g) {
   std::vector<RunPoint> points;
   std::vector<const GridVariant*> variants;
   for (const auto& v : g.variants) variants.push_back(&v);
   if (variants.empty()) variants.push_back(nullptr);
   std::map<std::string, std::string> names;  // name → description of its first point
+  std::vector<bool> rule_applied(g.rules.size(), false), variant_kept(g.variants.size(), false);
   for (const GridVariant* variant : variants) {
     std::vector<std::size_t> index(g.axes.size(), 0);
     for (bool more = true; more;) {
@@ -523,15 +551,17 @@ std::vector<RunPoint> expand_grid(const Grid& g) {
       const std::string where = fmt::format("grid point {}", fmt::join(parts, ", "));
       try {
         Resolved r = resolve(g.base_case, p.overrides);
-        for (const GridRule& rule : g.rules)
-          if (all_hold(rule.where, r)) {
-            for (const auto& [k, v] : rule.set) p.overrides.push_back(k + "=" + v);
+        for (std::size_t k = 0; k < g.rules.size(); ++k)
+          if (const GridRule& rule = g.rules[k]; all_hold(rule.where, r)) {
+            rule_applied[k] = true;
+            for (const auto& [key, v] : rule.set) p.overrides.push_back(key + "=" + v);
             r = resolve(g.base_case, p.overrides);
           }
         bool keep = true;
         if (variant) {
           keep = all_hold(variant->where, r);
           if (keep) {
+            variant_kept[static_cast<std::size_t>(variant - g.variants.data())] = true;
             for (const auto& [k, v] : variant->set) p.overrides.push_back(k + "=" + v);
             if (!variant->set.empty()) r = resolve(g.base_case, p.overrides);
             std::vector<std::string> scaled;
@@ -578,6 +608,7 @@ std::vector<RunPoint> expand_grid(const Grid& g) {
       }
     }
   }
+  refuse_unused(g, rule_applied, variant_kept);
   return points;
 }
 

@@ -74,3 +74,19 @@ TEST(GridChanges, a_grid_of_more_than_a_hundred_thousand_points_is_exit_2_before
                           "\"contact.mu\" = { from = 0.1, to = 1, count = 10000, digits = 9 }\n");
   EXPECT_TRUE(contains(e, "grid.toml: [grid]: the axes give 2e+08 runs (accepted: at most 100000)")) << e;
 }
+
+// Found on main: a rule or variant whose condition matches none of the grid's points ran the
+// grid without it, exit 0, and said nothing (flow.shear_rate = 3 is not among [1, 2]).
+TEST(GridChanges, a_rule_or_variant_that_holds_at_no_point_is_exit_2_at_its_line) {
+  const fs::path dir = oobleck::testing::temp_dir("grid_changes_unused");
+  const std::string rule = outcome_of(dir, "[[rule]]\nwhere = { \"flow.shear_rate\" = 3 }\nset = { \"contact.kn\" = 2e4 }\n");
+  EXPECT_TRUE(contains(rule, "grid.toml:4: [[rule]] applies to no grid point: its where (flow.shear_rate) holds at none"))
+      << rule;
+  const std::string window =
+      outcome_of(dir, "[[rule]]\nwhere = { \"flow.shear_rate\" = { min = 2.5 } }\nset = { \"contact.kn\" = 2e4 }\n");
+  EXPECT_TRUE(contains(window, "grid.toml:4: [[rule]] applies to no grid point")) << window;
+  const std::string variant = outcome_of(dir, "[variant.slow]\nwhere = { \"flow.shear_rate\" = 0.5 }\nset = { \"contact.kn\" = 2e4 }\n");
+  EXPECT_TRUE(contains(variant, "grid.toml:4: [variant.slow] keeps no grid point: its where (flow.shear_rate)")) << variant;
+  EXPECT_EQ(outcome_of(dir, "[[rule]]\nwhere = { \"flow.shear_rate\" = 2 }\nset = { \"contact.kn\" = 2e4 }\n"), "read");
+  EXPECT_EQ(outcome_of(dir, "[variant.slow]\nwhere = { \"flow.shear_rate\" = 1 }\nset = { \"contact.kn\" = 2e4 }\n"), "read");
+}
