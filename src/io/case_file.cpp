@@ -432,6 +432,11 @@ void resolve_configuration(const GivenKeys& given, const fs::path& case_folder, 
   if (fs::is_directory(p.system.configuration, ec))
     fail(where, fmt::format("system.configuration = {}: {} is a folder, not a file", toml_string(written.string()),
                             p.system.configuration.string()));
+  // run.h5 stores the resolved path in its case text (TOML: UTF-8 only); restart could not read it back.
+  if (!valid_utf8(p.system.configuration.string()))
+    fail(where, fmt::format("system.configuration resolves to {}, which is not UTF-8 text: run.h5 keeps its case as "
+                            "TOML text, which cannot hold it (accepted: a path of UTF-8 text)",
+                            utf8_escaped(p.system.configuration.string())));
 }
 
 // A law's own key under another law is a mistake (it would be silently ignored).

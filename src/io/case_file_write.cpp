@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "case_schema.hpp"
+#include "oobleck/util/utf8.hpp"
 
 namespace oobleck {
 
@@ -25,7 +26,9 @@ std::vector<std::pair<std::string, ParameterValue>> flatten(const CaseParameters
 
 std::string to_toml(const CaseParameters& parameters) {
   std::string out = "# A resolved oobleck case: every key with its value; commented keys are absent.\n";
-  if (!parameters.case_file.empty()) out += fmt::format("# Resolved from {}\n", parameters.case_file.string());
+  // Quoted and escaped: a newline in the path would end the comment and put the rest into the case.
+  if (!parameters.case_file.empty())
+    out += fmt::format("# Resolved from {}\n", toml_string(utf8_escaped(parameters.case_file.string())));
   std::string_view section = "";
   for (const KeySpec& s : specs()) {
     if (s.section != section) {

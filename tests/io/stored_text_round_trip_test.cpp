@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/app_test_cases.hpp"
+#include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/io/provenance.hpp"
 #include "oobleck/io/run_record.hpp"
@@ -107,4 +108,56 @@ TEST(StoredTextRoundTrip, a_snapshot_position_far_outside_the_box_is_refused_not
     }
     EXPECT_EQ(run_binary({"export", run_file.string(), "--out", (dir / "export").string()}), 2);
   }
+}
+
+namespace {
+
+// A TOML basic string of any UTF-8 text: quotes and backslashes escaped.
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+// Every path a run stores (the case's configuration, resolved to an absolute path, and the case
+// file, in the stored case's text) reads back from folders whose names hold quotes, a backslash,
+// a dollar sign, spaces, non-ASCII text and, for the inputs, a newline: info, export and restart
+// accept the run, and its stored case names the same configuration. Found on main: a newline in
+// the case file's folder ended the stored case's "# Resolved from" comment and restart exited 2
+// (TOML syntax error); a case file in a non-UTF-8 folder ran and its restart exited 2 (invalid
+// UTF-8): it is now refused at the configuration key.
+TEST(StoredTextRoundTrip, every_stored_path_reads_back_from_folders_with_hostile_names) {
+  const fs::path dir = oobleck::testing::temp_dir("round_trip_paths");
+  const std::string hostile = "a b'c\"d$x\\e γ";
+  const fs::path inputs = dir / ("in " + hostile + "\nname = \"evil\"");
+  fs::create_directories(inputs / "cfg");
+  oobleck::testing::write_smooth_case(inputs / "cfg");
+  std::ofstream(inputs / ("base " + hostile + ".toml"))
+      << "[system]\nconfiguration = " << toml_string("cfg/smooth.dat") << "\n[flow]\nshear_rate = 1.0\n";
+  const std::string case_text = "name = \"paths\"\nbase = " + toml_string("base " + hostile + ".toml") +
+                                "\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-6\natol = 1e-9\n[run]\nstrain = 0.02\n"
+                                "output_interval = 0.01\n";
+  const fs::path case_file = inputs / ("case " + hostile + ".toml");
+  std::ofstream(case_file) << case_text;
+  const fs::path out = dir / ("out " + hostile);
+  ASSERT_EQ(run_binary({"run", case_file.string(), "--quiet", "--out", out.string()}), 0);
+  const RunRecord first = read_run_file(out / "run.h5");
+  const CaseParameters stored = parse_case(first.case_toml, out / "run.h5");
+  EXPECT_TRUE(fs::equivalent(stored.system.configuration, inputs / "cfg" / "smooth.dat")) << stored.system.configuration;
+  EXPECT_EQ(stored.name, "paths");
+  expect_every_reader_accepts(out / "run.h5");
+  const RunRecord resumed = read_run_file(out / "run.h5");
+  EXPECT_EQ(resumed.status, "finished");
+  EXPECT_EQ(resumed.series.rows(), 4u);  // strain 0, 0.01, 0.02, then 0.03 from the restart
+  // A configuration in a folder whose name is not UTF-8 cannot be stored: refused before the run.
+  const fs::path latin1 = dir / "caf\xE9";
+  fs::create_directories(latin1);
+  oobleck::testing::write_smooth_case(latin1);
+  EXPECT_EQ(run_binary({"run", (latin1 / "smooth.toml").string(), "--quiet", "--out", (dir / "latin1").string()}), 2);
+  EXPECT_FALSE(fs::exists(dir / "latin1"));
 }
