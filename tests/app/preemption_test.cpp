@@ -35,15 +35,22 @@ const std::string kDenseCase = oobleck::testing::dense_frictional_case("preempti
 constexpr double kStopAfter = 0.03;  // the hook stops or copies the run at the first step past this strain
 // Bounds on the largest relative departure of η_r of a run resumed from a checkpoint at a step
 // from the uninterrupted run, over the rows after it (docs/reliability.md). Measured on this
-// case: with exact events (held modes stored) 3.3e-6; stepping through events 5e-4 to 3.3e-3,
-// a transient that decays: the resumed run re-decides each contact's stick/slip from the
-// geometry, where the uninterrupted one remembered the previous step's mode and velocities.
+// case (docs/reliability.md): exact events 3.5e-6, contact roots 1.0e-5, stepping through 4.6e-4,
+// predictor-corrector 8.1e-5, backward Euler 4e-15. Every method keeps its held contact modes in
+// the checkpoint; what differs is the integrator's memory (BDF's order and history, the solvers'
+// warm starts), which the uninterrupted run did not restart there.
 constexpr double kExactEventsTolerance = 1e-5;
-constexpr double kStepThroughTolerance = 1e-2;
-// A real kill -TERM lands at whatever step the machine reached (no hook): the departure then
-// grows over the 0.17 strain left to run, measured 1.1e-3 to 1.2e-2 (the last under ASan). A
-// resume from the wrong state departs by O(1).
-constexpr double kSignalAnywhereTolerance = 5e-2;
+constexpr double kStepThroughTolerance = 5e-3;
+constexpr double kOneStepTolerance = 1e-12;  // backward Euler at a fixed dt: nothing but warm starts differ
+// A real kill -TERM lands at whatever step the machine reached (no hook). The resumed rows are
+// a perturbed trajectory of a chaotic flow: the departure grows with the strain after the
+// signal, as that of a run at rtol/10 does, and reaches the size of η_r's own fluctuations
+// within ~0.2 of strain (bench/preemption_departure.sh: n = 64 thickened, 1.2e-3 to 1.0e-2 in
+// the first 0.05, O(1) after 0.2). So rows are bounded only over the first 0.05 of strain
+// after the checkpoint (docs/reliability.md, Preemption). A resume from the wrong state departs
+// by O(1) at once.
+constexpr double kSignalAnywhereTolerance = 3e-2;
+constexpr double kSignalAnywhereSpan = 0.05;
 
 SimulationOptions options_in(const fs::path& dir) {
   SimulationOptions o;
@@ -70,9 +77,10 @@ bool at_strain_checkpoint(double strain) {
   return std::abs(k - std::round(k)) < 1e-9;
 }
 
-// Rows before `from` bit for bit, η_r after it to `tolerance`; returns the largest
-// relative departure after it.
-double compare_rows(const RunRecord& whole, const RunRecord& resumed, double from, double tolerance) {
+// Rows before `from` bit for bit, η_r after it (up to from + span) to `tolerance`; returns the
+// largest relative departure there.
+double compare_rows(const RunRecord& whole, const RunRecord& resumed, double from, double tolerance,
+                    double span = INFINITY) {
   EXPECT_EQ(whole.series.rows(), resumed.series.rows());
   if (whole.series.rows() != resumed.series.rows()) return INFINITY;
   const auto& strain = whole.series.column("strain");
@@ -84,7 +92,7 @@ double compare_rows(const RunRecord& whole, const RunRecord& resumed, double fro
     const double departure = std::abs(a[k] - b[k]) / std::abs(a[k]);
     if (std::getenv("OOBLECK_PRINT_DEPARTURES")) std::printf("  strain %.4f departure %.3g\n", strain[k], departure);
     if (strain[k] <= from) EXPECT_EQ(a[k], b[k]) << "row " << k << " before the checkpoint";
-    else worst = std::max(worst, departure);
+    else if (strain[k] <= from + span) worst = std::max(worst, departure);
   }
   EXPECT_LE(worst, tolerance);
   return worst;
@@ -100,7 +108,7 @@ const Method kMethods[] = {
     {"bdf", {}, kStepThroughTolerance},
     {"bdf_exact_events", {"integrator.events=exact"}, kExactEventsTolerance},
     {"bdf_contact_roots", {"integrator.events=contacts"}, kStepThroughTolerance},
-    {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}, kStepThroughTolerance},
+    {"backward_euler", {"integrator.method=backward-euler", "integrator.dt=5e-4"}, kOneStepTolerance},
     {"predictor_corrector", {"integrator.method=predictor-corrector", "integrator.disp_max=1e-3"},
      kStepThroughTolerance},
 };
@@ -264,7 +272,7 @@ TEST(Preemption, kill_term_on_the_binary_checkpoints_there_and_restart_records_a
   const RunRecord whole = read_run_file(dir / "whole" / "run.h5");
   const RunRecord resumed = read_run_file(cut);
   EXPECT_EQ(resumed.status, "finished");
-  compare_rows(whole, resumed, partial.checkpoint->strain, kSignalAnywhereTolerance);
+  compare_rows(whole, resumed, partial.checkpoint->strain, kSignalAnywhereTolerance, kSignalAnywhereSpan);
   ASSERT_TRUE(resumed.provenance);
   ASSERT_EQ(resumed.provenance->segments.size(), 2u);
   const RunSegment& first = resumed.provenance->segments[0];
