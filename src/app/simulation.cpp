@@ -518,7 +518,7 @@ int Simulation::advance_to_end() {
   }
 }
 
-int Simulation::record_failure(const std::string& what) {
+int Simulation::record_failure(const std::string& what, bool announce) {
   const IntegratorStats st = integrator_->stats();
   const bool stress = record_.parameters.flow.control == FlowControl::stress;
   record_.status = "failed";
@@ -526,7 +526,8 @@ int Simulation::record_failure(const std::string& what) {
                                   run_point(*problem_, *integrator_, stress), st.steps, st.rhs_evals,
                                   st.error_test_fails, st.nonlinear_fails);
   save();
-  if (options_.progress) std::fprintf(stderr, "\nsolver failure: %s\n", record_.diagnosis.c_str());
+  // Also under --quiet: it hides the progress line, never why the run stopped (exit 3).
+  if (announce) std::fprintf(stderr, "%soobleck: solver failure: %s\n", options_.progress ? "\n" : "", record_.diagnosis.c_str());
   return 3;
 }
 
@@ -537,7 +538,7 @@ int Simulation::advance_recording_failures() {
   } catch (const hdf5::Error&) {
     throw;  // the file itself cannot be written: run() says which checkpoint is kept
   } catch (const InputError& e) {
-    record_failure(e.what());  // the file says why it stopped; the exit code stays "bad input"
+    record_failure(e.what(), false);  // the file says why it stopped; main prints it, exit 2 stays
     throw;
   } catch (const std::exception& e) {
     return record_failure(e.what());

@@ -7,6 +7,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -79,6 +80,14 @@ TEST(FailureRecords, a_linear_solver_failure_marks_the_run_failed_with_its_diagn
   const RunRecord r = read_run_file(out / "run.h5");
   EXPECT_EQ(r.status, "failed");
   EXPECT_TRUE(contains(r.diagnosis, "UMFPACK")) << r.diagnosis;
+  // --quiet hides the progress line, not why the run stopped (it printed nothing; found on main).
+  const std::string command = fmt::format(
+      "'{}' run '{}' --quiet --force --out '{}' --set contact.relaxation_time=1e-300 --set "
+      "integrator.method=backward-euler --set integrator.dt=1e-3 2> '{}'",
+      OOBLECK_BINARY, (dir / "dense.toml").string(), out.string(), (dir / "stderr.txt").string());
+  EXPECT_EQ(WEXITSTATUS(std::system(command.c_str())), 3);
+  const std::string printed = oobleck::testing::read_text(dir / "stderr.txt");
+  EXPECT_TRUE(contains(printed, "oobleck: solver failure: UMFPACK")) << printed;
 }
 
 // Found on hardening2: backward Euler at contact.relaxation_time = 1e300 (a dense case) ran

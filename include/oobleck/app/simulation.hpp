@@ -75,7 +75,8 @@ class Simulation {
   void start_segment();
   int advance_to_end();  // run() without the handling of a failed save or of unexpected exceptions
   int advance_recording_failures();  // advance_to_end, recording any exception but a failed save
-  int record_failure(const std::string& what);  // status failed, the diagnosis, saved: exit code 3
+  // Status failed, the diagnosis, saved, and (announce) printed on stderr: exit code 3.
+  int record_failure(const std::string& what, bool announce = true);
   void save();
   IntegratorStats current_stats() const;
   void progress(double t, bool final);
