@@ -207,7 +207,9 @@ def main(argv=None):
     runs = []
     for f in files:
         try:
-            runs.append(oa.open_run(f))
+            run = oa.open_run(f)
+            run.require_window(a.skip_fraction, a.blocks)  # the stored summary's window, or refused
+            runs.append(run)
         except (OSError, ValueError, KeyError) as e:
             print(f"warning: skipping {f}: {e}", file=sys.stderr)
     if not runs:
@@ -216,7 +218,7 @@ def main(argv=None):
     pick = min(max(a.network_run, 0), len(runs) - 1)
     written = oa.save_figure(plot_network(runs[pick], a.snapshot), stem + "_network")
     rows = [oa.run_row(r, a.skip_fraction, a.blocks) for r in runs if len(r.strain)]
-    written += oa.save_figure(plot_clusters(runs, rows, a.skip_fraction, a.blocks), stem + "_cluster")
+    written += oa.save_figure(plot_clusters(runs, rows, *oa.rows_window(rows)), stem + "_cluster")
     print("\n".join(written))
     return 0
 

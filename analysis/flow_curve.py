@@ -158,7 +158,7 @@ def main(argv=None):
     if not rows:
         print("flow_curve: no readable runs found in " + " ".join(a.paths), file=sys.stderr)
         return 2
-    fig = plot_flow_curves(rows, a.skip_fraction, a.blocks, a.stiffness)
+    fig = plot_flow_curves(rows, *oa.rows_window(rows), a.stiffness)
     written = oa.save_figure(fig, stem)
     written.append(oa.write_csv(rows, a.csv or stem + ".csv"))
     print("\n".join(written))

@@ -3,8 +3,9 @@
 
 What it is: a small library used by flow_curve.py, phase_diagram.py, stress_eigenvalues.py,
 contact_network.py and timeseries.py. It reads the HDF5 run file written by `oobleck run`
-(layout in docs/interface.md), computes steady-state means with block-average error bars,
-labels the rate and stress axes, collects many runs into table rows
+(layout in docs/interface.md), gives the steady-state means with block-average error bars
+that oobleck stored in it (/summary: oobleck's one implementation, also behind sweep.csv and
+`oobleck info`; this module never averages again), labels the rate and stress axes, collects many runs into table rows
 and writes them as CSV, and saves figures as PNG and PDF.
 What it is not: a simulator or a file writer for oobleck; it never modifies a run file.
 
@@ -14,7 +15,7 @@ are used; run with /usr/bin/python3. The matplotlib backend is forced to Agg
 
     import oobleck_analysis as oa
     run = oa.open_run("out/phi056/run.h5")
-    eta, err = oa.steady_mean(run.series["viscosity"], run.series["strain"])
+    eta, err = run.steady("viscosity")
     rows = oa.collect_rows(oa.find_runs(["out/"]))
     oa.write_csv(rows, "flow_curve.csv")
 """
@@ -34,11 +35,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
 __all__ = [
-    "Run", "Series", "Snapshot", "open_run", "steady_mean", "rate_axis", "stress_axis", "rate_label",
+    "Run", "Series", "Snapshot", "open_run", "SummaryError", "rows_window", "rate_axis", "stress_axis", "rate_label",
     "stress_label", "save_figure", "find_runs", "collect_rows", "write_csv", "group_rows",
     "mu_linestyle", "tidy_log_ticks", "minimum_image", "add_common_arguments", "plt",
-    "drift_sigmas", "averaging_window_text", "is_flagged", "flagged_legend_handle", "distinct_colours",
-    "symlog_threshold", "sheared_cell", "wrap_into_sheared_cell", "ETA_R_LABEL",
+    "averaging_window_text", "is_flagged", "flagged_legend_handle", "distinct_colours",
+    "symlog_threshold", "sheared_cell", "wrap_into_sheared_cell", "ETA_R_LABEL", "number_text",
 ]
 
 # Names, units and descriptions of the time series come from the run file (oobleck writes its
@@ -49,13 +50,24 @@ CONTACT_STRESS_EIGENVALUES = ["contact_stress_eigenvalue_1", "contact_stress_eig
                               "contact_stress_eigenvalue_3"]
 # The axis label of the relative viscosity (the file's unit "eta0" says: divided by η0).
 ETA_R_LABEL = r"relative viscosity $\eta_r = \eta/\eta_0$"
-# The flags of `oobleck info` and sweep.csv (app/sweep.hpp kDriftFlagSigmas, kOverlapFlagFraction):
-# the averaged window drifts by more than 3 standard errors, or the largest overlap in it tops 5 %.
-DRIFT_FLAG_SIGMAS = 3.0
-OVERLAP_FLAG_FRACTION = 0.05
+# The flags of /summary (io/steady_summary.hpp kDriftFlagSigmas, kOverlapFlagFraction): the
+# averaged window drifts by more than 3 standard errors, or the largest overlap in it tops 5 %.
 FLAGGED_LABEL = "hollow: flagged (drift > 3σ or overlap > 5 % in the window, or unsettled)"
 # Report levels (the dataset attribute `report`) whose columns are averaged into table rows.
 AVERAGED_REPORTS = ("observable", "summary")
+
+
+class SummaryError(ValueError):
+    """A run file without the steady summary asked for: none stored (a file from before
+    /summary) or one over another window. `oobleck summarize` (re)writes it."""
+
+
+class Steady:
+    """One quantity of /summary: mean, standard error (block means), rows averaged and the
+    drift between the window's halves in combined standard errors."""
+
+    def __init__(self, mean, error, samples, drift_sigmas):
+        self.mean, self.error, self.samples, self.drift_sigmas = mean, error, samples, drift_sigmas
 
 def _native(value):
     """h5py attribute value -> plain Python value (str, int, float, bool, list)."""
@@ -144,7 +156,9 @@ class Run:
     series (Series: name -> 1-D numpy array), and per column, from the dataset attributes:
     units, descriptions (short enough for legends), reports (series | observable | summary)
     and summary_keys (the --json key, e.g. viscosity_components.hydro); snapshots (list of
-    Snapshot, in order), stats (/stats attributes), n and phi (from the initial configuration).
+    Snapshot, in order), stats (/stats attributes), n and phi (from the initial configuration);
+    summary (/summary, or None in older files: name -> Steady), summary_window (skip fraction,
+    blocks), summary_attrs (from_strain, max_overlap_peak, flags).
     """
 
     def __init__(self, path):
@@ -175,6 +189,7 @@ class Run:
                 keys = sorted(f["snapshots"].keys(), key=lambda s: int(s) if s.isdigit() else 1 << 60)
                 self.snapshots = [s for s in (self._snapshot(f, k) for k in keys if k.isdigit()) if s]
             self.stats = {k: _native(v) for k, v in f["stats"].attrs.items()} if "stats" in f else {}
+            self._read_summary(f["summary"] if "summary" in f else None)
             self.n, self.phi = None, None
             if "initial" in f:
                 g = f["initial"]
@@ -186,6 +201,31 @@ class Run:
             self.n = self.parameters.get("system.n")
         if self.phi is None:
             self.phi = self.parameters.get("system.phi")
+
+    def _read_summary(self, g):
+        """/summary (layout: src/io/summary_group.hpp): what oobleck computed at its last save."""
+        self.summary, self.summary_window, self.summary_attrs = None, None, {}
+        if g is None:
+            return
+        names = [n for n in _native(g.attrs["columns"]).split(",") if n]
+        columns = [np.asarray(g[k][...]).ravel() for k in ("mean", "error", "samples", "drift_sigmas")]
+        self.summary = {n: Steady(float(m), float(e), int(c), float(d)) for n, m, e, c, d in zip(names, *columns)}
+        self.summary_window = (float(g.attrs["skip_fraction"]), int(g.attrs["blocks"]))
+        self.summary_attrs = {k: _native(g.attrs[k]) for k in ("from_strain", "max_overlap_peak", "flags")}
+
+    def require_window(self, skip_fraction=None, blocks=None):
+        """The stored summary's (skip fraction, blocks); SummaryError if there is none or it was
+        taken over another window than one asked for (None: any)."""
+        if self.summary is None:
+            raise SummaryError(f"{self.path}: no steady summary (/summary; a file from before it): "
+                               f"`oobleck summarize {self.path}` adds it")
+        skip, nb = self.summary_window
+        if (skip_fraction is not None and skip_fraction != skip) or (blocks is not None and blocks != nb):
+            want = f"--skip-fraction {skip if skip_fraction is None else skip_fraction} --blocks {nb if blocks is None else blocks}"
+            raise SummaryError(f"{self.path}: its steady summary is over skip fraction {skip:g} with {nb} blocks; "
+                               f"`oobleck summarize {want} {self.path}` rewrites it (analysis/ does not average "
+                               f"again: oobleck's is the one implementation)")
+        return skip, nb
 
     # --- conveniences -----------------------------------------------------------------------
     def _snapshot(self, f, key):
@@ -226,7 +266,10 @@ class Run:
 
     def averaged_columns(self):
         """The columns whose steady means go into a table row, in file order: those the file
-        reports as observable or summary (a file without reports: all but strain and time)."""
+        reports as observable or summary: those /summary holds (a file without either: all but
+        strain and time)."""
+        if self.summary is not None:
+            return [c for c in self.series if c in self.summary]
         if self.reports:
             return [c for c in self.series if self.reports.get(c) in AVERAGED_REPORTS]
         return [c for c in self.series if c not in ("strain", "time")]
@@ -250,9 +293,16 @@ class Run:
             return self.series[name]
         return np.full(len(self.strain), np.nan)
 
-    def steady(self, name, skip_fraction=0.5, blocks=8):
-        """steady_mean of one column over this run's strain."""
-        return steady_mean(self.column(name), self.strain, skip_fraction, blocks)
+    def steady(self, name, skip_fraction=None, blocks=None):
+        """(mean, standard error) of one averaged column as oobleck stored them (/summary: the
+        numbers sweep.csv and `oobleck info` give); (NaN, NaN) for a column the file lacks.
+        SummaryError as require_window says; KeyError for a column that is not averaged."""
+        self.require_window(skip_fraction, blocks)
+        if name in self.summary:
+            return self.summary[name].mean, self.summary[name].error
+        if name in self.series:
+            raise KeyError(f"'{name}' is not averaged (its report is {self.reports.get(name, 'series')})")
+        return math.nan, math.nan
 
     def label(self, keys=("phi", "mu", "rate")):
         parts = []
@@ -279,54 +329,15 @@ def open_run(path):
     return Run(p)
 
 
-# --- statistics -------------------------------------------------------------------------------
+# --- statistics (read, not computed: /summary) ----------------------------------------------
 
-def steady_mean(values, strain, skip_fraction=0.5, blocks=8):
-    """Mean over the steady part of a time series and its standard error from block averages.
-
-    The first `skip_fraction` of the strain range (from the first to the last row) is dropped
-    as transient; the rest (non-finite values removed) is cut into `blocks` contiguous blocks
-    (fewer if there are fewer rows). Returns (mean, standard error), the error being
-    std(block means, ddof=1)/sqrt(number of blocks). With one usable value the error is NaN;
-    with none both are NaN.
-    """
-    v = _averaged_window(values, strain, skip_fraction)[0]
-    if v.size == 0:
-        return math.nan, math.nan
-    if v.size == 1:
-        return float(v[0]), math.nan
-    nb = max(2, min(int(blocks), v.size))
-    means = np.array([b.mean() for b in np.array_split(v, nb)])
-    return float(v.mean()), float(means.std(ddof=1) / math.sqrt(nb))
-
-
-def _averaged_window(values, strain, skip_fraction):
-    """The rows steady_mean averages: (values, strains) with strain ≥ the window's start."""
-    values = np.asarray(values, dtype=float).ravel()
-    strain = np.asarray(strain, dtype=float).ravel()
-    m = min(len(values), len(strain))
-    values, strain = values[:m], strain[:m]
-    ok = np.isfinite(strain)
-    if not ok.any():
-        return values[:0], strain[:0]
-    lo, hi = strain[ok].min(), strain[ok].max()
-    start = lo + skip_fraction * (hi - lo)
-    keep = ok & (strain >= start - 1e-12 * max(1.0, abs(hi))) & np.isfinite(values)
-    return values[keep], strain[keep]
-
-
-def drift_sigmas(values, strain, skip_fraction=0.5, blocks=8):
-    """Drift over the averaged window, as oobleck's drift_sigmas (info, sweep.csv): the means of
-    its first and second halves (by rows) apart in their combined standard errors,
-    |m2 - m1| / sqrt(e1² + e2²). NaN with fewer than 4 rows or a zero combined error."""
-    v, s = _averaged_window(values, strain, skip_fraction)
-    if v.size < 4:
-        return math.nan
-    half = v.size // 2
-    m1, e1 = steady_mean(v[:half], s[:half], 0.0, blocks)
-    m2, e2 = steady_mean(v[half:], s[half:], 0.0, blocks)
-    combined = math.sqrt(e1 * e1 + e2 * e2)
-    return abs(m2 - m1) / combined if combined > 0 else math.nan
+def rows_window(rows):
+    """The (skip fraction, blocks) of table rows' summaries; SummaryError if they differ."""
+    windows = {(r["skip_fraction"], r["blocks"]) for r in rows}
+    if len(windows) > 1:
+        raise SummaryError("the runs' steady summaries are over different windows "
+                           f"{sorted(windows)}: `oobleck summarize` them alike")
+    return windows.pop() if windows else (0.5, 8)
 
 
 def averaging_window_text(skip_fraction=0.5, blocks=8):
@@ -500,18 +511,21 @@ def find_runs(paths):
     return out
 
 
-def run_row(run, skip_fraction=0.5, blocks=8):
+def run_row(run, skip_fraction=None, blocks=None):
     """One table row for a run: identity, parameters, and steady means ± errors of the
-    columns the file reports as averaged (Run.averaged_columns).
+    columns the file reports as averaged (Run.averaged_columns), from its /summary
+    (SummaryError as Run.require_window says).
 
     Keys: path, name, status, control, n, phi, mu, kn, kt, target_rate, target_stress,
-    end_strain, rows, then for each averaged column c: c (mean) and c_err (standard error);
+    end_strain, rows, skip_fraction, blocks (the summary's window), then for each averaged
+    column c: c (mean) and c_err (standard error);
     viscosity, shear_rate, stress and largest_cluster are always there (NaN if absent).
     largest_cluster is also given divided by n as largest_cluster_fraction(_err). Then, as
     `oobleck info` and sweep.csv give them: viscosity_drift_sigmas (drift_sigmas of η_r),
     max_overlap_peak (the largest max_overlap in the window) and flags ("drift", "overlap",
     "unsettled" (stats unsettled_slips > 0), joined by ';', or "").
     """
+    skip, nb = run.require_window(skip_fraction, blocks)
     p = run.parameters
     row = {
         "path": run.path, "name": run.name, "status": run.status, "control": run.control,
@@ -519,26 +533,17 @@ def run_row(run, skip_fraction=0.5, blocks=8):
         "target_rate": p.get("flow.shear_rate", math.nan),
         "target_stress": p.get("flow.stress", math.nan),
         "end_strain": float(run.strain[-1]) if len(run.strain) else math.nan,
-        "rows": len(run.strain),
+        "rows": len(run.strain), "skip_fraction": skip, "blocks": nb,
     }
     for c in run.averaged_columns():
-        row[c], row[c + "_err"] = run.steady(c, skip_fraction, blocks)
+        row[c], row[c + "_err"] = run.steady(c)
     for c in ("viscosity", "shear_rate", "stress", "largest_cluster"):  # used below and by the scripts
         if c not in run.series:  # (a name the file's table lacks raises KeyError here)
             row[c], row[c + "_err"] = math.nan, math.nan
-    strain = run.strain
-    eta = run.column("viscosity")
-    row["viscosity_drift_sigmas"] = drift_sigmas(eta, strain, skip_fraction, blocks)
-    overlap = _averaged_window(run.column("max_overlap"), strain, skip_fraction)[0]
-    row["max_overlap_peak"] = float(overlap.max()) if overlap.size else math.nan
-    flags = []
-    if row["viscosity_drift_sigmas"] > DRIFT_FLAG_SIGMAS:
-        flags.append("drift")
-    if row["max_overlap_peak"] > OVERLAP_FLAG_FRACTION:
-        flags.append("overlap")
-    if run.stats.get("unsettled_slips", 0) > 0:  # exact events' re-check hit its pass cap
-        flags.append("unsettled")
-    row["flags"] = ";".join(flags)
+    eta = run.summary.get("viscosity")
+    row["viscosity_drift_sigmas"] = eta.drift_sigmas if eta else math.nan
+    row["max_overlap_peak"] = float(run.summary_attrs["max_overlap_peak"])
+    row["flags"] = run.summary_attrs["flags"]
     if run.n:
         row["largest_cluster_fraction"] = row["largest_cluster"] / run.n
         row["largest_cluster_fraction_err"] = row["largest_cluster_err"] / run.n
@@ -551,11 +556,11 @@ def run_row(run, skip_fraction=0.5, blocks=8):
     return row
 
 
-def collect_rows(paths, skip_fraction=0.5, blocks=8, warn=True):
+def collect_rows(paths, skip_fraction=None, blocks=None, warn=True):
     """Read many run files (paths from find_runs) into rows (see run_row).
 
-    Unreadable files and runs without any time-series row are skipped with a warning on
-    stderr. Rows are sorted by (phi, mu, kn, shear_rate).
+    Unreadable files, runs without any time-series row and runs without a summary over the
+    window asked for (SummaryError) are skipped with a warning on stderr. Rows are sorted by (phi, mu, kn, shear_rate).
     """
     import sys
     rows = []
@@ -570,7 +575,11 @@ def collect_rows(paths, skip_fraction=0.5, blocks=8, warn=True):
             if warn:
                 print(f"warning: skipping {path}: no time-series rows", file=sys.stderr)
             continue
-        rows.append(run_row(run, skip_fraction, blocks))
+        try:
+            rows.append(run_row(run, skip_fraction, blocks))
+        except SummaryError as e:
+            if warn:
+                print(f"warning: skipping {path}: {e}", file=sys.stderr)
     rows.sort(key=lambda r: tuple(_sort_key(r[k]) for k in ("phi", "mu", "kn", "shear_rate")))
     return rows
 
@@ -629,12 +638,14 @@ def parse_script_arguments(parser, argv=None):
 
 
 def add_common_arguments(parser):
-    """--skip-fraction, --blocks shared by the scripts."""
-    parser.add_argument("--skip-fraction", type=float, default=0.5,
-                        help="fraction of the strain range dropped as transient before "
-                             "averaging (default 0.5)")
-    parser.add_argument("--blocks", type=int, default=8,
-                        help="number of blocks for the standard error of the mean (default 8)")
+    """--skip-fraction, --blocks shared by the scripts: the window the run files' stored
+    summaries must have (oobleck averages, once: `oobleck summarize` sets another window)."""
+    parser.add_argument("--skip-fraction", type=float, default=None,
+                        help="refuse runs whose stored steady means drop another transient fraction "
+                             "(default: take the stored one, 0.5 unless `oobleck summarize` changed it)")
+    parser.add_argument("--blocks", type=int, default=None,
+                        help="refuse runs whose stored standard errors use another number of blocks "
+                             "(default: the stored one, 8 unless changed)")
     return parser
 
 
@@ -663,7 +674,14 @@ def _fmt(x):
     return f"{float(x):.3g}" if _finite(x) else str(x)
 
 
+def number_text(x):
+    """A float as sweep.csv writes it (fmt's shortest round trip): repr without a trailing ".0",
+    so the two tables of one run print the same digits; NaN as ""."""
+    if math.isnan(x):
+        return ""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
 def _csv_value(v):
-    if isinstance(v, float):
-        return "" if math.isnan(v) else repr(v)
-    return v
+    return number_text(v) if isinstance(v, float) else v

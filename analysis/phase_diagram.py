@@ -233,7 +233,7 @@ def main(argv=None):
         sizes = ", ".join(str(n) for n in sorted({r["n"] for r in sel if r["n"]}))
         ax.set_title(f"μ = {mu:g}, n = {sizes}  (PRL Fig. 1c)", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
-    fig.suptitle(oa.averaging_window_text(a.skip_fraction, a.blocks), fontsize=8)
+    fig.suptitle(oa.averaging_window_text(*oa.rows_window(rows)), fontsize=8)
     fig.tight_layout()
     if scatter is not None:
         fig.colorbar(scatter, ax=list(axes[0]), label=r"steady $\eta_r$", pad=0.02)

@@ -148,7 +148,7 @@ def main(argv=None):
         if not rows:
             print("stress_eigenvalues: no readable runs", file=sys.stderr)
             return 2
-        fig = plot_vs_rate(rows, a.skip_fraction, a.blocks)
+        fig = plot_vs_rate(rows, *oa.rows_window(rows))
     print("\n".join(oa.save_figure(fig, stem)))
     return 0
 

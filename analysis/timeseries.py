@@ -45,22 +45,22 @@ CONTACT_LINES = (("contacts_per_particle", "-", "tab:blue"),
                  ("sliding_contacts_per_particle", ":", "tab:cyan"))
 
 
-def plot_run(run, skip_fraction=0.5, blocks=8, linear=False):
+def plot_run(run, skip_fraction=None, blocks=None, linear=False):
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7.5), sharex=True,
                                       gridspec_kw={"height_ratios": [3, 2]})
     strain = run.strain
+    skip_fraction, blocks = run.require_window(skip_fraction, blocks)  # the window oobleck averaged over
     masked = []
     if len(strain) == 0:
         top.text(0.5, 0.5, "no time-series rows", transform=top.transAxes, ha="center")
     if "viscosity" in run.series:
         eta = run.series["viscosity"]
-        mean, err = oa.steady_mean(eta, strain, skip_fraction, blocks)
+        mean, err = run.steady("viscosity")
         top.plot(strain, eta, color="k", lw=2, label=r"$\eta_r$ (total)")
         if np.isfinite(mean):
             top.axhline(mean, color="k", ls=":", lw=1,
                         label=rf"steady $\eta_r$ = {mean:.4g} ± {np.nan_to_num(err):.2g}")
-            start = strain.min() + skip_fraction * (strain.max() - strain.min())
-            top.axvspan(start, strain.max(), color="0.9", zorder=0)
+            top.axvspan(run.summary_attrs["from_strain"], strain.max(), color="0.9", zorder=0)
     drawn = [run.series["viscosity"]] if "viscosity" in run.series else []
     for k, col in enumerate(run.viscosity_components()):
         label, colour = run.descriptions[col], COMPONENT_COLOURS[k % len(COMPONENT_COLOURS)]
@@ -122,6 +122,7 @@ def main(argv=None):
     for k, f in enumerate(files):
         try:
             run = oa.open_run(f)
+            run.require_window(a.skip_fraction, a.blocks)
         except (OSError, ValueError, KeyError) as e:
             print(f"warning: skipping {f}: {e}", file=sys.stderr)
             continue

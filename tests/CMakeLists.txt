@@ -31,6 +31,9 @@ gtest_discover_tests(oobleck_tests
 # The analysis scripts (analysis/, Python with Debian's numpy, h5py, matplotlib) make their figures.
 add_test(NAME analysis_scripts_make_their_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/analysis_scripts_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis)
 set_tests_properties(analysis_scripts_make_their_figures PROPERTIES LABELS unit TIMEOUT 300)
+# sweep.csv and analysis/ read one implementation of the steady statistics: the same digits.
+add_test(NAME sweep_csv_and_analysis_agree_to_the_last_digit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/summary_agreement_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis)
+set_tests_properties(sweep_csv_and_analysis_agree_to_the_last_digit PROPERTIES LABELS unit TIMEOUT 300)
 # lfdem_compare.py reads LF_DEM's data files by name; its reference part needs ../shared/data (skipped without it).
 add_test(NAME lfdem_compare_reads_lfdem_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/analysis/lfdem_compare_test.sh $<TARGET_FILE:oobleck> ${PROJECT_SOURCE_DIR}/analysis

@@ -228,4 +228,20 @@ int command_info(const InfoCommand& c) {
   return 0;
 }
 
+int command_summarize(const SummarizeCommand& c) {
+  check_steady_options(c.skip_fraction, c.blocks);
+  for (const fs::path& path : c.run_files) {
+    const fs::path file = fs::is_directory(path) ? path / "run.h5" : path;
+    RunRecord r = read_run_file(file);
+    // A live run saves over the file at its next checkpoint: the two writers would race.
+    if (r.status == "running")
+      throw InputError(file, 0, "its status is 'running': finish or restart the run first (its saves write /summary)");
+    r.summary_window = {c.skip_fraction, c.blocks};
+    write_run_file(file, r);
+    std::cout << fmt::format("{}: steady summary over the last {:g} % of the strain, errors from {} blocks\n",
+                             file.string(), 100 * (1 - c.skip_fraction), c.blocks);
+  }
+  return 0;
+}
+
 }  // namespace oobleck

@@ -35,6 +35,8 @@ struct CommandLine {
   CLI::App* restart_cmd = nullptr;
   InfoCommand info;
   CLI::App* info_cmd = nullptr;
+  SummarizeCommand summarize;
+  CLI::App* summarize_cmd = nullptr;
   bool methods_json = false;
   CLI::App* methods_cmd = nullptr;
   ExportOptions exporting;
@@ -99,6 +101,14 @@ void add_info_command(CLI::App& app, CommandLine& cli) {
   auto* info_cmd = cli.info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
   info_cmd->add_option("run", cli.info.run_file, "run.h5")->required();
   info_cmd->add_flag("--json", cli.info.json, "print JSON");
+}
+
+void add_summarize_command(CLI::App& app, CommandLine& cli) {
+  auto* cmd = cli.summarize_cmd =
+      app.add_subcommand("summarize", "rewrite run files' steady means (/summary) over another window");
+  cmd->add_option("runs", cli.summarize.run_files, "run.h5 files or their folders")->required();
+  cmd->add_option("--skip-fraction", cli.summarize.skip_fraction, "transient fraction dropped from the means (default 0.5)");
+  cmd->add_option("--blocks", cli.summarize.blocks, "blocks for the standard errors (default 8)");
 }
 
 void add_methods_command(CLI::App& app, CommandLine& cli) {
@@ -257,6 +267,7 @@ void add_commands(CLI::App& app, CommandLine& cli) {
   add_init_command(app, cli);
   add_restart_command(app, cli);
   add_info_command(app, cli);
+  add_summarize_command(app, cli);
   add_methods_command(app, cli);
   add_export_command(app, cli);
   add_sweep_command(app, cli);
@@ -277,6 +288,7 @@ int run_parsed_command(CommandLine& cli) {
     return command_restart(cli.restart);
   }
   if (*cli.info_cmd) return command_info(cli.info);
+  if (*cli.summarize_cmd) return command_summarize(cli.summarize);
   if (*cli.export_cmd) return command_export(cli.exporting);
   if (*cli.methods_cmd) return command_methods(cli.methods_json);
   if (*cli.sweep_cmd) {

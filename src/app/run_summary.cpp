@@ -1,6 +1,7 @@
 // The --json summaries of a run record (run, info, restart) and of one observation (evaluate),
 // built from the output-quantity and counter tables. Not the run itself (simulation.cpp).
 #include <algorithm>
+#include <cmath>
 
 #include "oobleck/app/simulation.hpp"
 
@@ -40,13 +41,14 @@ nlohmann::json run_summary(const RunRecord& r) {
   const double strain = ts.column("strain").back();
   j["strain"] = strain - r.start_strain;
   nlohmann::json mean;
-  const double half = r.start_strain + 0.5 * (strain - r.start_strain);
+  const SteadySummary steady = steady_summary(ts, r.stats, r.summary_window);  // what /summary holds
   for (const OutputQuantity* q : quantities_reported_in(QuantityReport::summary)) {
     if (!ts.has(*q)) continue;  // a file from a version without this quantity
     at_key(j, q->summary_key()) = ts.column(*q).back();
-    at_key(mean, q->summary_key()) = ts.mean_since(*q, half);
+    const QuantitySummary* s = steady.find(std::string(q->name));
+    at_key(mean, q->summary_key()) = s ? s->steady.mean : std::nan("");
   }
-  mean["from_strain"] = half - r.start_strain;
+  mean["from_strain"] = steady.from_strain - r.start_strain;
   j["mean"] = mean;
   j["stats"] = stats_json(r.stats);
   return j;

@@ -22,65 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-// The rows steady_mean averages: finite values at finite strains past the first skip_fraction
-// of the strain range (first row to last), with their strains.
-struct AveragedWindow {
-  std::vector<double> values, strains;
-};
-AveragedWindow averaged_window(const std::vector<double>& values, const std::vector<double>& strain,
-                               double skip_fraction) {
-  AveragedWindow w;
-  const std::size_t m = std::min(values.size(), strain.size());
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
-  if (!(lo <= hi)) return w;
-  const double start = lo + skip_fraction * (hi - lo);
-  const double slack = 1e-12 * std::max(1.0, std::abs(hi));
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k]) && strain[k] >= start - slack && std::isfinite(values[k]))
-      w.values.push_back(values[k]), w.strains.push_back(strain[k]);
-  return w;
-}
-}
-
-SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
-                       int blocks) {
-  SteadyMean out;
-  const std::vector<double> v = averaged_window(values, strain, skip_fraction).values;
-  out.samples = v.size();
-  if (v.empty()) return out;
-  out.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  if (v.size() == 1) return out;
-  const std::size_t nb = std::max<std::size_t>(2, std::min<std::size_t>(static_cast<std::size_t>(std::max(blocks, 1)), v.size()));
-  // numpy.array_split: the first (size % nb) blocks get one more element.
-  const std::size_t base = v.size() / nb, extra = v.size() % nb;
-  std::vector<double> means;
-  std::size_t at = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const std::size_t len = base + (b < extra ? 1 : 0);
-    means.push_back(std::accumulate(v.begin() + at, v.begin() + at + len, 0.0) / static_cast<double>(len));
-    at += len;
-  }
-  const double mm = std::accumulate(means.begin(), means.end(), 0.0) / static_cast<double>(nb);
-  double ss = 0;
-  for (double x : means) ss += (x - mm) * (x - mm);
-  out.error = std::sqrt(ss / static_cast<double>(nb - 1)) / std::sqrt(static_cast<double>(nb));
-  return out;
-}
-
-double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction,
-                    int blocks) {
-  const AveragedWindow w = averaged_window(values, strain, skip_fraction);  // the window steady_mean averages
-  const std::vector<double>&v = w.values, &s = w.strains;
-  if (v.size() < 4) return nan;
-  const std::size_t half = v.size() / 2;
-  const std::vector<double> v1(v.begin(), v.begin() + half), s1(s.begin(), s.begin() + half);
-  const std::vector<double> v2(v.begin() + half, v.end()), s2(s.begin() + half, s.end());
-  const SteadyMean a = steady_mean(v1, s1, 0.0, blocks), b = steady_mean(v2, s2, 0.0, blocks);
-  const double combined = std::sqrt(a.error * a.error + b.error * b.error);
-  return combined > 0 ? std::abs(b.mean - a.mean) / combined : nan;
 }
 
 const std::vector<std::string>& steady_columns() {
@@ -101,26 +42,15 @@ RunStatistics run_statistics(const RunRecord& r, double skip_fraction, int block
   s.stats = r.stats;
   s.rows = r.series.rows();
   if (s.rows == 0 || !r.series.has("strain")) return s;
-  const auto& strain = r.series.column("strain");
-  const auto [lo_it, hi_it] = std::minmax_element(strain.begin(), strain.end());
-  const double from = *lo_it + skip_fraction * (*hi_it - *lo_it);
-  s.strain_done = strain.back() - r.start_strain;
-  s.from_strain = from - r.start_strain;
+  const SteadySummary summary = steady_summary(r.series, r.stats, {skip_fraction, blocks});
+  s.strain_done = r.series.column("strain").back() - r.start_strain;
+  s.from_strain = summary.from_strain - r.start_strain;
   for (const auto& c : steady_columns())
-    if (r.series.has(c)) s.means[c] = steady_mean(r.series.column(c), strain, skip_fraction, blocks);
-  if (r.series.has("max_overlap")) {
-    const auto& ov = r.series.column("max_overlap");
-    double peak = nan;
-    for (std::size_t k = 0; k < ov.size(); ++k)
-      if (strain[k] >= from - 1e-12 * std::max(1.0, std::abs(*hi_it)) && std::isfinite(ov[k]))
-        peak = std::isnan(peak) ? ov[k] : std::max(peak, ov[k]);
-    s.max_overlap_peak = peak;
-  }
-  const std::string eta = QuantityName("viscosity").str();
-  if (r.series.has(eta)) s.viscosity_drift_sigmas = drift_sigmas(r.series.column(eta), strain, skip_fraction, blocks);
-  if (s.viscosity_drift_sigmas > kDriftFlagSigmas) s.flags = "drift";
-  if (s.max_overlap_peak > kOverlapFlagFraction) s.flags += s.flags.empty() ? "overlap" : ";overlap";
-  if (s.stats.unsettled_slips > 0) s.flags += s.flags.empty() ? "unsettled" : ";unsettled";
+    if (const QuantitySummary* q = summary.find(c)) s.means[c] = q->steady;
+  s.max_overlap_peak = summary.max_overlap_peak;
+  if (const QuantitySummary* eta = summary.find(QuantityName("viscosity").str()))
+    s.viscosity_drift_sigmas = eta->drift_sigmas;
+  s.flags = summary.flags;
   return s;
 }
 

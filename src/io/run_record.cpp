@@ -21,6 +21,7 @@
 #include "oobleck/io/input_file.hpp"
 #include "oobleck/util/errors.hpp"
 #include "snapshot_files.hpp"
+#include "summary_group.hpp"
 
 namespace oobleck {
 
@@ -70,16 +71,6 @@ const std::vector<double>& TimeSeries::stored_column(const std::string& name) co
   const auto it = columns_.find(name);
   if (it == columns_.end()) throw std::out_of_range(fmt::format("the time series has no column '{}'", name));
   return it->second;
-}
-
-double TimeSeries::mean_since(QuantityName name, double from) const {
-  const auto& strain = column("strain");
-  const auto& v = column(name);
-  double sum = 0;
-  long count = 0;
-  for (std::size_t k = 0; k < rows_; ++k)
-    if (strain[k] >= from - 1e-12 && std::isfinite(v[k])) sum += v[k], ++count;
-  return count ? sum / count : std::nan("");
 }
 
 namespace {
@@ -501,6 +492,8 @@ void write_index(const fs::path& file, const RunRecord& r) {
     }
     hdf5::Group st = f.group("stats");
     write_stats(st, r.stats);
+    hdf5::Group summary = f.group("summary");  // analysis/ reads it instead of averaging again
+    write_summary(summary, steady_summary(r.series, r.stats, r.summary_window));
     if (r.provenance) {
       hdf5::Group pg = f.group("provenance");
       write_provenance(pg, *r.provenance);
@@ -553,6 +546,7 @@ RunRecord read_run_file(const fs::path& path) {
     if (f.exists("checkpoint")) r.checkpoint = read_checkpoint(f.open_group("checkpoint"), r);
     r.stats = read_stats(f.open_group("stats"));
     if (f.exists("provenance")) r.provenance = read_provenance(f.open_group("provenance"));
+    if (f.exists("summary")) r.summary = read_summary(f.open_group("summary")), r.summary_window = r.summary->window;
   } catch (const hdf5::Error& e) {
     const std::string where = e.object().empty() || e.object() == "/" ? "" : fmt::format("'{}': ", e.object());
     throw InputError(file, 0, fmt::format("unreadable run file: {}{}", where, e.description()));

@@ -5,8 +5,8 @@
 # Runs three tiny cases (n = 48; two shear rates at phi = 0.5, one rate at phi = 0.45; a few
 # seconds in all), runs every script of ANALYSIS_DIR on them, and checks that each expected
 # PNG and PDF exists, is non-empty and starts with the right signature, that the collected
-# CSV has one row per run, and that the Python steady mean of the viscosity equals the mean
-# that `oobleck info --json` reports; then what the figures show (labels, scales, colours,
+# CSV has one row per run, and that the stored steady mean of the viscosity Python reads is the
+# mean that `oobleck info --json` reports; then what the figures show (labels, scales, colours,
 # hollow flagged points, titles: drawn by the scripts' functions and inspected), and that the
 # exports read back (.pvd; .vtp by VTK and the XYZ by ASE where python3-vtk9 / python3-ase are
 # installed). Exits non-zero with a message on the first failure.
@@ -28,26 +28,7 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/oobleck_analysis_test.XXXXXX") || fail "cannot 
 trap 'rm -rf "$tmp"' EXIT
 export MPLCONFIGDIR="$tmp/mplconfig"  # matplotlib's cache, away from $HOME
 
-cat > "$tmp/tiny.toml" <<'TOML'
-# A tiny, fast case for the analysis-script test: dense enough to form a few contacts.
-name = "analysis_test"
-[system]
-n = 48
-phi = 0.5
-seed = 3
-[flow]
-shear_rate = 1.0
-[contact]
-kn = 5000
-[integrator]
-method = "predictor-corrector"
-dt = 1e-3
-[run]
-strain = 0.1
-output_interval = 0.005
-snapshot_interval = 0.05
-checkpoint_interval = 0.05
-TOML
+cp "$(dirname "$0")/tiny_case.toml" "$tmp/tiny.toml" || fail "tests/analysis/tiny_case.toml missing"
 
 run_case() {  # run_case NAME KEY=VALUE...
   local name=$1
@@ -137,22 +118,20 @@ script timeseries.py "${two[@]}" --linear --out "$fig/ts"
 [ "$(ls "$fig"/ts_*.png 2>/dev/null | wc -l)" -eq 2 ] || fail "timeseries.py wrote $(ls "$fig"/ts_*.png 2>/dev/null | wc -l) PNGs for two runs"
 for f in "$fig"/ts_*.png; do figure "${f%.png}"; done
 
-# The module's steady mean agrees with the mean that oobleck itself reports.
+# The module's steady mean is the one oobleck itself reports (it reads /summary; sweep.csv's
+# agreement: summary_agreement_test.sh).
 "$oobleck" info "$one" --json > "$tmp/info.json" || fail "oobleck info failed"
-PYTHONPATH="$analysis" "$python" - "$one" "$tmp/info.json" <<'PY' || fail "steady_mean check failed"
+PYTHONPATH="$analysis" "$python" - "$one" "$tmp/info.json" <<'PY' || fail "steady mean check failed"
 import json, sys
 import numpy as np
 import oobleck_analysis as oa
 run = oa.open_run(sys.argv[1])
 info = json.load(open(sys.argv[2]))
-mean, err = oa.steady_mean(run.series["viscosity"], run.series["strain"])
+mean, err = run.steady("viscosity")
 ref = info["mean"]["viscosity"]
-assert abs(mean - ref) <= 1e-9 * abs(ref), f"steady_mean {mean} != oobleck info mean {ref}"
+assert mean == ref, f"stored steady mean {mean} != oobleck info mean {ref}"
 assert np.isfinite(err) and err >= 0, f"bad standard error {err}"
-m, e = oa.steady_mean(np.full(20, 3.0), np.linspace(0, 1, 20))
-assert m == 3.0 and e == 0.0, (m, e)
-m, e = oa.steady_mean([], [])
-assert np.isnan(m) and np.isnan(e)
+assert run.summary_window == (0.5, 8), run.summary_window
 x, label = oa.rate_axis([0.1])
 assert x[0] == 0.1 and "Gamma" in label  # the PRL's unit is ours: no rescaled axis
 assert abs(run.phi - info["phi"]) < 1e-12 and run.n == info["n"]
@@ -179,9 +158,8 @@ for key in ("viscosity_drift_sigmas", "max_overlap_peak"):
     if ref is None:
         assert math.isnan(row[key]), (key, row[key])
     else:
-        assert abs(row[key] - ref) <= 1e-9 * max(1.0, abs(ref)), (key, row[key], ref)
+        assert row[key] == ref, (key, row[key], ref)  # the same stored number
 assert row["flags"] == checks["flags"], (row["flags"], checks["flags"])
-assert oa.drift_sigmas(np.r_[np.ones(10), 2 + 0.01 * np.sin(np.arange(10.0))], np.arange(20.0), 0.0) > 3
 
 def hollow_lines(ax):
     return [l for l in ax.get_lines() if len(l.get_xdata()) and l.get_markerfacecolor() == "none"]

@@ -48,10 +48,10 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {
 
 }  // namespace
 
-TEST(SteadyMean, matches_numpy_array_split_blocks_of_the_python_helper) {
+TEST(SteadyMean, cuts_blocks_as_numpy_array_split_does) {
   std::vector<double> strain, values;
   for (int k = 0; k < 13; ++k) strain.push_back(k), values.push_back(k * k);
-  // Reference numbers from analysis/oobleck_analysis.py steady_mean (numpy.array_split).
+  // Reference numbers from numpy: blocks of numpy.array_split, std(ddof=1)/sqrt(blocks).
   SteadyMean all = steady_mean(values, strain, 0.0, 8);
   EXPECT_NEAR(all.mean, 50.0, 1e-12);
   EXPECT_NEAR(all.error, 19.229682575754747, 1e-12);

@@ -45,8 +45,8 @@ else:
     bad = differing(b["strain"] <= checkpoint + 1e-12)
     if bad:
         sys.exit("FAIL: rows before the checkpoint differ:\n  " + "\n  ".join(bad[:10]))
-    ma, ea = oa.steady_mean(a["viscosity"], a["strain"])
-    mb, eb = oa.steady_mean(b["viscosity"], b["strain"])
+    ma, ea = resumed.steady("viscosity")
+    mb, eb = reference.steady("viscosity")
     if not abs(ma - mb) <= 3 * math.hypot(ea, eb):
         sys.exit(f"FAIL: steady eta_r {ma} ± {ea} against {mb} ± {eb} (more than 3 combined errors)")
     print(f"resumed from a checkpoint at the signal (strain {checkpoint:g}): rows up to it identical, "

@@ -48,6 +48,15 @@ struct InfoCommand {
 };
 int command_info(const InfoCommand& c);
 
+// `oobleck summarize`: rewrites each run file's steady summary (/summary, what analysis/ reads)
+// over this window, or adds it to a file from before it; the series are not touched.
+struct SummarizeCommand {
+  std::vector<std::filesystem::path> run_files;  // run.h5 or its folder
+  double skip_fraction = 0.5;
+  int blocks = 8;
+};
+int command_summarize(const SummarizeCommand& c);
+
 // `oobleck export`: snapshots of a run file as visualization files in out_dir.
 struct ExportOptions {
   std::filesystem::path run_file;

@@ -16,38 +16,20 @@
 
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/io/steady_summary.hpp"
 
 namespace oobleck {
 
 // ---- steady statistics ----------------------------------------------------------------------
 
-struct SteadyMean {
-  double mean = std::numeric_limits<double>::quiet_NaN();
-  double error = std::numeric_limits<double>::quiet_NaN();  // standard error from block means
-  std::size_t samples = 0;                                  // rows averaged
-};
-
-// The same numbers as analysis/oobleck_analysis.py's steady_mean: the first skip_fraction of
-// the strain range (first row to last) is dropped, non-finite values are removed, the rest is
-// cut into min(blocks, rows) (at least 2) contiguous blocks as numpy.array_split does, and the
-// error is std(block means, ddof = 1)/sqrt(blocks). One value: error NaN; none: both NaN.
-SteadyMean steady_mean(const std::vector<double>& values, const std::vector<double>& strain,
-                       double skip_fraction = 0.5, int blocks = 8);
-
-// Drift over the averaged window (the rows steady_mean keeps): the difference of the means of
-// its first and second halves (by rows) in their combined standard errors,
-// |m2 - m1| / sqrt(e1² + e2²), each half's error from `blocks` block means as in steady_mean.
-// NaN with fewer than 4 rows in the window or a zero combined error.
-double drift_sigmas(const std::vector<double>& values, const std::vector<double>& strain, double skip_fraction = 0.5,
-                    int blocks = 8);
-constexpr double kDriftFlagSigmas = 3;         // above: the window is not steady ("drift")
-constexpr double kOverlapFlagFraction = 0.05;  // max overlap above this fraction of the mean radius ("overlap")
+// steady_mean, drift_sigmas and the flag thresholds: io/steady_summary.hpp (the one implementation).
 
 // The time-series columns every sweep row reports as mean ± error: the summary quantities of
 // kOutputQuantities (app/output_quantities.hpp), in table order.
 const std::vector<std::string>& steady_columns();
 
-// Steady statistics of one run file.
+// Steady statistics of one run file: its steady_summary over this window (the numbers of its
+// /summary, bit for bit, when the window is the file's), arranged for sweep.csv and `info`.
 struct RunStatistics {
   std::string status, diagnosis;
   std::size_t n = 0, rows = 0;
@@ -72,7 +54,7 @@ void check_steady_options(double skip_fraction, int blocks);
 // ---- CSV tables -----------------------------------------------------------------------------
 
 // Rows of named cells; columns in first-seen order. Numbers are written in their shortest exact
-// form, NaN as an empty cell (like analysis/oobleck_analysis.py's write_csv).
+// form (Python's repr of a float reads them back equal), NaN as an empty cell.
 class CsvTable {
  public:
   void add_row() { rows_.emplace_back(); }

@@ -18,6 +18,7 @@
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/provenance.hpp"
+#include "oobleck/io/steady_summary.hpp"
 #include "oobleck/state/contact_history.hpp"
 
 namespace oobleck {
@@ -42,8 +43,6 @@ class TimeSeries {
   const std::vector<double>& stored_column(const std::string& name) const;
   const std::string& units(const std::string& name) const { return units_.at(name); }
   const std::string& description(const std::string& name) const { return descriptions_.at(name); }
-  // Mean of a column over rows with strain ≥ from (for the "last half" summaries).
-  double mean_since(QuantityName name, double from) const;
 
  private:
   std::vector<std::string> names_;
@@ -101,6 +100,8 @@ struct RunRecord {
   std::string version = OOBLECK_VERSION;
   std::uint64_t run_id = new_run_id();  // ties the snapshot files to their run file
   std::optional<Provenance> provenance;  // /provenance; absent in files of older versions
+  SteadyWindow summary_window;  // every save writes /summary over it (a file read keeps its own)
+  std::optional<SteadySummary> summary;  // /summary as read; absent in files of older versions
 };
 
 // The folder beside a run file that holds its snapshot files (run.h5 → run_snapshots/).
@@ -110,7 +111,7 @@ std::filesystem::path snapshot_folder(const std::filesystem::path& run_file);
 // run's would overwrite its files and then delete them as unlinked).
 void require_own_snapshot_folder(const std::filesystem::path& run_file);
 
-// Saves a run as it grows. Each snapshot is written once to its own file (all or nothing,
+// Saves a run as it grows, with the steady summary of its series (/summary) at every save. Each snapshot is written once to its own file (all or nothing,
 // before the run file links it); every save rewrites only run.h5 (parameters, series,
 // checkpoint, links), so a save needs free space for that and its new snapshots, not for the
 // whole run. The first save also removes snapshot files no run file links any more.
