@@ -22,7 +22,9 @@ std::unique_ptr<Integrator> make_bdf(const IntegratorParameters& p, OdeProblem& 
 
 // The DAE methods have no root functions: exact events are refused (also by the case schema).
 void refuse_root_functions(OdeProblem& problem) {
-  if (problem.root_count() > 0) throw InputError("integrator.events = exact or contacts needs integrator.method = bdf");
+  if (problem.root_count() > 0)
+    throw InputError(fmt::format("integrator.events = exact or contacts needs integrator.method = {}",
+                                 integrator_names_where([](const IntegratorRow& r) { return r.exact_events; })));
 }
 
 std::unique_ptr<Integrator> make_ida(const IntegratorParameters& p, OdeProblem& problem, double t0) {
@@ -41,6 +43,10 @@ std::unique_ptr<Integrator> make_explicit(const IntegratorParameters& p, OdeProb
     return std::make_unique<ExplicitStepper>(problem, problem, p, t0, ExplicitStepper::Scheme::lfdem);
   return std::make_unique<ExplicitStepper>(problem, problem, p, t0, scheme);
 }
+
+// integrator.scheme picks a variant of this factory's method: the row, not its name, says so.
+constexpr IntegratorRow::Factory kSchemeFactory = make_explicit<ExplicitStepper::Scheme::predictor_corrector>;
+bool takes_scheme(const IntegratorRow& r) { return r.make == kSchemeFactory; }
 
 }  // namespace
 
@@ -95,12 +101,12 @@ std::optional<IntegratorKeyConflict> integrator_key_conflict(const IntegratorPar
         fmt::format("integrator.events = \"{}\" needs a method that locates events (accepted: {}); "
                     "integrator.method = \"{}\" steps through them",
                     p.events, integrator_names_where([](const IntegratorRow& r) { return r.exact_events; }), row->name)};
-  if (p.scheme != "oobleck" && row->name != "predictor-corrector")
+  if (p.scheme != "oobleck" && !takes_scheme(*row))
     return IntegratorKeyConflict{
         "integrator.scheme",
         fmt::format("integrator.scheme = \"{}\" is a predictor-corrector scheme (accepted with integrator.method = "
-                    "\"predictor-corrector\"); integrator.method = \"{}\" takes only \"oobleck\"",
-                    p.scheme, row->name)};
+                    "\"{}\"); integrator.method = \"{}\" takes only \"oobleck\"",
+                    p.scheme, integrator_names_where(takes_scheme), row->name)};
   if (row->step_control == StepControl::dt && !p.dt)
     return IntegratorKeyConflict{
         "integrator.method",
