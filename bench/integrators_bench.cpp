@@ -33,6 +33,7 @@
 #include "oobleck/app/simulation.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/io/steady_summary.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
@@ -223,7 +224,12 @@ void print_outcome_row(const Variant& v, const Outcome& o, const std::vector<dou
   const std::size_t m = std::min(reference.size(), o.eta.size());
   for (std::size_t k = 0; k < m; ++k) err = std::max(err, std::abs(o.eta[k] / reference[k] - 1));
   const RunRecord r = read_run_file(scratch);
-  const double z = r.series.mean_since("contacts_per_particle", preshear);
+  std::vector<double> zs, strains;  // the rows of the window past the pre-shear
+  const auto& strain = r.series.column("strain");
+  const auto& contacts = r.series.column(QuantityName("contacts_per_particle"));
+  for (std::size_t k = 0; k < strain.size(); ++k)
+    if (strain[k] >= preshear - 1e-12) zs.push_back(contacts[k]), strains.push_back(strain[k]);
+  const double z = steady_mean(zs, strains, 0.0).mean;
   const std::string note = o.code == 130 ? fmt::format("  (stopped at the wall cap after strain {:.4f})", o.strain)
                            : o.code    ? std::string("  (failed)")
                                        : std::string();

@@ -176,7 +176,8 @@ SteadySummary read_summary(const hdf5::Group& g) {
   const auto samples = summary_column(g, "samples", names.size());
   const auto drift = summary_column(g, "drift_sigmas", names.size());
   for (std::size_t k = 0; k < names.size(); ++k) {
-    if (!(samples[k] >= 0)) corrupt_summary(g, fmt::format("'samples' entry {} is {}", k, samples[k]));
+    if (!(samples[k] >= 0 && samples[k] <= 9e15))  // a count of rows: a cast of 1e300 is undefined
+      corrupt_summary(g, fmt::format("'samples' entry {} is {} (accepted: a row count, 0 to 9e15)", k, samples[k]));
     s.quantities.push_back({names[k], {mean[k], error[k], static_cast<std::size_t>(samples[k])}, drift[k]});
   }
   return s;

@@ -2,6 +2,8 @@
 // gives it back as written, and a file from before it still reads (summary absent).
 #include <gtest/gtest.h>
 
+#include <hdf5.h>
+
 #include <cmath>
 
 #include "app/app_test_cases.hpp"
@@ -64,7 +66,7 @@ TEST(SteadySummaryGroup, a_file_from_before_the_summary_still_reads) {
   const fs::path file = short_run("summary_group_old");
   {
     hdf5::File f = hdf5::File::open_read_write(file);
-    f.remove_if_exists("summary");
+    ASSERT_GE(H5Ldelete(f.id(), "summary", H5P_DEFAULT), 0);  // as a file from before /summary
   }
   const RunRecord r = read_run_file(file);
   EXPECT_FALSE(r.summary);
