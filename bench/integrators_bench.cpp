@@ -30,7 +30,7 @@
 
 #include <fmt/format.h>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "oobleck/app/case_settings.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/case_settings.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"

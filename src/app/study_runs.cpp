@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/util/errors.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 
 namespace oobleck::testing {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/integrators/integrator_stats.hpp"
 #include "test_support.hpp"
 

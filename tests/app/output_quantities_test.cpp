@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 #include "oobleck/io/output_quantities.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"

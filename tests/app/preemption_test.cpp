@@ -16,7 +16,7 @@
 #include <fstream>
 #include <thread>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "app_test_cases.hpp"
 #include "test_support.hpp"

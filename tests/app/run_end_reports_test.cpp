@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "test_support.hpp"

@@ -21,6 +21,7 @@ LAYERS = [
     ["problem"],
     ["integrators"],
     ["io"],
+    ["run"],
     ["app"],
 ]
 RANK = {folder: rank for rank, folders in enumerate(LAYERS) for folder in folders}

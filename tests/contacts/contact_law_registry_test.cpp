@@ -3,7 +3,7 @@
 // history size a law declares reaches the state layout.
 #include <gtest/gtest.h>
 
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/problem/suspension.hpp"

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "fuzz_support.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
 

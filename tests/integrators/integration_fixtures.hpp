@@ -11,7 +11,7 @@
 #include "oobleck/integrators/integrator.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/problem/suspension.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 
 namespace oobleck::integration_testing {
 

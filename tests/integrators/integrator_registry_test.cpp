@@ -11,7 +11,7 @@
 #include "integration_fixtures.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 
 using namespace oobleck;
 using namespace oobleck::integration_testing;

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/app/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"

@@ -9,7 +9,7 @@
 #include "integration_fixtures.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/util/errors.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 
 using namespace oobleck;
 using namespace oobleck::integration_testing;

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
 

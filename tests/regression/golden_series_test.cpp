@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
 

@@ -3,7 +3,7 @@
 // processes (finished runs skipped, interrupted ones resumed, failures recorded) or by the
 // tasks of a Slurm job array, and collected into one CSV table of steady means with
 // block-average error bars.
-// Not the simulation (app/simulation.hpp) nor the figures (analysis/); the studies reuse it.
+// Not the simulation (run/simulation.hpp) nor the figures (analysis/); the studies reuse it.
 #pragma once
 
 #include <filesystem>

@@ -2,7 +2,7 @@
 // built from the output-quantity and counter tables. Not the run itself (simulation.cpp).
 #include <algorithm>
 
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 
 namespace oobleck {
 

@@ -1,4 +1,4 @@
-#include "oobleck/app/simulation.hpp"
+#include "oobleck/run/simulation.hpp"
 
 #include <unistd.h>
 
@@ -23,7 +23,7 @@
 #include "oobleck/util/interrupt.hpp"
 #include "oobleck/util/build_info.hpp"
 #include "oobleck/util/timer.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 
 namespace oobleck {
 

@@ -1,4 +1,4 @@
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 
 namespace oobleck {
 
