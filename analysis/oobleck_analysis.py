@@ -49,7 +49,7 @@ CONTACT_STRESS_EIGENVALUES = ["contact_stress_eigenvalue_1", "contact_stress_eig
                               "contact_stress_eigenvalue_3"]
 # The axis label of the relative viscosity (the file's unit "eta0" says: divided by η0).
 ETA_R_LABEL = r"relative viscosity $\eta_r = \eta/\eta_0$"
-# The flags of `oobleck info` and sweep.csv (app/sweep.hpp kDriftFlagSigmas, kOverlapFlagFraction):
+# The flags of `oobleck info` and sweep.csv (sweep/sweep.hpp kDriftFlagSigmas, kOverlapFlagFraction):
 # the averaged window drifts by more than 3 standard errors, or the largest overlap in it tops 5 %.
 DRIFT_FLAG_SIGMAS = 3.0
 OVERLAP_FLAG_FRACTION = 0.05

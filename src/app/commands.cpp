@@ -8,7 +8,7 @@
 
 #include "oobleck/run/case_settings.hpp"
 #include "oobleck/run/simulation.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"

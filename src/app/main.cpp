@@ -9,7 +9,7 @@
 #include "oobleck/app/methods_command.hpp"
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/study_stepsize.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/provenance.hpp"
 #include "oobleck/io/snapshot_export.hpp"

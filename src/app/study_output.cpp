@@ -10,7 +10,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "oobleck/app/job_pool.hpp"
+#include "oobleck/sweep/job_pool.hpp"
 #include "oobleck/app/methods_command.hpp"
 
 namespace oobleck::study_detail {

@@ -8,7 +8,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "bounded_outcome.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

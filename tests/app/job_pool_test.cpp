@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "oobleck/app/job_pool.hpp"
+#include "oobleck/sweep/job_pool.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "test_support.hpp"
 

@@ -13,7 +13,7 @@
 #include "oobleck/run/case_settings.hpp"
 #include "oobleck/io/output_quantities.hpp"
 #include "oobleck/run/simulation.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "test_support.hpp"

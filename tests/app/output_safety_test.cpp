@@ -15,7 +15,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "oobleck/app/commands.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/util/errors.hpp"

@@ -12,7 +12,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "oobleck/run/simulation.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "test_support.hpp"
 

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

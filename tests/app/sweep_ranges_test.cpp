@@ -11,7 +11,7 @@
 #include "app/app_test_cases.hpp"
 #include "bounded_outcome.hpp"
 #include "oobleck/app/study_runs.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "app/sbatch_reader.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

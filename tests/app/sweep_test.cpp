@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

@@ -22,6 +22,7 @@ LAYERS = [
     ["integrators"],
     ["io"],
     ["run"],
+    ["sweep"],
     ["app"],
 ]
 RANK = {folder: rank for rank, folders in enumerate(LAYERS) for folder in folders}

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/sbatch_reader.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace {

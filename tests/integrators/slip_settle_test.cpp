@@ -9,7 +9,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "oobleck/run/simulation.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
 

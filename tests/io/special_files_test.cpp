@@ -12,7 +12,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "bounded_outcome.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/io/run_record.hpp"

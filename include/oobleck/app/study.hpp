@@ -3,7 +3,7 @@
 // Each study is a typed plan, a run step over the sweep machinery, a typed analysis and writers
 // (app/study_runs.hpp, study_convergence.hpp, study_stiffness.hpp, study_crosscheck.hpp); it writes
 // DIR/study.csv, study.json, summary.txt and (through analysis/study_plots.py) study.png/.pdf.
-// Not the batch machinery (app/sweep.hpp) nor the plotting (analysis/study_plots.py).
+// Not the batch machinery (sweep/sweep.hpp) nor the plotting (analysis/study_plots.py).
 #pragma once
 
 #include <filesystem>

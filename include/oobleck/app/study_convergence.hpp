@@ -10,7 +10,7 @@
 
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/study_runs.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {
 

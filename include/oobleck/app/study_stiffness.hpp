@@ -11,7 +11,7 @@
 
 #include "oobleck/app/study.hpp"
 #include "oobleck/app/study_runs.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {
 

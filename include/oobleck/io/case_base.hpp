@@ -1,5 +1,5 @@
 // `base = "FILE"` in a case file or a grid file: the case file it builds on, resolved
-// relative to the file's folder. Not the reading of either file (io/case_file.hpp, app/sweep.hpp).
+// relative to the file's folder. Not the reading of either file (io/case_file.hpp, sweep/sweep.hpp).
 #pragma once
 
 #include <cstddef>

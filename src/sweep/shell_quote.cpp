@@ -1,4 +1,4 @@
-#include "oobleck/app/shell_quote.hpp"
+#include "oobleck/sweep/shell_quote.hpp"
 
 #include <fmt/format.h>
 

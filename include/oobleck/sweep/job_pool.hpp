@@ -1,6 +1,6 @@
 // Local worker processes: runs a list of commands, at most K at a time, each writing its
 // output to a log file, and forwards an interrupt (SIGINT/SIGTERM) to the running ones.
-// Not a cluster scheduler, and it knows nothing about runs or case files (app/sweep.hpp).
+// Not a cluster scheduler, and it knows nothing about runs or case files (sweep/sweep.hpp).
 #pragma once
 
 #include <filesystem>

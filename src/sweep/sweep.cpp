@@ -1,5 +1,5 @@
 // Steady statistics, CSV tables, and the sweep command.
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/sweep.hpp"
 
 #include <algorithm>
 #include <cmath>

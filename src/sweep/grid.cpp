@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "oobleck/app/shell_quote.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/shell_quote.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_base.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/input_file.hpp"

@@ -1,4 +1,4 @@
-#include "oobleck/app/job_pool.hpp"
+#include "oobleck/sweep/job_pool.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -7,9 +7,9 @@
 
 #include <fmt/format.h>
 
-#include "oobleck/app/shell_quote.hpp"
-#include "oobleck/app/job_pool.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/sweep/shell_quote.hpp"
+#include "oobleck/sweep/job_pool.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"

@@ -44,7 +44,7 @@ constexpr double kDriftFlagSigmas = 3;         // above: the window is not stead
 constexpr double kOverlapFlagFraction = 0.05;  // max overlap above this fraction of the mean radius ("overlap")
 
 // The time-series columns every sweep row reports as mean ± error: the summary quantities of
-// kOutputQuantities (app/output_quantities.hpp), in table order.
+// kOutputQuantities (io/output_quantities.hpp), in table order.
 const std::vector<std::string>& steady_columns();
 
 // Steady statistics of one run file.
@@ -243,7 +243,7 @@ CsvTable sweep_table(const std::vector<RunPoint>& points, const std::filesystem:
 // Exit code: 0 every run finished, 3 some failed, 130 interrupted, 2 bad input.
 int command_sweep(const SweepCommand& c);
 
-// ---- Slurm job arrays (sweep_slurm.cpp) -------------------------------------------------------
+// ---- Slurm job arrays (slurm.cpp) ------------------------------------------------------------
 
 // The sbatch script for the grid points `indices` (into expand_grid's list; they are the array
 // indices): --array with throttle, resources, --signal=B:TERM@signal_seconds, --requeue, and a
