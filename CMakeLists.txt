@@ -61,10 +61,10 @@ target_link_libraries(oobleck_core
   PRIVATE oobleck_warnings)
 target_include_directories(oobleck_core SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 if(OOBLECK_FUZZ)
-  # Coverage for the fuzzer where the harnesses read and write (io/, run/, sweep/, app/, util/), so that the one
+  # Coverage for the fuzzer where the harnesses read and write (io/, run/, sweep/, study/, app/, util/), so that the one
   # sanitizer tree serves the tests and the fuzzer: the physics layers' hot loops stay uninstrumented.
   set(OOBLECK_FUZZED_SOURCES ${OOBLECK_SOURCES})
-  list(FILTER OOBLECK_FUZZED_SOURCES INCLUDE REGEX ".*/src/(io|run|sweep|app|util)/.*")
+  list(FILTER OOBLECK_FUZZED_SOURCES INCLUDE REGEX ".*/src/(io|run|sweep|study|app|util)/.*")
   set_source_files_properties(${OOBLECK_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 

@@ -31,7 +31,7 @@
 #include <fmt/format.h>
 
 #include "oobleck/run/simulation.hpp"
-#include "oobleck/app/study.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
 #include "oobleck/util/errors.hpp"

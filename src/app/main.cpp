@@ -7,8 +7,8 @@
 
 #include "oobleck/app/commands.hpp"
 #include "oobleck/app/methods_command.hpp"
-#include "oobleck/app/study.hpp"
-#include "oobleck/app/study_stepsize.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/study/stepsize.hpp"
 #include "oobleck/sweep/sweep.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/provenance.hpp"

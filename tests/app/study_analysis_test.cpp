@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/study_convergence.hpp"
-#include "oobleck/app/study_crosscheck.hpp"
-#include "oobleck/app/study_stiffness.hpp"
+#include "oobleck/study/convergence.hpp"
+#include "oobleck/study/crosscheck.hpp"
+#include "oobleck/study/stiffness.hpp"
 
 using namespace oobleck;
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/study_stepsize.hpp"
+#include "oobleck/study/stepsize.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "oobleck/app/methods_command.hpp"
-#include "oobleck/app/study.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

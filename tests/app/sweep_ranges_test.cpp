@@ -10,7 +10,7 @@
 
 #include "app/app_test_cases.hpp"
 #include "bounded_outcome.hpp"
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"

@@ -23,6 +23,7 @@ LAYERS = [
     ["io"],
     ["run"],
     ["sweep"],
+    ["study"],
     ["app"],
 ]
 RANK = {folder: rank for rank, folders in enumerate(LAYERS) for folder in folders}

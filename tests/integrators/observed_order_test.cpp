@@ -10,7 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "integration_fixtures.hpp"
-#include "oobleck/app/study.hpp"  // log_log_slope
+#include "oobleck/study/study.hpp"  // log_log_slope
 
 using namespace oobleck;
 using namespace oobleck::integration_testing;

@@ -1,7 +1,7 @@
 // The run step every study shares: the prepared case and output folder, the study's runs
 // through the sweep machinery (plan_batch/run_batch: finished runs reused, --jobs workers), and
 // the distances between snapshots the analyses use. Not a study's plan or analysis
-// (app/study_convergence.hpp, study_stiffness.hpp, study_crosscheck.hpp) nor the batch runner (sweep/sweep.hpp).
+// (study/convergence.hpp, stiffness.hpp, crosscheck.hpp) nor the batch runner (sweep/sweep.hpp).
 #pragma once
 
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/app/study.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/parameters.hpp"
 #include "oobleck/io/run_record.hpp"

@@ -1,7 +1,7 @@
 // Studies as commands: convergence (orders, work-precision), stiffness (k_n dependence of the
 // steady state) and crosscheck (two integrators on one case): their options and entry points.
 // Each study is a typed plan, a run step over the sweep machinery, a typed analysis and writers
-// (app/study_runs.hpp, study_convergence.hpp, study_stiffness.hpp, study_crosscheck.hpp); it writes
+// (study/runs.hpp, convergence.hpp, stiffness.hpp, crosscheck.hpp); it writes
 // DIR/study.csv, study.json, summary.txt and (through analysis/study_plots.py) study.png/.pdf.
 // Not the batch machinery (sweep/sweep.hpp) nor the plotting (analysis/study_plots.py).
 #pragma once

@@ -1,6 +1,6 @@
 // The stiffness study in typed steps: the plan (one case at several k_n, k_t scaled with it) and
 // the analysis of the runs' records (steady means, contact overlaps, d ln η_r/d ln k_n, the
-// verdict, the hard-sphere limit 1/k_n → 0 and whether the levels are asymptotic). Not the run step (app/study_runs.hpp) nor the files and prose (src/app/study_stiffness_output.cpp).
+// verdict, the hard-sphere limit 1/k_n → 0 and whether the levels are asymptotic). Not the run step (study/runs.hpp) nor the files and prose (src/study/stiffness_output.cpp).
 #pragma once
 
 #include <limits>
@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/app/study.hpp"
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {

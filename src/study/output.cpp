@@ -1,6 +1,6 @@
 // The studies' output boundary: result files, the figure through analysis/study_plots.py, the
 // command's printout, number formatting.
-#include "study_output.hpp"
+#include "output.hpp"
 
 #include <fmt/format.h>
 

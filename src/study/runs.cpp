@@ -1,6 +1,6 @@
 // The studies' run step: the prepared case and folders, the runs through the batch machinery,
 // and the distances between snapshots.
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/runs.hpp"
 
 #include <fmt/format.h>
 

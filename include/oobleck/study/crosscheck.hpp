@@ -1,7 +1,7 @@
 // The crosscheck study in typed steps: the plan (one case, two integrators) and the analysis of
 // the two records (trajectory divergence and its exponential growth, steady means compared in
-// combined standard errors, the verdict). Not the run step (app/study_runs.hpp) nor the files
-// and prose (src/app/study_crosscheck_output.cpp).
+// combined standard errors, the verdict). Not the run step (study/runs.hpp) nor the files
+// and prose (src/study/crosscheck_output.cpp).
 #pragma once
 
 #include <limits>
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/study.hpp"
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {

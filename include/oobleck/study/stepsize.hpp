@@ -1,6 +1,6 @@
 // The stepsize study: one case run by BDF and by a fixed-step method at several disp_max, each
 // compared with a converged reference (departure strain, late-window η_r and Z, thickened or not).
-// Not the run step (app/study_runs.hpp) nor the files and prose (src/app/study_stepsize_output.cpp).
+// Not the run step (study/runs.hpp) nor the files and prose (src/study/stepsize_output.cpp).
 #pragma once
 
 #include <limits>
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/study.hpp"
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {

@@ -1,15 +1,15 @@
 // The convergence study in typed steps: the plan (a tight BDF reference, then every method by
 // rtol or by dt), the analysis of the runs' records (errors against the reference, observed
 // orders, the Richardson check of the reference, cost at target errors) and nothing else.
-// Not the run step (app/study_runs.hpp) nor the files and prose (src/app/study_convergence_output.cpp).
+// Not the run step (study/runs.hpp) nor the files and prose (src/study/convergence_output.cpp).
 #pragma once
 
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "oobleck/app/study.hpp"
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {

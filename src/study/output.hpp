@@ -1,6 +1,6 @@
-// The studies' output boundary (private to src/app/study*.cpp): the document a study writes
+// The studies' output boundary (private to src/study/*.cpp): the document a study writes
 // (tables, the JSON result object, the summary paragraph, the exit code), the files and the
-// figure, the command's printout, and number formatting. Not an analysis: see app/study_*.hpp.
+// figure, the command's printout, and number formatting. Not an analysis: see study/*.hpp.
 #pragma once
 
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/app/study_runs.hpp"
+#include "oobleck/study/runs.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck::study_detail {

@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "oobleck/app/study_stepsize.hpp"
+#include "oobleck/study/stepsize.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/util/errors.hpp"
-#include "study_output.hpp"
+#include "output.hpp"
 
 namespace oobleck {
 

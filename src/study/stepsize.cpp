@@ -1,6 +1,6 @@
 // The stepsize study's plan and analysis: BDF and a fixed-step method at several disp_max from one
 // state; where each leaves the converged trajectory, where it settles, and whether it thickens.
-#include "oobleck/app/study_stepsize.hpp"
+#include "oobleck/study/stepsize.hpp"
 
 #include <fmt/format.h>
 

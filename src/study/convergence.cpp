@@ -1,6 +1,6 @@
 // The convergence study's plan and analysis: every integrator from one initial state over one
 // strain window, errors against a tight BDF reference, observed orders, work-precision.
-#include "oobleck/app/study_convergence.hpp"
+#include "oobleck/study/convergence.hpp"
 
 #include <fmt/format.h>
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <iostream>
 
-#include "oobleck/app/study_convergence.hpp"
-#include "study_output.hpp"
+#include "oobleck/study/convergence.hpp"
+#include "output.hpp"
 
 namespace oobleck {
 

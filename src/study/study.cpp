@@ -1,5 +1,5 @@
 // What the studies share on the input side: their option values (ranges, lists) and the log-log slope.
-#include "oobleck/app/study.hpp"
+#include "oobleck/study/study.hpp"
 
 #include <fmt/format.h>
 

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "oobleck/app/study_stiffness.hpp"
-#include "study_output.hpp"
+#include "oobleck/study/stiffness.hpp"
+#include "output.hpp"
 
 namespace oobleck {
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "oobleck/app/study_crosscheck.hpp"
-#include "study_output.hpp"
+#include "oobleck/study/crosscheck.hpp"
+#include "output.hpp"
 
 namespace oobleck {
 

@@ -1,6 +1,6 @@
 // The crosscheck study's plan and analysis: one case with two integrators; how fast their
 // trajectories part, and whether their steady statistics agree within error bars.
-#include "oobleck/app/study_crosscheck.hpp"
+#include "oobleck/study/crosscheck.hpp"
 
 #include <fmt/format.h>
 

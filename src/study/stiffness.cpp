@@ -1,6 +1,6 @@
 // The stiffness study's plan and analysis: one case at several k_n (k_t scaled with it); does
 // the steady state depend on the particle stiffness?
-#include "oobleck/app/study_stiffness.hpp"
+#include "oobleck/study/stiffness.hpp"
 
 #include <fmt/format.h>
 
