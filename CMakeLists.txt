@@ -49,7 +49,7 @@ endif()
 
 # The physics and numerics library: everything but main().
 file(GLOB_RECURSE OOBLECK_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-list(FILTER OOBLECK_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
+list(FILTER OOBLECK_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
 add_library(oobleck_core STATIC ${OOBLECK_SOURCES})
 target_include_directories(oobleck_core PUBLIC include)
 target_compile_definitions(oobleck_core PUBLIC OOBLECK_VERSION="${PROJECT_VERSION}")
@@ -61,10 +61,10 @@ target_link_libraries(oobleck_core
   PRIVATE oobleck_warnings)
 target_include_directories(oobleck_core SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 if(OOBLECK_FUZZ)
-  # Coverage for the fuzzer where the harnesses read and write (io/, run/, sweep/, study/, app/, util/), so that the one
+  # Coverage for the fuzzer where the harnesses read and write (io/, run/, sweep/, study/, cli/, util/), so that the one
   # sanitizer tree serves the tests and the fuzzer: the physics layers' hot loops stay uninstrumented.
   set(OOBLECK_FUZZED_SOURCES ${OOBLECK_SOURCES})
-  list(FILTER OOBLECK_FUZZED_SOURCES INCLUDE REGEX ".*/src/(io|run|sweep|study|app|util)/.*")
+  list(FILTER OOBLECK_FUZZED_SOURCES INCLUDE REGEX ".*/src/(io|run|sweep|study|cli|util)/.*")
   set_source_files_properties(${OOBLECK_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()
 
@@ -82,7 +82,7 @@ add_custom_target(oobleck_build_commit
 add_dependencies(oobleck_core oobleck_build_commit)
 set_source_files_properties(src/util/build_info.cpp PROPERTIES INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated)
 
-add_executable(oobleck src/app/main.cpp)
+add_executable(oobleck src/cli/main.cpp)
 target_link_libraries(oobleck PRIVATE oobleck_core oobleck_warnings)
 install(TARGETS oobleck RUNTIME DESTINATION bin)
 

@@ -11,7 +11,7 @@
 #include <iostream>
 
 #include "oobleck/sweep/job_pool.hpp"
-#include "oobleck/app/methods_command.hpp"
+#include "oobleck/study/integrator_rows.hpp"
 
 namespace oobleck::study_detail {
 

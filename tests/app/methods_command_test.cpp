@@ -1,7 +1,7 @@
 // The integrator table reaches the user and the plots without a second list: `oobleck --help`
 // and `oobleck methods --json` print its rows, every study.json carries them, and
 // analysis/study_plots.py names no method (it draws one it has never heard of).
-#include "oobleck/app/methods_command.hpp"
+#include "oobleck/study/integrator_rows.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

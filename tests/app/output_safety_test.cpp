@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/commands.hpp"
+#include "oobleck/cli/commands.hpp"
 #include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/io/run_record.hpp"

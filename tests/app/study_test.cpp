@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/methods_command.hpp"
+#include "oobleck/study/integrator_rows.hpp"
 #include "oobleck/study/study.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"

@@ -24,7 +24,7 @@ LAYERS = [
     ["run"],
     ["sweep"],
     ["study"],
-    ["app"],
+    ["cli"],
 ]
 RANK = {folder: rank for rank, folders in enumerate(LAYERS) for folder in folders}
 MAX_FILE_LINES = 600

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/app/commands.hpp"  // command_export
+#include "oobleck/cli/commands.hpp"  // command_export
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "test_support.hpp"

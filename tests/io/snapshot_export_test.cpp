@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "oobleck/io/run_record.hpp"
-#include "oobleck/app/commands.hpp"  // command_export
+#include "oobleck/cli/commands.hpp"  // command_export
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"

@@ -1,6 +1,6 @@
 // Safe use of output folders: which user strings may become folder names, one writer per run
 // file (an flock'ed lock file), temporaries a killed writer left, and all-or-nothing writes.
-// Not a file format (io/run_record.hpp, io/hdf5.hpp) and not where a run goes (app/commands.hpp).
+// Not a file format (io/run_record.hpp, io/hdf5.hpp) and not where a run goes (cli/commands.hpp).
 #pragma once
 
 #include <sys/types.h>

@@ -1,7 +1,7 @@
 // A run from start to finish: builds the suspension and integrator from a case, steps
 // from row to row, records time series, snapshots and checkpoints, reports progress, and
 // turns failures and signals into a readable run file and an exit code.
-// Not the command line (app/commands.hpp) nor the file layout (io/run_record.hpp).
+// Not the command line (cli/commands.hpp) nor the file layout (io/run_record.hpp).
 #pragma once
 
 #include <filesystem>

@@ -5,8 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "oobleck/app/commands.hpp"
-#include "oobleck/app/methods_command.hpp"
+#include "oobleck/cli/commands.hpp"
+#include "oobleck/cli/methods_command.hpp"
 #include "oobleck/study/study.hpp"
 #include "oobleck/study/stepsize.hpp"
 #include "oobleck/sweep/sweep.hpp"

@@ -1,6 +1,5 @@
-#include "oobleck/app/methods_command.hpp"
+#include "oobleck/study/integrator_rows.hpp"
 
-#include <iostream>
 #include <string>
 
 #include "oobleck/integrators/registry.hpp"
@@ -19,14 +18,6 @@ nlohmann::json integrator_rows_json() {
                     {"order", row.order},
                     {"description", std::string(row.description)}});
   return rows;
-}
-
-int command_methods(bool json) {
-  if (json)
-    std::cout << integrator_rows_json().dump(2) << std::endl;
-  else
-    std::cout << "integrator.method: name, kind, step keys, events, form, description\n" << integrator_table_text();
-  return 0;
 }
 
 }  // namespace oobleck

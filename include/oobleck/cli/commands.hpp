@@ -1,5 +1,5 @@
 // The oobleck subcommands (run, evaluate, init, restart, info) as functions returning
-// exit codes, so tests can call them in-process. Not argument parsing (src/app/main.cpp).
+// exit codes, so tests can call them in-process. Not argument parsing (src/cli/main.cpp).
 #pragma once
 
 #include <filesystem>

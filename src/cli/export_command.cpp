@@ -4,7 +4,7 @@
 
 #include <iostream>
 
-#include "oobleck/app/commands.hpp"
+#include "oobleck/cli/commands.hpp"
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/util/errors.hpp"

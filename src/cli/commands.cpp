@@ -1,4 +1,4 @@
-#include "oobleck/app/commands.hpp"
+#include "oobleck/cli/commands.hpp"
 
 #include <fmt/format.h>
 
