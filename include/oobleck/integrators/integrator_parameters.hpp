@@ -12,7 +12,7 @@ struct IntegratorParameters {
   double rtol = 1e-5;              // bdf, bdf-dae: (1e-14, 0.1]
   double atol = 1e-8;              // bdf, bdf-dae: positions (a1); stretches scale with it, > 0
   double stretch_atol_scale = 1;   // bdf, bdf-dae: absolute tolerance of the stretches over atol, > 0
-  std::string events = "step-through";  // step-through | exact (bdf)
+  std::string events = "step-through";  // step-through | contacts | exact (rows with exact_events)
   // predictor-corrector: oobleck's (held modes, ODE stretch rates) | lfdem (LF_DEM's contact update)
   std::string scheme = "oobleck";
   // bdf under stress control: exact (∂γ̇/∂y and ∂f/∂γ in the Newton matrix) | frozen-rate
