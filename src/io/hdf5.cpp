@@ -370,20 +370,6 @@ std::vector<std::int32_t> Dataset::read_int32s() const {
   return values;
 }
 
-void ExtendibleDataset::append(const std::vector<double>& values) {
-  if (values.empty()) return;
-  const hsize_t start = rows();
-  const hsize_t count = values.size();
-  const hsize_t extent = start + count;
-  check(H5Dset_extent(id(), &extent), *this, "cannot extend dataset");
-  Handle file_space = owned(H5Dget_space(id()), H5Sclose, *this, "cannot read dataspace");
-  check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, &start, nullptr, &count, nullptr), *this,
-        "cannot select rows to append");
-  Handle mem_space = owned(H5Screate_simple(1, &count, nullptr), H5Sclose, *this, "cannot create dataspace");
-  check(H5Dwrite(id(), H5T_NATIVE_DOUBLE, mem_space.id(), file_space.id(), H5P_DEFAULT, values.data()), *this,
-        "cannot append to dataset");
-}
-
 // ---------------------------------------------------------------------------------------------
 
 bool Group::exists(const std::string& path) const {
@@ -484,32 +470,6 @@ Dataset Group::dataset(const std::string& name) const {
   return Dataset(std::move(dataset), file_, child_path(name));
 }
 
-ExtendibleDataset Group::create_extendible(const std::string& name, hsize_t chunk) {
-  if (chunk == 0) fail("extendible dataset '" + name + "' needs a chunk of at least one row");
-  remove_if_exists(name);
-  const std::string what = "cannot create dataset '" + name + "'";
-  const hsize_t initial = 0;
-  const hsize_t unlimited = H5S_UNLIMITED;
-  Handle space = owned(H5Screate_simple(1, &initial, &unlimited), H5Sclose, *this, what);
-  Handle dcpl = owned(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, *this, what);
-  check(H5Pset_chunk(dcpl.id(), 1, &chunk), *this, what);
-  check(H5Pset_fletcher32(dcpl.id()), *this, what);
-  const Handle lcpl = intermediate_groups(*this);
-  Handle dataset = owned(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT),
-                         H5Dclose, *this, what);
-  return ExtendibleDataset(std::move(dataset), file_, child_path(name));
-}
-
-ExtendibleDataset Group::open_extendible(const std::string& name) {
-  Dataset plain = dataset(name);
-  plain.check_layout(1, 1, false);
-  Handle space = owned(H5Dget_space(plain.id()), H5Sclose, plain, "cannot read dataspace");
-  hsize_t maximum = 0;
-  check(H5Sget_simple_extent_dims(space.id(), nullptr, &maximum), plain, "cannot read dataspace");
-  if (maximum != H5S_UNLIMITED) plain.fail("is not extendible (fixed maximum size)");
-  return ExtendibleDataset(std::move(plain.handle_), file_, child_path(name));
-}
-
 // ---------------------------------------------------------------------------------------------
 
 namespace {
@@ -585,7 +545,5 @@ File File::open_read_only(const fs::path& path) {
 File File::open_read_write(const fs::path& path) {
   return File(Handle(open_file(path, H5F_ACC_RDWR), H5Fclose), std::make_shared<FileState>(FileState{path}), "/");
 }
-
-void File::flush() { check(H5Fflush(id(), H5F_SCOPE_GLOBAL), *this, "cannot flush file"); }
 
 }  // namespace oobleck::hdf5

@@ -396,7 +396,6 @@ TEST(Hdf5, handles_are_movable_and_not_copyable) {
   hdf5::Group moved = std::move(a);
   moved.write_attribute("x", 1.5);
   hdf5::File other = std::move(file);
-  other.flush();
   EXPECT_EQ(other.open_group("a").read_attribute_double("x"), 1.5);
 }
 
@@ -446,37 +445,6 @@ TEST(Hdf5, nested_groups_are_created_found_and_listed) {
   EXPECT_EQ(file.child_names(), (std::vector<std::string>{"snapshots", "timeseries"}));
   EXPECT_EQ(file.open_group("snapshots").child_names(), (std::vector<std::string>{"10", "3"}));
   EXPECT_EQ(file.group("snapshots/3").path(), "/snapshots/3");  // opens the existing one
-}
-
-TEST(Hdf5, extendible_dataset_appends_rows) {
-  const fs::path dir = support::temp_dir("hdf5_extendible");
-  {
-    hdf5::File file = hdf5::File::create_in_memory(dir / "t.h5");
-    hdf5::Group series = file.group("timeseries");
-    hdf5::ExtendibleDataset strain = series.create_extendible("strain", 4);
-    strain.write_attribute("units", "1");
-    EXPECT_EQ(strain.rows(), 0u);
-    strain.append({0.0, 0.1, 0.2});
-    strain.append(0.3);
-    strain.append(std::vector<double>{});
-    strain.append({0.4, 0.5, 0.6, 0.7, 0.8, 0.9});  // across several chunks
-    EXPECT_EQ(strain.rows(), 10u);
-    file.save_atomically();
-    const hdf5::File reader = hdf5::File::open_read_only(dir / "t.h5");  // a second handle sees the saved file
-    EXPECT_EQ(reader.open_group("timeseries").read_doubles("strain").size(), 10u);
-  }
-  {
-    hdf5::File file = hdf5::File::open_read_write(dir / "t.h5");  // a restart continues the series
-    hdf5::ExtendibleDataset strain = file.open_group("timeseries").open_extendible("strain");
-    strain.append({1.0, 1.1});
-    EXPECT_THROW(file.group("timeseries").open_extendible("absent"), hdf5::Error);
-    file.group("fixed").write("values", std::vector<double>{1, 2});
-    EXPECT_THROW(file.group("fixed").open_extendible("values"), hdf5::Error);
-  }
-  const hdf5::File file = hdf5::File::open_read_only(dir / "t.h5");
-  const hdf5::Dataset strain = file.open_group("timeseries").dataset("strain");
-  EXPECT_EQ(strain.read_doubles(), (std::vector<double>{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1}));
-  EXPECT_EQ(strain.read_attribute_string("units"), "1");
 }
 
 TEST(Hdf5, attributes_round_trip) {

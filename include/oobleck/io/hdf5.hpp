@@ -128,17 +128,6 @@ class Dataset : public Object {
   void read_all(void* buffer, hid_t mem_type) const;
 };
 
-// A 1-D double dataset that grows: chunked, unlimited maximum extent (time series).
-class ExtendibleDataset : public Dataset {
- public:
-  void append(const std::vector<double>& values);
-  void append(double value) { append(std::vector<double>{value}); }
-
- private:
-  friend class Group;
-  using Dataset::Dataset;
-};
-
 // A group: creates or opens child groups (nested paths like "snapshots/3" work) and writes
 // or reads datasets by name. Writing a dataset that exists replaces it.
 class Group : public Object {
@@ -167,10 +156,6 @@ class Group : public Object {
   std::vector<std::int64_t> read_int64s(const std::string& name) const { return dataset(name).read_int64s(); }
   std::vector<std::int32_t> read_int32s(const std::string& name) const { return dataset(name).read_int32s(); }
 
-  // An empty 1-D double dataset that grows with append(); chunk = rows per chunk on disk.
-  ExtendibleDataset create_extendible(const std::string& name, hsize_t chunk = 1024);
-  ExtendibleDataset open_extendible(const std::string& name);  // must exist and be extendible
-
  protected:
   using Object::Object;
 
@@ -195,7 +180,6 @@ class File : public Group {
   // meets the 1.10 crash above. Nothing oobleck writes goes this way.
   static File open_read_write(const std::filesystem::path& path);
 
-  void flush();  // push everything written so far to disk (readers see a consistent file)
   // A format that never writes variable-length strings calls this after recognizing its file:
   // any found later (in this object or what is opened from it) is corruption, an Error.
   void refuse_variable_length_strings() { file_->variable_length_strings_refused = true; }

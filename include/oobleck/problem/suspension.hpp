@@ -138,7 +138,6 @@ class Suspension final : public OdeProblem {
   // stick/slip held over the step just taken), and their restoration after a resume.
   std::vector<std::pair<PairId, ContactMode>> modes_by_id() const;
   void set_modes(const std::vector<std::pair<PairId, ContactMode>>& modes);
-  double reference_strain() const { return reference_strain_; }
 
  private:
   void build(double strain, const std::vector<Vec3>& positions, const ContactHistory& history);
