@@ -30,10 +30,10 @@
 
 #include <fmt/format.h>
 
-#include "oobleck/run/simulation.hpp"
-#include "oobleck/study/study.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/run/simulation.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 

@@ -6,14 +6,14 @@
 #include <cstdio>
 #include <iostream>
 
-#include "oobleck/run/case_settings.hpp"
-#include "oobleck/run/simulation.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/run/case_settings.hpp"
+#include "oobleck/run/simulation.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {

@@ -7,13 +7,13 @@
 
 #include "oobleck/cli/commands.hpp"
 #include "oobleck/cli/methods_command.hpp"
-#include "oobleck/study/study.hpp"
-#include "oobleck/study/stepsize.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/integrators/registry.hpp"
 #include "oobleck/io/provenance.hpp"
 #include "oobleck/io/snapshot_export.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/study/stepsize.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "oobleck/sweep/job_pool.hpp"
 #include "oobleck/study/integrator_rows.hpp"
+#include "oobleck/sweep/job_pool.hpp"
 
 namespace oobleck::study_detail {
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/configuration_io.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {

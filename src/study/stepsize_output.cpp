@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "oobleck/study/stepsize.hpp"
 #include "oobleck/integrators/registry.hpp"
+#include "oobleck/study/stepsize.hpp"
 #include "oobleck/util/errors.hpp"
 #include "output.hpp"
 

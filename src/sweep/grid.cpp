@@ -10,12 +10,12 @@
 #include <set>
 #include <sstream>
 
-#include "oobleck/sweep/shell_quote.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_base.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/input_file.hpp"
 #include "oobleck/io/output_directory.hpp"
+#include "oobleck/sweep/shell_quote.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace oobleck {

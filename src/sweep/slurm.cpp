@@ -12,10 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "oobleck/io/output_directory.hpp"
 #include "oobleck/sweep/job_pool.hpp"
 #include "oobleck/sweep/shell_quote.hpp"
 #include "oobleck/sweep/sweep.hpp"
-#include "oobleck/io/output_directory.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 

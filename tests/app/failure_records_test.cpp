@@ -15,9 +15,9 @@
 
 #include "app_test_cases.hpp"
 #include "bounded_outcome.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

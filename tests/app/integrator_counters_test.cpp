@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/integrators/integrator_stats.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

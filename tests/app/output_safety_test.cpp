@@ -15,9 +15,9 @@
 
 #include "app/app_test_cases.hpp"
 #include "oobleck/cli/commands.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

@@ -16,8 +16,8 @@
 #include <fstream>
 #include <thread>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 #include "app_test_cases.hpp"

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "app_test_cases.hpp"
 #include "test_support.hpp"
 

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

@@ -12,8 +12,8 @@
 #include <fmt/format.h>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/output_directory.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

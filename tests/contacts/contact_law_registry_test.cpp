@@ -3,10 +3,10 @@
 // history size a law declares reaches the state layout.
 #include <gtest/gtest.h>
 
-#include "oobleck/run/case_settings.hpp"
 #include "oobleck/contacts/contact_laws.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/problem/suspension.hpp"
+#include "oobleck/run/case_settings.hpp"
 #include "oobleck/util/errors.hpp"
 
 using namespace oobleck;

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/output_directory.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace {

@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "fuzz_support.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/run_record.hpp"
 #include "oobleck/io/snapshot_export.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 
 namespace {

@@ -12,8 +12,8 @@
 
 #include "integration_fixtures.hpp"
 #include "app/app_test_cases.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

@@ -13,9 +13,9 @@
 
 #include "integration_fixtures.hpp"
 #include "app/app_test_cases.hpp"
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/geometry/packing.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

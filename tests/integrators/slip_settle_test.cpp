@@ -8,9 +8,9 @@
 #include <string>
 
 #include "app/app_test_cases.hpp"
+#include "oobleck/io/case_file.hpp"
 #include "oobleck/run/simulation.hpp"
 #include "oobleck/sweep/sweep.hpp"
-#include "oobleck/io/case_file.hpp"
 #include "test_support.hpp"
 
 using namespace oobleck;

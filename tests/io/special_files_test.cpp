@@ -12,10 +12,10 @@
 
 #include "app/app_test_cases.hpp"
 #include "bounded_outcome.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

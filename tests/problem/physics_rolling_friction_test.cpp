@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -15,8 +15,8 @@
 #include <sstream>
 #include <string>
 
-#include "oobleck/run/simulation.hpp"
 #include "oobleck/io/case_file.hpp"
+#include "oobleck/run/simulation.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "oobleck/study/study.hpp"
 #include "oobleck/study/runs.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {

@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "oobleck/study/study.hpp"
-#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/parameters.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/study/study.hpp"
+#include "oobleck/sweep/sweep.hpp"
 
 namespace oobleck {
 
