@@ -2,6 +2,9 @@
 // an exit code (0 ok, 2 bad input, 3 solver failure, 130 interrupted).
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <memory>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -21,59 +24,57 @@ namespace {
 
 using namespace oobleck;
 
-// Every command's arguments and its CLI11 subcommand (tested after parsing for which one ran).
-// CLI11 keeps pointers into it, so it lives in main for the whole parse.
+// A command as parsed: its CLI11 subcommand, and what runs it once the parse is done.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// The parse's state: the commands in the order they were added (`oobleck --help`'s) and every
+// command's arguments, which each add_*_command makes for itself (CLI11 keeps pointers into
+// them, so they live in main for the whole parse).
 struct CommandLine {
   bool quiet = false;  // --quiet of every command with a progress line
-  RunCommand run;
-  CLI::App* run_cmd = nullptr;
-  EvaluateCommand evaluate;
-  CLI::App* eval_cmd = nullptr;
-  InitCommand init;
-  CLI::App* init_cmd = nullptr;
-  RestartCommand restart;
-  CLI::App* restart_cmd = nullptr;
-  InfoCommand info;
-  CLI::App* info_cmd = nullptr;
-  bool methods_json = false;
-  CLI::App* methods_cmd = nullptr;
-  ExportOptions exporting;
-  CLI::App* export_cmd = nullptr;
-  SweepCommand sweep;
-  CLI::App* sweep_cmd = nullptr;
-  ConvergenceStudy convergence;
-  CLI::App* convergence_cmd = nullptr;
-  StiffnessStudy stiffness;
-  CLI::App* stiffness_cmd = nullptr;
-  CrosscheckStudy crosscheck;
-  CLI::App* crosscheck_cmd = nullptr;
-  StepsizeStudy stepsize;
-  CLI::App* stepsize_cmd = nullptr;
+  std::vector<Command> commands;
+  std::vector<std::shared_ptr<void>> arguments;
+
+  template <class Arguments>
+  Arguments& make() {
+    auto made = std::make_shared<Arguments>();
+    arguments.push_back(made);
+    return *made;
+  }
+  void add(CLI::App* app, std::function<int()> run) { commands.push_back({app, std::move(run)}); }
 };
 
 void add_run_command(CLI::App& app, CommandLine& cli) {
-  RunCommand& run = cli.run;
-  auto* run_cmd = cli.run_cmd = app.add_subcommand("run", "integrate a case; writes DIR/run.h5");
+  RunCommand& run = cli.make<RunCommand>();
+  auto* run_cmd = app.add_subcommand("run", "integrate a case; writes DIR/run.h5");
   run_cmd->add_option("case", run.case_file, "case file (TOML)")->required();
   run_cmd->add_option("--set", run.overrides, "override a case key: --set flow.shear_rate=0.1");
   run_cmd->add_option("--out", run.out_dir, "output folder (default: [output] dir, else out/<name>)");
   run_cmd->add_flag("--json", run.json, "print a JSON summary on stdout at the end");
   run_cmd->add_flag("--force", run.force, "overwrite an existing run.h5");
   run_cmd->add_flag("--quiet", cli.quiet, "no progress line");
+  cli.add(run_cmd, [&run, &cli] {
+    run.progress = !cli.quiet;
+    return command_run(run);
+  });
 }
 
 void add_evaluate_command(CLI::App& app, CommandLine& cli) {
-  EvaluateCommand& evaluate = cli.evaluate;
-  auto* eval_cmd = cli.eval_cmd =
+  EvaluateCommand& evaluate = cli.make<EvaluateCommand>();
+  auto* eval_cmd =
       app.add_subcommand("evaluate", "velocities, forces and stress at the initial configuration");
   eval_cmd->add_option("case", evaluate.case_file, "case file (TOML)")->required();
   eval_cmd->add_option("--set", evaluate.overrides, "override a case key");
   eval_cmd->add_flag("--json", evaluate.json, "print JSON");
+  cli.add(eval_cmd, [&evaluate] { return command_evaluate(evaluate); });
 }
 
 void add_init_command(CLI::App& app, CommandLine& cli) {
-  InitCommand& init = cli.init;
-  auto* init_cmd = cli.init_cmd =
+  InitCommand& init = cli.make<InitCommand>();
+  auto* init_cmd =
       app.add_subcommand("init", "generate a random overlap-free bidisperse configuration");
   init_cmd->add_option("--n", init.n, "number of particles")->required();
   init_cmd->add_option("--phi", init.phi, "volume fraction")->required();
@@ -82,41 +83,51 @@ void add_init_command(CLI::App& app, CommandLine& cli) {
   init_cmd->add_option("--box", init.box, "cubic | slab (default cubic)");
   init_cmd->add_option("--min-gap", init.min_gap, "smallest surface gap, a1 units (default 1e-3)");
   init_cmd->add_option("--out", init.out, "output file: .h5 (HDF5) or .dat (LF_DEM text)")->required();
+  cli.add(init_cmd, [&init] { return command_init(init); });
 }
 
 void add_restart_command(CLI::App& app, CommandLine& cli) {
-  RestartCommand& restart = cli.restart;
-  auto* restart_cmd = cli.restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
+  RestartCommand& restart = cli.make<RestartCommand>();
+  auto* restart_cmd = app.add_subcommand("restart", "continue a run from its last checkpoint");
   restart_cmd->add_option("run", restart.run_file, "run.h5")->required();
   restart_cmd->add_option("--strain", restart.strain, "new total strain of the run");
   restart_cmd->add_option("--time", restart.time, "new total time of the run (run.time, units 1/rate)");
   restart_cmd->add_option("--set", restart.overrides, "change a case key for the continuation (not bit-identical then)");
   restart_cmd->add_flag("--json", restart.json, "print a JSON summary at the end");
   restart_cmd->add_flag("--quiet", cli.quiet, "no progress line");
+  cli.add(restart_cmd, [&restart, &cli] {
+    restart.progress = !cli.quiet;
+    return command_restart(restart);
+  });
 }
 
 void add_info_command(CLI::App& app, CommandLine& cli) {
-  auto* info_cmd = cli.info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
-  info_cmd->add_option("run", cli.info.run_file, "run.h5")->required();
-  info_cmd->add_flag("--json", cli.info.json, "print JSON");
+  InfoCommand& info = cli.make<InfoCommand>();
+  auto* info_cmd = app.add_subcommand("info", "summary of a finished or partial run");
+  info_cmd->add_option("run", info.run_file, "run.h5")->required();
+  info_cmd->add_flag("--json", info.json, "print JSON");
+  cli.add(info_cmd, [&info] { return command_info(info); });
 }
 
 void add_methods_command(CLI::App& app, CommandLine& cli) {
-  auto* methods_cmd = cli.methods_cmd =
+  bool& json = cli.make<bool>();
+  auto* methods_cmd =
       app.add_subcommand("methods", "the integrators: name, kind, step keys, events, form, description");
-  methods_cmd->add_flag("--json", cli.methods_json,
+  methods_cmd->add_flag("--json", json,
                         "print the table as a JSON array (what study.json's \"integrators\" holds)");
+  cli.add(methods_cmd, [&json] { return command_methods(json); });
 }
 
 void add_export_command(CLI::App& app, CommandLine& cli) {
-  ExportOptions& exporting = cli.exporting;
-  auto* export_cmd = cli.export_cmd =
+  ExportOptions& exporting = cli.make<ExportOptions>();
+  auto* export_cmd =
       app.add_subcommand("export", "snapshots for OVITO (extended XYZ) and ParaView (VTK)");
   export_cmd->add_option("run", exporting.run_file, "run.h5")->required();
   export_cmd->add_option("--format", exporting.format,
                          "xyz | vtk (legacy ASCII) | vtp (XML binary) | both (xyz, vtk) | all (xyz, vtp); default xyz");
   export_cmd->add_option("--snapshot", exporting.snapshot, "snapshot index (default: all)");
   export_cmd->add_option("--out", exporting.out_dir, "output folder (default: <run folder>/export)");
+  cli.add(export_cmd, [&exporting] { return command_export(exporting); });
 }
 
 // Slurm job arrays (docs/cluster.md): the script, its submission, the sbatch resources, and the array task.
@@ -143,8 +154,8 @@ void add_sweep_slurm_options(CLI::App* sweep_cmd, SweepCommand& sweep) {
 }
 
 void add_sweep_command(CLI::App& app, CommandLine& cli) {
-  SweepCommand& sweep = cli.sweep;
-  auto* sweep_cmd = cli.sweep_cmd =
+  SweepCommand& sweep = cli.make<SweepCommand>();
+  auto* sweep_cmd =
       app.add_subcommand("sweep", "run a grid of cases with K worker processes; writes ROOT/sweep.csv");
   sweep_cmd->add_option("grid", sweep.grid_file, "grid file (TOML: base case, [grid] lists of values; cases/prl2013/README.md)")
       ->required();
@@ -159,6 +170,10 @@ void add_sweep_command(CLI::App& app, CommandLine& cli) {
   sweep_cmd->add_flag("--json", sweep.json, "print the table as JSON on stdout (the summary goes to stderr)");
   sweep_cmd->add_flag("--quiet", cli.quiet, "no line per run on stderr");
   add_sweep_slurm_options(sweep_cmd, sweep);
+  cli.add(sweep_cmd, [&sweep, &cli] {
+    sweep.progress = !cli.quiet;
+    return command_sweep(sweep);
+  });
 }
 
 // The options every study shares (case, overrides, output, workers, window, statistics).
@@ -178,8 +193,8 @@ void add_study_options(CLI::App* cmd, StudyOptions& o, bool& quiet) {
 }
 
 void add_convergence_study(CLI::App* study_cmd, CommandLine& cli, const std::string& every_method) {
-  ConvergenceStudy& convergence = cli.convergence;
-  auto* convergence_cmd = cli.convergence_cmd =
+  ConvergenceStudy& convergence = cli.make<ConvergenceStudy>();
+  auto* convergence_cmd =
       study_cmd->add_subcommand("convergence", "errors, observed orders and work-precision of the integrators");
   add_study_options(convergence_cmd, convergence.options, cli.quiet);
   convergence_cmd
@@ -192,20 +207,28 @@ void add_convergence_study(CLI::App* study_cmd, CommandLine& cli, const std::str
   convergence_cmd->add_option("--rows", convergence.rows, "rows of the eta_r series over the window (default 20)");
   convergence_cmd->add_option("--target-errors", convergence.target_errors, "eta_r errors for the cost table (default 0.01,0.001)")
       ->delimiter(',');
+  cli.add(convergence_cmd, [&convergence, &cli] {
+    convergence.options.progress = !cli.quiet;
+    return command_study_convergence(convergence);
+  });
 }
 
 void add_stiffness_study(CLI::App* study_cmd, CommandLine& cli) {
-  StiffnessStudy& stiffness = cli.stiffness;
-  auto* stiffness_cmd = cli.stiffness_cmd =
+  StiffnessStudy& stiffness = cli.make<StiffnessStudy>();
+  auto* stiffness_cmd =
       study_cmd->add_subcommand("stiffness", "steady state against k_n (k_t scaled with it)");
   add_study_options(stiffness_cmd, stiffness.options, cli.quiet);
   stiffness_cmd->add_option("--kn-scale", stiffness.kn_scale, "factors on k_n and k_t (default 0.5,1,1.5,2,4)");
   stiffness_cmd->add_option("--snapshots", stiffness.snapshots, "snapshots over the window, for contact overlaps (default 20)");
+  cli.add(stiffness_cmd, [&stiffness, &cli] {
+    stiffness.options.progress = !cli.quiet;
+    return command_study_stiffness(stiffness);
+  });
 }
 
 void add_crosscheck_study(CLI::App* study_cmd, CommandLine& cli, const std::string& every_method) {
-  CrosscheckStudy& crosscheck = cli.crosscheck;
-  auto* crosscheck_cmd = cli.crosscheck_cmd =
+  CrosscheckStudy& crosscheck = cli.make<CrosscheckStudy>();
+  auto* crosscheck_cmd =
       study_cmd->add_subcommand("crosscheck", "two integrators on one case: divergence and steady agreement");
   add_study_options(crosscheck_cmd, crosscheck.options, cli.quiet);
   crosscheck_cmd->add_option("--reference", crosscheck.reference,
@@ -216,11 +239,15 @@ void add_crosscheck_study(CLI::App* study_cmd, CommandLine& cli, const std::stri
   crosscheck_cmd->add_option("--rtol", crosscheck.rtol, "rtol for the adaptive method(s)");
   crosscheck_cmd->add_option("--snapshots", crosscheck.snapshots, "strains at which positions are compared (default 50)");
   crosscheck_cmd->add_option("--sigmas", crosscheck.agreement_sigmas, "agreement threshold in standard errors (default 2)");
+  cli.add(crosscheck_cmd, [&crosscheck, &cli] {
+    crosscheck.options.progress = !cli.quiet;
+    return command_study_crosscheck(crosscheck);
+  });
 }
 
 void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
-  StepsizeStudy& st = cli.stepsize;
-  auto* cmd = cli.stepsize_cmd = study_cmd->add_subcommand(
+  StepsizeStudy& st = cli.make<StepsizeStudy>();
+  auto* cmd = study_cmd->add_subcommand(
       "stepsize", "BDF and a fixed-step method at several disp_max: departure from the converged run, thickening");
   add_study_options(cmd, st.options, cli.quiet);
   cmd->add_option("--disp-max", st.disp_max, "disp_max values of the fixed-step runs (default 1e-3,3e-4,1e-4)");
@@ -238,6 +265,10 @@ void add_stepsize_study(CLI::App* study_cmd, CommandLine& cli) {
   cmd->add_option("--thick-eta", st.thickened_eta, "thickened: late mean η_r above this (default 80)");
   cmd->add_option("--thick-z", st.thickened_contacts, "... or late mean contacts per particle above this (default 2)");
   cmd->add_option("--lfdem", st.lfdem_files, "LF_DEM data_*.dat series to draw with the runs");
+  cli.add(cmd, [&st, &cli] {
+    st.options.progress = !cli.quiet;
+    return command_study_stepsize(st);
+  });
 }
 
 void add_study_commands(CLI::App& app, CommandLine& cli) {
@@ -264,41 +295,9 @@ void add_commands(CLI::App& app, CommandLine& cli) {
 }
 
 // Runs the command that was parsed; its exit code (0 when none matched).
-int run_parsed_command(CommandLine& cli) {
-  const bool progress = !cli.quiet;
-  if (*cli.run_cmd) {
-    cli.run.progress = progress;
-    return command_run(cli.run);
-  }
-  if (*cli.eval_cmd) return command_evaluate(cli.evaluate);
-  if (*cli.init_cmd) return command_init(cli.init);
-  if (*cli.restart_cmd) {
-    cli.restart.progress = progress;
-    return command_restart(cli.restart);
-  }
-  if (*cli.info_cmd) return command_info(cli.info);
-  if (*cli.export_cmd) return command_export(cli.exporting);
-  if (*cli.methods_cmd) return command_methods(cli.methods_json);
-  if (*cli.sweep_cmd) {
-    cli.sweep.progress = progress;
-    return command_sweep(cli.sweep);
-  }
-  if (*cli.convergence_cmd) {
-    cli.convergence.options.progress = progress;
-    return command_study_convergence(cli.convergence);
-  }
-  if (*cli.stiffness_cmd) {
-    cli.stiffness.options.progress = progress;
-    return command_study_stiffness(cli.stiffness);
-  }
-  if (*cli.crosscheck_cmd) {
-    cli.crosscheck.options.progress = progress;
-    return command_study_crosscheck(cli.crosscheck);
-  }
-  if (*cli.stepsize_cmd) {
-    cli.stepsize.options.progress = progress;
-    return command_study_stepsize(cli.stepsize);
-  }
+int run_parsed_command(const CommandLine& cli) {
+  for (const Command& command : cli.commands)
+    if (*command.app) return command.run();
   return 0;
 }
 
