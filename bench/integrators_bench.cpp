@@ -30,11 +30,11 @@
 
 #include <fmt/format.h>
 
-#include "oobleck/app/simulation.hpp"
-#include "oobleck/app/study.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/steady_summary.hpp"
 #include "oobleck/linalg/sparse_solver.hpp"
+#include "oobleck/run/simulation.hpp"
+#include "oobleck/study/study.hpp"
 #include "oobleck/util/errors.hpp"
 #include "oobleck/util/interrupt.hpp"
 

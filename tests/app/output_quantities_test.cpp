@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/case_settings.hpp"
+#include "oobleck/run/case_settings.hpp"
 #include "oobleck/io/output_quantities.hpp"
-#include "oobleck/app/simulation.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/run/simulation.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/io/case_file.hpp"
 #include "oobleck/io/hdf5.hpp"
 #include "test_support.hpp"

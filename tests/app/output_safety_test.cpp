@@ -14,10 +14,10 @@
 #include <thread>
 
 #include "app/app_test_cases.hpp"
-#include "oobleck/app/commands.hpp"
-#include "oobleck/app/sweep.hpp"
+#include "oobleck/cli/commands.hpp"
 #include "oobleck/io/output_directory.hpp"
 #include "oobleck/io/run_record.hpp"
+#include "oobleck/sweep/sweep.hpp"
 #include "oobleck/util/errors.hpp"
 #include "test_support.hpp"
 

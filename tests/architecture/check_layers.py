@@ -21,7 +21,10 @@ LAYERS = [
     ["problem"],
     ["integrators"],
     ["io"],
-    ["app"],
+    ["run"],
+    ["sweep"],
+    ["study"],
+    ["cli"],
 ]
 RANK = {folder: rank for rank, folders in enumerate(LAYERS) for folder in folders}
 MAX_FILE_LINES = 600
