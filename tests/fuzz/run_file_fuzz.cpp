@@ -6,13 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "fuzz_support.hpp"
-#include "oobleck/io/run_record.hpp"
-#include "oobleck/io/snapshot_export.hpp"
-#include "oobleck/run/simulation.hpp"
-#include "oobleck/util/errors.hpp"
 
 namespace {
 
@@ -38,12 +33,6 @@ std::filesystem::path run_file_beside_snapshots(const std::uint8_t* data, std::s
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = run_file_beside_snapshots(data, size);
-  try {
-    const oobleck::RunRecord r = oobleck::read_run_file(file);
-    (void)oobleck::run_summary(r).dump();
-    std::ostringstream frames;
-    for (const oobleck::Snapshot& s : r.snapshots) oobleck::write_extended_xyz(frames, s, "fuzz");
-  } catch (const oobleck::InputError&) {
-  }
+  oobleck::fuzz::read_as_info_and_export(file);
   return 0;
 }
