@@ -540,6 +540,8 @@ CaseParameters parse_case(std::string_view toml_text, const fs::path& origin,
   return p;
 }
 
+std::string toml_quoted(std::string_view s) { return toml_string(s); }
+
 std::string path_override(std::string_view dotted, const fs::path& path, std::string_view what) {
   if (!valid_utf8(path.string()))
     throw InputError(fmt::format("{} {} is not UTF-8 text: run.h5 keeps its case as TOML text, which cannot hold "

@@ -22,19 +22,6 @@ namespace oobleck {
 
 namespace fs = std::filesystem;
 
-std::string toml_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 namespace {
 
 long line_of(const toml::source_region& r) { return static_cast<long>(r.begin.line); }

@@ -86,7 +86,6 @@ std::string name_part(const std::string& text) {
   return s;
 }
 
-
 std::string condition_keys(const std::vector<GridCondition>& where) {
   std::vector<std::string> keys;
   for (const GridCondition& c : where) keys.push_back(c.key);

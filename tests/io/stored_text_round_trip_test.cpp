@@ -110,20 +110,6 @@ TEST(StoredTextRoundTrip, a_snapshot_position_far_outside_the_box_is_refused_not
   }
 }
 
-namespace {
-
-// A TOML basic string of any UTF-8 text: quotes and backslashes escaped.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
-
 // Every path a run stores (the case's configuration, resolved to an absolute path, and the case
 // file, in the stored case's text) reads back from folders whose names hold quotes, a backslash,
 // a dollar sign, spaces, non-ASCII text and, for the inputs, a newline: info, export and restart
@@ -138,8 +124,8 @@ TEST(StoredTextRoundTrip, every_stored_path_reads_back_from_folders_with_hostile
   fs::create_directories(inputs / "cfg");
   oobleck::testing::write_smooth_case(inputs / "cfg");
   std::ofstream(inputs / ("base " + hostile + ".toml"))
-      << "[system]\nconfiguration = " << toml_string("cfg/smooth.dat") << "\n[flow]\nshear_rate = 1.0\n";
-  const std::string case_text = "name = \"paths\"\nbase = " + toml_string("base " + hostile + ".toml") +
+      << "[system]\nconfiguration = " << toml_quoted("cfg/smooth.dat") << "\n[flow]\nshear_rate = 1.0\n";
+  const std::string case_text = "name = \"paths\"\nbase = " + toml_quoted("base " + hostile + ".toml") +
                                 "\n[integrator]\nmethod = \"bdf\"\nrtol = 1e-6\natol = 1e-9\n[run]\nstrain = 0.02\n"
                                 "output_interval = 0.01\n";
   const fs::path case_file = inputs / ("case " + hostile + ".toml");

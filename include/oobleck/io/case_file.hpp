@@ -59,4 +59,8 @@ bool is_case_key(std::string_view dotted);
 // InputError naming `what` and the path when it is not UTF-8 text, which a case cannot hold.
 std::string path_override(std::string_view dotted, const std::filesystem::path& path, std::string_view what);
 
+// Any text as a TOML basic string that reads back to the same text (quotes, backslashes and
+// control characters escaped): --set values, the stored case. One quoting for every writer.
+std::string toml_quoted(std::string_view s);
+
 }  // namespace oobleck

@@ -251,7 +251,4 @@ CsvTable write_sweep_table(const std::vector<RunPoint>& points, const std::files
 // Formats a TOML value for --set / folder names / CSV cells.
 std::string toml_value_text(double v);
 
-// A string as a TOML basic string (quotes, backslashes and newlines escaped): --set values.
-std::string toml_quoted(const std::string& s);
-
 }  // namespace oobleck
