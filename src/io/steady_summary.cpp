@@ -23,15 +23,23 @@ struct AveragedWindow {
   std::vector<double> values, strains;
   double from = nan;  // the window's first strain (absolute)
 };
+// Where the window starts: skip_fraction of the way from the first finite strain of the first
+// `rows` to the last; NaN (and hi NaN) when there is none.
+double window_from(const std::vector<double>& strain, std::size_t rows, double skip_fraction, double& hi) {
+  double lo = INFINITY;
+  hi = -INFINITY;
+  for (std::size_t k = 0; k < rows; ++k)
+    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
+  return lo <= hi ? lo + skip_fraction * (hi - lo) : nan;
+}
+
 AveragedWindow averaged_window(const std::vector<double>& values, const std::vector<double>& strain,
                                double skip_fraction) {
   AveragedWindow w;
   const std::size_t m = std::min(values.size(), strain.size());
-  double lo = INFINITY, hi = -INFINITY;
-  for (std::size_t k = 0; k < m; ++k)
-    if (std::isfinite(strain[k])) lo = std::min(lo, strain[k]), hi = std::max(hi, strain[k]);
-  if (!(lo <= hi)) return w;
-  w.from = lo + skip_fraction * (hi - lo);
+  double hi = nan;
+  w.from = window_from(strain, m, skip_fraction, hi);
+  if (std::isnan(w.from)) return w;
   const double slack = 1e-12 * std::max(1.0, std::abs(hi));
   for (std::size_t k = 0; k < m; ++k)
     if (std::isfinite(strain[k]) && strain[k] >= w.from - slack && std::isfinite(values[k]))
@@ -112,8 +120,8 @@ SteadySummary steady_summary(const TimeSeries& series, const IntegratorStats& st
     s.quantities.push_back({name, steady_mean(v, strain, window.skip_fraction, window.blocks),
                             drift_sigmas(v, strain, window.skip_fraction, window.blocks)});
   }
-  const std::vector<double> none(strain.size(), nan);
-  s.from_strain = averaged_window(none, strain, window.skip_fraction).from;
+  double hi = nan;
+  s.from_strain = window_from(strain, strain.size(), window.skip_fraction, hi);
   if (series.has("max_overlap")) {
     const auto overlaps = averaged_window(series.column("max_overlap"), strain, window.skip_fraction).values;
     if (!overlaps.empty()) s.max_overlap_peak = *std::max_element(overlaps.begin(), overlaps.end());
