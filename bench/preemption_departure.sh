@@ -82,10 +82,8 @@ cut_one() {  # fraction: SIGTERM at that fraction of the whole run's wall time, 
   [ "$rc" = 130 ] || { echo "cut-$f: exit $rc, not 130 (the run ended before the signal?)" >&2; return 0; }
   "$oobleck" restart "$out/cut-$f/run.h5" --quiet
 }
-pids=()
 for f in $fractions; do
   cut_one "$f" &
-  pids+=($!)
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
 done
 wait
